@@ -1,0 +1,121 @@
+//! `sandhopper run SCENE`: one 3-D run to its stop condition.
+
+use crate::exit::NumericalError;
+use anyhow::{Context, Result};
+use clap::Args;
+use sandhopper_sim::run::{RunOptions, RunResult, Summary};
+use sandhopper_sim::{output, run, scene};
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scene file (TOML), e.g. scenes/paper_vertical.toml.
+    pub scene: PathBuf,
+    /// Override a scene value: --set stepper.slope_deg=45 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write history.csv and summary.json into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub viz: crate::viz_args::VizArgs,
+}
+
+pub fn run(a: &RunArgs) -> Result<()> {
+    let ls = scene::load(&a.scene, &a.set)?;
+    let t0 = std::time::Instant::now();
+    let mut recorder = crate::viz_args::recorder(&a.viz, &ls)?;
+    let result = run::run(
+        &ls,
+        RunOptions {
+            record_history: a.out.is_some() || a.viz.wants_history(),
+            recorder: recorder
+                .as_deref_mut()
+                .map(|r| r as &mut dyn sandhopper_sim::recorder::Recorder),
+            ..Default::default()
+        },
+    )?;
+    crate::viz_args::finish(recorder)?;
+    let wall = t0.elapsed();
+    report(a, &result)?;
+    eprintln!(
+        "{} steps, {:.3} s simulated, {:.3} s wall",
+        result.summary.steps,
+        result.summary.end_time_s,
+        wall.as_secs_f64()
+    );
+    if let Some(e) = result.error {
+        return Err(anyhow::Error::new(NumericalError(e.to_string())));
+    }
+    Ok(())
+}
+
+fn report(a: &RunArgs, r: &RunResult) -> Result<()> {
+    if let Some(dir) = &a.out {
+        output::write_run(dir, &r.summary, &r.history)
+            .with_context(|| format!("--out {}", dir.display()))?;
+        eprintln!(
+            "wrote {} and {}",
+            dir.join("history.csv").display(),
+            dir.join("summary.json").display()
+        );
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&r.summary)?);
+    } else {
+        print_summary(&r.summary);
+    }
+    Ok(())
+}
+
+fn opt(v: Option<f64>, unit: &str) -> String {
+    v.map(|x| format!("{x:.6} {unit}"))
+        .unwrap_or_else(|| "-".into())
+}
+
+pub fn print_summary(s: &Summary) {
+    println!("scene                      {}", s.scene);
+    println!("law                        {}", s.law);
+    println!(
+        "stopped                    {}{}",
+        s.stop_reason,
+        if s.complete { "" } else { " (incomplete)" }
+    );
+    println!("max body rise              {:.6} m", s.max_body_rise_m);
+    println!("apex time                  {}", opt(s.apex_time_s, "s"));
+    println!("release (lock) time        {}", opt(s.release_time_s, "s"));
+    println!("max sinkage                {:.6} m", s.max_sinkage_m);
+    println!(
+        "horizontal displacement    {:.6} m",
+        s.horizontal_displacement_m
+    );
+    println!(
+        "body tilt at apex          {:.4} deg",
+        s.body_tilt_at_apex_deg
+    );
+    if let Some(d) = s.mean_drag_force_n {
+        println!("mean drag force            {d:.6} N");
+    }
+    let e = &s.energy;
+    println!(
+        "energy books (J):  spring {:.6}  kinetic {:.6}  potential {:.6}  damper {:.6}  sand work {:.6}  lock loss {:.6}  residual {:.3e} ({:.3} % of spring)",
+        e.spring_j,
+        e.kinetic_j,
+        e.potential_j,
+        e.damper_j,
+        e.sand_work_j,
+        e.lock_loss_j,
+        e.residual_j,
+        if e.spring_j > 0.0 {
+            100.0 * e.residual_j / e.spring_j
+        } else {
+            0.0
+        }
+    );
+    for n in &s.notes {
+        println!("note: {n}");
+    }
+}

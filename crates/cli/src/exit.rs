@@ -1,0 +1,65 @@
+//! Exit codes and error printing, in one place.
+//!
+//! | code | meaning |
+//! |---|---|
+//! | 0 | success |
+//! | 1 | an unexpected failure (I/O, internal) |
+//! | 2 | bad input: a flag, a scene, a mesh, a parameter (also clap's usage errors) |
+//! | 3 | the run went numerically wrong (non-finite state, energy growth, body out of range); partial outputs are written and marked incomplete |
+
+use std::process::ExitCode;
+
+/// Bad input from the user: exit code 2.
+#[derive(Debug)]
+pub struct InputError(pub String);
+
+impl std::fmt::Display for InputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+impl std::error::Error for InputError {}
+
+/// A run that went numerically wrong: exit code 3.
+#[derive(Debug)]
+pub struct NumericalError(pub String);
+
+impl std::fmt::Display for NumericalError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+impl std::error::Error for NumericalError {}
+
+/// Shorthand: an input error as `anyhow::Error`.
+pub fn input(msg: impl Into<String>) -> anyhow::Error {
+    anyhow::Error::new(InputError(msg.into()))
+}
+
+/// Print the error once and map it to the exit code.
+pub fn finish(result: anyhow::Result<()>) -> ExitCode {
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            let code = if e.chain().any(|c| c.is::<NumericalError>()) {
+                3
+            } else if e.chain().any(|c| c.is::<InputError>()) || is_input(&e) {
+                2
+            } else {
+                1
+            };
+            ExitCode::from(code)
+        }
+    }
+}
+
+/// Library errors that are the user's input are classified here.
+fn is_input(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.is::<sandhopper_rft::RftError>()
+            || c.is::<sandhopper_paper::ParamError>()
+            || c.downcast_ref::<sandhopper_sim::SimError>()
+                .is_some_and(|s| s.is_input())
+    })
+}

@@ -1,0 +1,42 @@
+//! `sandhopper`: the command line. Thin: parse arguments, call the libraries, print.
+
+mod cmd_alpha;
+mod cmd_check;
+mod cmd_paper;
+mod cmd_run;
+mod exit;
+mod viz_args;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Sandhopper: robots that push, hop and drag through sand, with Resistive Force Theory.
+#[derive(Debug, Parser)]
+#[command(name = "sandhopper", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// RFT stress per unit depth alpha(beta, gamma) of a coefficient set, or its maps.
+    Alpha(cmd_alpha::AlphaArgs),
+    /// The seed paper's reduced hopper model at the Table 2 angles, beside the experiment.
+    Paper(cmd_paper::PaperArgs),
+    /// Run a 3-D scene (rapier bodies, per-facet RFT) to its stop condition.
+    Run(cmd_run::RunArgs),
+    /// Validate a scene and its meshes without running it.
+    Check(cmd_check::CheckArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Alpha(a) => cmd_alpha::run(&a),
+        Command::Paper(a) => cmd_paper::run(&a),
+        Command::Run(a) => cmd_run::run(&a),
+        Command::Check(a) => cmd_check::run(&a),
+    };
+    exit::finish(result)
+}

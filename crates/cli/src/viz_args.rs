@@ -1,0 +1,87 @@
+//! The viewer flags of `sandhopper run`, present when the `rerun` feature is on.
+
+use anyhow::Result;
+use clap::Args;
+use sandhopper_sim::scene::LoadedScene;
+
+#[cfg(feature = "rerun")]
+#[derive(Debug, Args)]
+pub struct VizArgs {
+    /// Save a Rerun recording to FILE.rrd.
+    #[arg(long, value_name = "FILE.rrd")]
+    pub rrd: Option<std::path::PathBuf>,
+    /// Start the Rerun viewer (`rerun` on PATH) and stream to it.
+    #[arg(long)]
+    pub spawn: bool,
+    /// Stream to a running viewer (default rerun+http://127.0.0.1:9876/proxy).
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = "")]
+    pub connect: Option<String>,
+}
+
+#[cfg(not(feature = "rerun"))]
+#[derive(Debug, Args)]
+pub struct VizArgs {}
+
+#[cfg(feature = "rerun")]
+pub type Rec = sandhopper_viz::RerunRecorder;
+#[cfg(not(feature = "rerun"))]
+pub type Rec = NoRecorder;
+
+/// Stand-in when built without the viewer.
+#[cfg(not(feature = "rerun"))]
+#[derive(Debug)]
+pub struct NoRecorder;
+#[cfg(not(feature = "rerun"))]
+impl sandhopper_sim::recorder::Recorder for NoRecorder {
+    fn begin(&mut self, _: f64, _: &[sandhopper_sim::recorder::BodyInfo]) {}
+    fn frame(&mut self, _: &sandhopper_sim::recorder::Frame<'_>) {}
+}
+
+impl VizArgs {
+    pub fn wants_history(&self) -> bool {
+        false
+    }
+}
+
+#[cfg(feature = "rerun")]
+pub fn recorder(a: &VizArgs, ls: &LoadedScene) -> Result<Option<Box<Rec>>> {
+    use sandhopper_viz::Sink;
+    let sink = if let Some(p) = &a.rrd {
+        Some(Sink::File(p.clone()))
+    } else if a.spawn {
+        Some(Sink::Spawn)
+    } else {
+        a.connect.as_ref().map(|u| Sink::Connect(u.clone()))
+    };
+    match sink {
+        None => Ok(None),
+        Some(s) => {
+            let name = if ls.scene.scene.name.is_empty() {
+                ls.path.display().to_string()
+            } else {
+                ls.scene.scene.name.clone()
+            };
+            Ok(Some(Box::new(sandhopper_viz::RerunRecorder::new(
+                &name, s, None,
+            )?)))
+        }
+    }
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn recorder(_: &VizArgs, _: &LoadedScene) -> Result<Option<Box<Rec>>> {
+    Ok(None)
+}
+
+#[cfg(feature = "rerun")]
+pub fn finish(r: Option<Box<Rec>>) -> Result<()> {
+    if let Some(r) = r {
+        r.close()?;
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn finish(_: Option<Box<Rec>>) -> Result<()> {
+    Ok(())
+}

@@ -1,0 +1,87 @@
+//! Stress laws behind one trait.
+//!
+//! A law turns the state of a body (its facets, pose and rigid-body velocity) into the wrench
+//! the sand exerts on it. Per-facet laws implement [`ElementLaw`] (the stress on one leading
+//! element from its normal and velocity) and get [`StressLaw`] through the clipped facet kernel
+//! ([`crate::kernel`]); a lumped law implements [`StressLaw`] directly.
+//!
+//! | file | source | what it is |
+//! |---|---|---|
+//! | [`li2013`] | Li, Zhang & Goldman, Science 2013, Eq. 3; 3-D recipe of physics.md section 2 | quasi-static RFT: resists the motion, never pushes a plate back out |
+//! | [`paper_lumped`] | Sakamoto et al., Eq. 5 with Eqs. 7-8 | the seed paper's lumped plate: elastic in depth, vertical, one reference point |
+//! | [`agarwal2021`] | Agarwal et al., Science Advances 2021 | dynamic RFT: quasi-static plus an inertial `lambda rho (v.n)^2` on leading faces |
+//!
+//! A new law is a new file here and one registration in [`LawKind`].
+
+pub mod agarwal2021;
+pub mod li2013;
+pub mod paper_lumped;
+
+use crate::kernel::{BodyMotion, FacetLoad, FacetMesh, KernelScratch, Wrench};
+
+/// Stress on one leading surface element, exerted by the sand on the body.
+///
+/// The force on a clipped facet is `per_depth * integral(depth dA) + per_area * area`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ElementStress {
+    /// Stress per unit depth, N/m^3 (quasi-static RFT part).
+    pub per_depth: [f64; 3],
+    /// Depth-independent stress, N/m^2 (inertial part of dynamic RFT).
+    pub per_area: [f64; 3],
+}
+
+/// A local law: stress on one element from its outward unit normal and velocity, given in any
+/// frame together with the unit vector `up` (against gravity) of that frame; the stress comes
+/// back in the same frame.
+pub trait ElementLaw: Sync {
+    /// `None` for elements that feel no stress (trailing faces, elements at rest).
+    fn element(
+        &self,
+        normal: [f64; 3],
+        velocity_m_per_s: [f64; 3],
+        up: [f64; 3],
+    ) -> Option<ElementStress>;
+}
+
+/// A law that gives the whole wrench of the sand on a body.
+pub trait StressLaw: Send + Sync + std::fmt::Debug {
+    /// Short name used in scenes and outputs.
+    fn name(&self) -> &'static str;
+    /// Whether the law only resists motion (never does positive work on the body).
+    fn is_resistive(&self) -> bool;
+    /// Wrench of the sand on the body (force, and torque about `motion.reference_point_m`).
+    /// With `per_facet`, also the load of every loaded facet, in facet order.
+    fn wrench(
+        &self,
+        facets: &FacetMesh,
+        motion: &BodyMotion,
+        surface_z_m: f64,
+        scratch: &mut KernelScratch,
+        per_facet: Option<&mut Vec<FacetLoad>>,
+    ) -> Wrench;
+}
+
+/// The registry of laws, by the name a scene uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LawKind {
+    /// [`li2013::Li2013`]
+    Rft,
+    /// [`paper_lumped::PaperLumped`]
+    Paper,
+    /// [`agarwal2021::Agarwal2021`]
+    DynamicRft,
+}
+
+impl LawKind {
+    pub const ALL: [LawKind; 3] = [LawKind::Rft, LawKind::Paper, LawKind::DynamicRft];
+    pub fn name(self) -> &'static str {
+        match self {
+            LawKind::Rft => "rft",
+            LawKind::Paper => "paper",
+            LawKind::DynamicRft => "dynamic-rft",
+        }
+    }
+    pub fn parse(s: &str) -> Option<LawKind> {
+        LawKind::ALL.into_iter().find(|k| k.name() == s)
+    }
+}

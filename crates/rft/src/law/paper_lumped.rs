@@ -1,0 +1,108 @@
+//! The seed paper's lumped sand force (Sakamoto, Otsuki, Kubota & Morino, Eq. 5 with Eqs. 2,
+//! 7 and 8), as the paper writes it:
+//!
+//! `F_RFT = zeta * alpha_z(beta, gamma) * (-z_j) * sin(phi) * A_s` for `z_j < 0`, else 0 (Eq. 9),
+//! with `beta = pi/2 - phi` (Eq. 7), `gamma = pi/2` (Eq. 8), `A_s = h0 w` (Eq. 2).
+//!
+//! | quantity | symbol | unit |
+//! |---|---|---|
+//! | stepper slope (paper's measure, 90 deg = horizontal plate) | `phi` | rad |
+//! | plate area | `A_s = h0 w` | m^2 |
+//! | depth of the stepper's reference point | `-z_j` | m |
+//! | force (vertical, up) | `F_RFT` | N |
+//!
+//! The reference point is the body's lowest vertex in its current pose. The force depends on
+//! depth alone, not on the direction of motion: read literally it is an elastic sand spring of
+//! stiffness `zeta * 1e6 * alpha_z * sin(phi) * A_s` (N/m), which pushes a stepper back out. It
+//! acts vertically through the reference point given to the kernel (the body's centre of
+//! mass), so it exerts no torque, as in the paper's one-dimensional model.
+
+use crate::kernel::{BodyMotion, FacetLoad, FacetMesh, KernelScratch, Wrench};
+use crate::{Coefficients, N_PER_CM3_TO_N_PER_M3};
+use std::f64::consts::FRAC_PI_2;
+
+/// The lumped law of Eq. 5.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperLumped {
+    pub coefficients: Coefficients,
+    pub zeta: f64,
+    /// The paper's `phi`, rad (pi/2 = horizontal plate).
+    pub slope_rad: f64,
+    /// `A_s = h0 * w`, m^2.
+    pub plate_area_m2: f64,
+}
+
+impl PaperLumped {
+    /// Sand stiffness `K = zeta * 1e6 * alpha_z(pi/2 - phi, pi/2) * sin(phi) * A_s`, N/m.
+    pub fn stiffness_n_per_m(&self) -> f64 {
+        let beta = FRAC_PI_2 - self.slope_rad;
+        let a = self.coefficients.alpha(beta, FRAC_PI_2);
+        self.zeta * N_PER_CM3_TO_N_PER_M3 * a.z * self.slope_rad.sin() * self.plate_area_m2
+    }
+
+    /// Vertical force at a reference depth (m, positive below the surface), N.
+    pub fn force_at_depth_n(&self, depth_m: f64) -> f64 {
+        if depth_m > 0.0 {
+            self.stiffness_n_per_m() * depth_m
+        } else {
+            0.0
+        }
+    }
+}
+
+impl super::StressLaw for PaperLumped {
+    fn name(&self) -> &'static str {
+        "paper"
+    }
+    fn is_resistive(&self) -> bool {
+        false
+    }
+    fn wrench(
+        &self,
+        facets: &FacetMesh,
+        motion: &BodyMotion,
+        surface_z_m: f64,
+        _scratch: &mut KernelScratch,
+        per_facet: Option<&mut Vec<FacetLoad>>,
+    ) -> Wrench {
+        // Lowest vertex of the body in its current pose.
+        let r = &motion.rotation;
+        let mut lowest = f64::INFINITY;
+        let mut lowest_point = motion.translation_m;
+        {
+            for &p in facets.vertices() {
+                let z = r[2][0] * p[0] + r[2][1] * p[1] + r[2][2] * p[2] + motion.translation_m[2];
+                if z < lowest {
+                    lowest = z;
+                    lowest_point = [
+                        r[0][0] * p[0] + r[0][1] * p[1] + r[0][2] * p[2] + motion.translation_m[0],
+                        r[1][0] * p[0] + r[1][1] * p[1] + r[1][2] * p[2] + motion.translation_m[1],
+                        z,
+                    ];
+                }
+            }
+        }
+        let depth = surface_z_m - lowest;
+        let fz = self.force_at_depth_n(depth);
+        let mut w = Wrench::default();
+        if let Some(out) = per_facet {
+            out.clear();
+            if fz > 0.0 {
+                out.push(FacetLoad {
+                    facet: 0,
+                    point_m: lowest_point,
+                    force_n: [0.0, 0.0, fz],
+                    area_m2: self.plate_area_m2,
+                    mean_depth_m: depth,
+                });
+            }
+        }
+        if fz > 0.0 {
+            w.force_n[2] = fz;
+            w.power_w = fz * motion.linear_velocity_m_per_s[2];
+            w.loaded_area_m2 = self.plate_area_m2;
+            w.loaded_facets = 1;
+        }
+        w
+    }
+}

@@ -1,0 +1,47 @@
+//! # sandhopper-rft: Resistive Force Theory for granular media
+//!
+//! Pure physics: no rigid-body engine, no viewer. The crate provides
+//!
+//! * [`coefficients`]: the Fourier coefficient sets of Li, Zhang & Goldman (Science 2013);
+//! * [`alpha`]: the stress per unit depth `alpha(beta, gamma)` for every angle;
+//! * [`law`]: stress laws behind one trait ([`law::StressLaw`]), one file each
+//!   ([`law::li2013`], [`law::paper_lumped`], [`law::agarwal2021`]);
+//! * [`mesh`] and [`kernel`]: the per-facet 3-D evaluation on a triangle mesh in a pose, with
+//!   facets crossing the surface clipped to their submerged part.
+//!
+//! ## World conventions (used by every module)
+//!
+//! | quantity | convention | unit |
+//! |---|---|---|
+//! | world frame | right-handed, `+z` up | m |
+//! | sand surface | the plane `z = surface_z_m`; sand below it | m |
+//! | depth | `surface_z_m - z`, positive below the surface, zero above | m |
+//! | facet normal | outward from the closed body surface, unit length | - |
+//! | force, torque | exerted **by the sand on the body**, torque about a given point | N, N m |
+//! | stress | force per area of the facet | N/m^2 |
+
+pub mod alpha;
+pub mod coefficients;
+pub mod kernel;
+pub mod law;
+pub mod mesh;
+
+pub use alpha::Alpha;
+pub use coefficients::{CoefficientSet, Coefficients, N_PER_CM3_TO_N_PER_M3};
+
+use thiserror::Error;
+
+/// Errors of the RFT crate.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum RftError {
+    #[error("unknown coefficient set `{name}`; allowed: generic, lp-poppy, cp-poppy")]
+    UnknownCoefficientSet { name: String },
+    #[error(
+        "coefficient number {index} (table order A00, A10, B11, B01, B-11, C11, C01, C-11, D10) is not a finite number"
+    )]
+    NonFiniteCoefficient { index: usize },
+    #[error("`zeta` must be a finite number >= 0, got {value}")]
+    InvalidZeta { value: f64 },
+    #[error("mesh: {reason}")]
+    InvalidMesh { reason: String },
+}

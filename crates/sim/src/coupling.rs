@@ -1,0 +1,375 @@
+//! The RFT force hook: before every rapier step, the sand's wrench on each body.
+//!
+//! Two treatments, by the kind of law:
+//!
+//! * **Elastic** (`paper`, the seed paper's Eq. 5): the force depends on depth only, so it is
+//!   an ordinary external force, evaluated from the pose at the start of the step and added to
+//!   the body (`reset_forces`, then `add_force`: rapier keeps user forces between steps).
+//! * **Resistive** (`rft`, `dynamic-rft`): quasi-static RFT depends on the *direction* of motion
+//!   and jumps at rest, like dry friction. Applied explicitly it chatters (rapier-notes: on and
+//!   off thousands of times per hop). So the resistance is made implicit: a joint from the fixed
+//!   ground to the body, re-anchored at the body's centre of mass every step with world-aligned
+//!   axes, carries a velocity motor on each of its six axes (target 0, damping
+//!   [`crate::world::SAND_MOTOR_DAMPING`], `MotorModel::ForceBased`) whose force cap is set to
+//!   the sand's resistance along that axis. Rapier's solver then applies at most that force and
+//!   exactly what is needed to stop the body: a stepper whose load is below its resistance stays
+//!   put, with no chatter and no drift.
+//!
+//! Per axis `i` (linear x, y, z at the centre of mass, then angular x, y, z), with `u_i` the
+//! body's velocity component and `W` the RFT wrench for the body's current motion:
+//!
+//! | state | cap of motor `i` | explicit part |
+//! |---|---|---|
+//! | moving along `i` (`|u_i| > eps`), `W_i` opposes `u_i` | `|W_i|` | 0 |
+//! | moving along `i`, `W_i` does not oppose `u_i` (lift, thrust from motion on other axes) | 0 | `W_i` |
+//! | at rest along `i`, the motor held it last step | resistance to motion along `-sign(P_i)` (a probe of RFT for a unit motion along that axis) | 0 |
+//! | at rest along `i`, nothing held | 0 | `W_i` |
+//!
+//! `P_i` is the motor's impulse of the previous step: it tells which way the load pushes, so
+//! that a stepper held against sinking (penetration resistance, `alpha_z(0, pi/2)`) is held
+//! against extraction with the smaller extraction resistance (`alpha_z(0, -pi/2)`) one step
+//! after the load reverses. Probes are cached while the pose does not change. The sand force
+//! reported is the explicit part plus the motor impulses over the step.
+
+use crate::world::{SimBody, SimWorld, a3, v3};
+use rapier3d_f64::glamx::{DMat3, DVec3};
+use rapier3d_f64::prelude::*;
+use sandhopper_rft::kernel::{BodyMotion, FacetLoad, KernelScratch, Wrench};
+use sandhopper_rft::law::StressLaw;
+
+/// Below this speed (m/s) a linear axis counts as at rest; angular axes use it over the body's
+/// radius.
+pub const REST_SPEED_M_PER_S: f64 = 1e-5;
+
+/// Sign of rapier's motor impulse as an impulse on body 2 along the joint axis (checked by the
+/// `resting_stepper` tests).
+const MOTOR_IMPULSE_SIGN: f64 = -1.0;
+
+/// Probe resistances are recomputed when the body has moved more than this since, m.
+pub const PROBE_TOLERANCE_M: f64 = 1e-6;
+
+const LOCK_BITS: [LockedAxes; 6] = [
+    LockedAxes::TRANSLATION_LOCKED_X,
+    LockedAxes::TRANSLATION_LOCKED_Y,
+    LockedAxes::TRANSLATION_LOCKED_Z,
+    LockedAxes::ROTATION_LOCKED_X,
+    LockedAxes::ROTATION_LOCKED_Y,
+    LockedAxes::ROTATION_LOCKED_Z,
+];
+
+const AXES: [JointAxis; 6] = [
+    JointAxis::LinX,
+    JointAxis::LinY,
+    JointAxis::LinZ,
+    JointAxis::AngX,
+    JointAxis::AngY,
+    JointAxis::AngZ,
+];
+
+/// What the sand did to one body over the last step.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SandLoad {
+    /// Force by the sand, N (world).
+    pub force_n: [f64; 3],
+    /// Torque by the sand about the centre of mass, N m (world).
+    pub torque_n_m: [f64; 3],
+    /// Work done by the sand on the body during the step, J (<= 0 for a resistive law).
+    pub work_j: f64,
+    /// Depth of the lowest vertex below the surface, m (negative: above).
+    pub depth_m: f64,
+    /// Whether any part of the body is below the surface.
+    pub in_sand: bool,
+}
+
+#[derive(Debug, Clone, Default)]
+struct BodyState {
+    prev_impulse: [f64; 6],
+    explicit: [f64; 6],
+    caps: [f64; 6],
+    in_sand: bool,
+    depth_m: f64,
+    probe_pose: Option<([f64; 3], [f64; 4])>,
+    probe: [[Option<f64>; 2]; 6],
+}
+
+/// The hook. One per run.
+#[derive(Debug)]
+pub struct Coupling {
+    law: Box<dyn StressLaw>,
+    resistive: bool,
+    scratch: KernelScratch,
+    state: Vec<BodyState>,
+}
+
+/// Pose and velocity of a rapier body in the kernel's terms.
+pub fn body_motion(rb: &RigidBody, local_com_m: [f64; 3]) -> BodyMotion {
+    let pos = rb.position();
+    let m = DMat3::from_quat(pos.rotation);
+    let c = pos * v3(local_com_m);
+    BodyMotion {
+        rotation: [
+            [m.x_axis.x, m.y_axis.x, m.z_axis.x],
+            [m.x_axis.y, m.y_axis.y, m.z_axis.y],
+            [m.x_axis.z, m.y_axis.z, m.z_axis.z],
+        ],
+        translation_m: a3(pos.translation),
+        reference_point_m: a3(c),
+        linear_velocity_m_per_s: a3(rb.linvel()),
+        angular_velocity_rad_per_s: a3(rb.angvel()),
+    }
+}
+
+/// Lowest world `z` of a body's mesh (from its body-frame bounding box corners: cheap, and
+/// exact for boxes; a lower bound otherwise).
+pub fn lowest_z_bound(rb: &RigidBody, b: &SimBody) -> f64 {
+    let (lo, hi) = b.facets.bounding_box();
+    let pos = rb.position();
+    let mut z = f64::INFINITY;
+    for i in 0..8 {
+        let p = DVec3::new(
+            if i & 1 == 0 { lo[0] } else { hi[0] },
+            if i & 2 == 0 { lo[1] } else { hi[1] },
+            if i & 4 == 0 { lo[2] } else { hi[2] },
+        );
+        z = z.min((pos * p).z);
+    }
+    z
+}
+
+/// Exact lowest world `z` of the mesh vertices.
+pub fn lowest_z(rb: &RigidBody, b: &SimBody) -> f64 {
+    let pos = rb.position();
+    b.mesh
+        .vertices
+        .iter()
+        .map(|p| (pos * v3(*p)).z)
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn component(w: &Wrench, i: usize) -> f64 {
+    if i < 3 {
+        w.force_n[i]
+    } else {
+        w.torque_n_m[i - 3]
+    }
+}
+
+impl Coupling {
+    pub fn new(law: Box<dyn StressLaw>, n_bodies: usize) -> Self {
+        let resistive = law.is_resistive();
+        Coupling {
+            law,
+            resistive,
+            scratch: KernelScratch::default(),
+            state: vec![BodyState::default(); n_bodies],
+        }
+    }
+
+    pub fn law_name(&self) -> &'static str {
+        self.law.name()
+    }
+
+    /// Set forces and motor caps for the coming step of length `dt_s`. With `per_facet`, the
+    /// per-facet loads of each body are written into `per_facet[body]`.
+    pub fn before_step(
+        &mut self,
+        w: &mut SimWorld,
+        mut per_facet: Option<&mut Vec<Vec<FacetLoad>>>,
+    ) {
+        let surface = w.surface_z_m;
+        for (k, b) in w.bodies.iter().enumerate() {
+            let st = &mut self.state[k];
+            let Some(rb) = w.phys.bodies.get(b.handle) else {
+                continue;
+            };
+            let low = lowest_z_bound(rb, b);
+            st.in_sand = low < surface;
+            st.depth_m = surface - low;
+            st.explicit = [0.0; 6];
+            st.caps = [0.0; 6];
+            let mut loads = per_facet.as_deref_mut().and_then(|v| v.get_mut(k));
+            if let Some(l) = loads.as_deref_mut() {
+                l.clear();
+            }
+            if !st.in_sand {
+                st.prev_impulse = [0.0; 6];
+                st.probe_pose = None;
+            } else {
+                st.depth_m = surface - lowest_z(rb, b);
+                let motion = body_motion(rb, b.local_com_m);
+                let wr = self.law.wrench(
+                    &b.facets,
+                    &motion,
+                    surface,
+                    &mut self.scratch,
+                    loads,
+                );
+                if !self.resistive || b.kinematic {
+                    for i in 0..6 {
+                        st.explicit[i] = component(&wr, i);
+                    }
+                } else {
+                    let radius = b.facets.radius_m().max(1e-6);
+                    let u: [f64; 6] = {
+                        let v = motion.linear_velocity_m_per_s;
+                        let om = motion.angular_velocity_rad_per_s;
+                        [v[0], v[1], v[2], om[0], om[1], om[2]]
+                    };
+                    let speed = v3(motion.linear_velocity_m_per_s).length()
+                        + v3(motion.angular_velocity_rad_per_s).length() * radius;
+                    let moving = speed > REST_SPEED_M_PER_S;
+                    // Probe caps are reused while the pose stays within the tolerance.
+                    let key = (a3(rb.translation()), rb.rotation().to_array());
+                    let stale = st.probe_pose.is_none_or(|(t0, q0)| {
+                        let dt = (v3(t0) - v3(key.0)).length();
+                        let dq = (0..4).map(|i| (q0[i] - key.1[i]).abs()).fold(0.0, f64::max);
+                        dt > PROBE_TOLERANCE_M || dq * radius > PROBE_TOLERANCE_M
+                    });
+                    if stale {
+                        st.probe_pose = Some(key);
+                        st.probe = [[None; 2]; 6];
+                    }
+                    let locked = rb.locked_axes();
+                    for i in 0..6 {
+                        if locked.contains(LOCK_BITS[i]) {
+                            continue;
+                        }
+                        let eps = if i < 3 {
+                            REST_SPEED_M_PER_S
+                        } else {
+                            REST_SPEED_M_PER_S / radius
+                        };
+                        let wi = if moving { component(&wr, i) } else { 0.0 };
+                        if moving && u[i].abs() > eps {
+                            if wi * u[i] < 0.0 {
+                                st.caps[i] = wi.abs();
+                            } else {
+                                st.explicit[i] = wi;
+                            }
+                            continue;
+                        }
+                        // At rest along i: hold up to the resistance against the way the load
+                        // pushes (known from last step's impulse), or both ways when unknown.
+                        // Forces that motion on other axes induces along i stay explicit.
+                        st.explicit[i] = wi;
+                        let dirs: &[f64] = if st.prev_impulse[i] != 0.0 {
+                            if st.prev_impulse[i] > 0.0 {
+                                &[-1.0]
+                            } else {
+                                &[1.0]
+                            }
+                        } else {
+                            &[-1.0, 1.0]
+                        };
+                        let mut cap = 0.0f64;
+                        for &dir in dirs {
+                            let slot = usize::from(dir > 0.0);
+                            let r = match st.probe[i][slot] {
+                                Some(r) => r,
+                                None => {
+                                    let mut lin = [0.0; 3];
+                                    let mut ang = [0.0; 3];
+                                    if i < 3 {
+                                        lin[i] = dir;
+                                    } else {
+                                        ang[i - 3] = dir / radius;
+                                    }
+                                    let pw = self.law.wrench(
+                                        &b.facets,
+                                        &motion.with_twist(lin, ang),
+                                        surface,
+                                        &mut self.scratch,
+                                        None,
+                                    );
+                                    let r = (-component(&pw, i) * dir).max(0.0);
+                                    st.probe[i][slot] = Some(r);
+                                    r
+                                }
+                            };
+                            cap = cap.max(r);
+                        }
+                        st.caps[i] = cap;
+                    }
+                }
+            }
+            // Apply: explicit part as user force/torque, caps on the sand joint.
+            if let Some(rb) = w.phys.bodies.get_mut(b.handle) {
+                rb.reset_forces(false);
+                rb.reset_torques(false);
+                if !b.kinematic {
+                    let e = st.explicit;
+                    rb.add_force(DVec3::new(e[0], e[1], e[2]), false);
+                    rb.add_torque(DVec3::new(e[3], e[4], e[5]), false);
+                }
+            }
+            if let Some(jh) = b.sand_joint {
+                let com = w
+                    .phys
+                    .bodies
+                    .get(b.handle)
+                    .map(|rb| (rb.position() * v3(b.local_com_m), rb.rotation().inverse()))
+                    .unwrap_or((DVec3::ZERO, Default::default()));
+                if let Some(j) = w.phys.impulse_joints.get_mut(jh, false) {
+                    j.data
+                        .set_local_frame1(Pose::from_translation(com.0))
+                        .set_local_frame2(Pose::from_parts(v3(b.local_com_m), com.1));
+                    for (i, axis) in AXES.iter().enumerate() {
+                        j.data.set_motor_max_force(*axis, st.caps[i]);
+                    }
+                }
+            }
+        }
+    }
+
+    /// After the step: what the sand did (explicit part plus motor impulses).
+    pub fn after_step(&mut self, w: &SimWorld, dt_s: f64) -> Vec<SandLoad> {
+        let mut out = Vec::with_capacity(w.bodies.len());
+        for (k, b) in w.bodies.iter().enumerate() {
+            let st = &mut self.state[k];
+            let mut imp = [0.0; 6];
+            if let Some(jh) = b.sand_joint
+                && let Some(j) = w.phys.impulse_joints.get(jh) {
+                    for (i, axis) in AXES.iter().enumerate() {
+                        imp[i] = MOTOR_IMPULSE_SIGN * j.data.motors[*axis as usize].impulse;
+                    }
+                }
+            if st.in_sand {
+                st.prev_impulse = imp.map(|p| if p.abs() > 0.0 { p } else { 0.0 });
+            }
+            let mut f = [0.0; 6];
+            for i in 0..6 {
+                f[i] = st.explicit[i] + imp[i] / dt_s;
+            }
+            let (v, om) = w
+                .phys
+                .bodies
+                .get(b.handle)
+                .map(|rb| (a3(rb.linvel()), a3(rb.angvel())))
+                .unwrap_or(([0.0; 3], [0.0; 3]));
+            if std::env::var_os("SH_DEBUG").is_some() {
+                eprintln!(
+                    "body {k} caps {:?} imp {:?} expl {:?} v {:?} om {:?}",
+                    st.caps, imp, st.explicit, v, om
+                );
+            }
+            let work = if b.kinematic {
+                0.0
+            } else {
+                dt_s * (f[0] * v[0]
+                    + f[1] * v[1]
+                    + f[2] * v[2]
+                    + f[3] * om[0]
+                    + f[4] * om[1]
+                    + f[5] * om[2])
+            };
+            out.push(SandLoad {
+                force_n: [f[0], f[1], f[2]],
+                torque_n_m: [f[3], f[4], f[5]],
+                work_j: work,
+                depth_m: st.depth_m,
+                in_sand: st.in_sand,
+            });
+        }
+        out
+    }
+}

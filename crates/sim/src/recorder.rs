@@ -1,0 +1,49 @@
+//! The interface a viewer implements to watch a run. The simulation knows nothing of any viewer:
+//! `sandhopper-viz` implements [`Recorder`] for Rerun.
+
+use crate::run::HistoryRow;
+use sandhopper_rft::kernel::FacetLoad;
+
+/// A body as drawn: its mesh once.
+#[derive(Debug, Clone)]
+pub struct BodyInfo {
+    /// `stepper` or `body`.
+    pub name: String,
+    /// Vertices in the body frame, m.
+    pub vertices: Vec<[f64; 3]>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// The pose of a body in one frame.
+#[derive(Debug, Clone, Copy)]
+pub struct BodyPose {
+    /// Translation of `world_from_body`, m.
+    pub translation_m: [f64; 3],
+    /// Rotation of `world_from_body` as a unit quaternion `[x, y, z, w]`.
+    pub rotation_xyzw: [f64; 4],
+    /// Centre of mass in the world, m.
+    pub com_m: [f64; 3],
+}
+
+/// One logged frame.
+#[derive(Debug, Clone)]
+pub struct Frame<'a> {
+    pub step: u64,
+    pub t_s: f64,
+    /// Same order as [`BodyInfo`]s.
+    pub poses: &'a [BodyPose],
+    /// Per body: the load of each loaded facet (world).
+    pub facet_loads: &'a [Vec<FacetLoad>],
+    /// The time-series row of this instant.
+    pub row: &'a HistoryRow,
+}
+
+/// Receives a run as it happens. Frames come decimated (dense near the sand, sparse in flight).
+pub trait Recorder {
+    /// Called once before the first frame.
+    fn begin(&mut self, surface_z_m: f64, bodies: &[BodyInfo]);
+    /// Called for every logged frame.
+    fn frame(&mut self, frame: &Frame<'_>);
+    /// Called once at the end (also after a failed run).
+    fn end(&mut self) {}
+}

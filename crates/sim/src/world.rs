@@ -1,0 +1,384 @@
+//! Building the rapier world from a scene.
+//!
+//! | body | rapier type | frame |
+//! |---|---|---|
+//! | ground | fixed | world; anchor of the sand joints |
+//! | stepper | dynamic (kinematic with `[motion]`) | hopper frame `H`: `z` along the hopper axis, the plate tilted by the slope inside it |
+//! | body | dynamic | `H`, origin at its centre of mass, `(0, 0, L - d)` above the stepper's origin |
+//!
+//! `world_from_H = Rz(yaw) * Rz(azimuth) * Ry(tilt) * Rz(-azimuth)`, then translated so that the
+//! stepper's lowest vertex is `initial_sinkage_m` below the surface.
+//!
+//! The spring is a prismatic joint (body 1 = stepper, anchor `(0, 0, L)`; body 2 = body, anchor
+//! its centre of mass) whose position motor in `MotorModel::ForceBased` with
+//! `motor_position(0, ks, cs)` is an implicit spring-damper; its coordinate `x` is the spring
+//! deflection (`x < 0` compressed, `x = -d` at t = 0). At natural length the motor is removed and
+//! the limits `[x, x]` lock it (momentum conserved). The vertical guide locks the horizontal
+//! translations and all rotations of both bodies (exact, inside rapier's mass matrix).
+
+use crate::SimError;
+use crate::mesh_io::{self, MeshImportOptions};
+use crate::scene::{Guide, LawName, LoadedScene, Shape};
+use rapier3d_f64::glamx::{DMat3, DQuat, DVec3};
+use rapier3d_f64::prelude::*;
+use sandhopper_rft::kernel::FacetMesh;
+use sandhopper_rft::mesh::TriMesh;
+
+/// Damping of the sand joint's velocity motors, N s/m (and N m s/rad): large enough that the
+/// motor is a hard velocity constraint up to its force cap.
+pub const SAND_MOTOR_DAMPING: f64 = 1e12;
+
+/// Role of a body in a scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    Stepper,
+    Body,
+}
+
+impl Role {
+    pub fn name(self) -> &'static str {
+        match self {
+            Role::Stepper => "stepper",
+            Role::Body => "body",
+        }
+    }
+}
+
+/// A body of the scene with its geometry and inertia.
+#[derive(Debug)]
+pub struct SimBody {
+    pub role: Role,
+    pub handle: RigidBodyHandle,
+    /// Surface mesh in the rapier body frame, m.
+    pub mesh: TriMesh,
+    pub facets: FacetMesh,
+    pub mass_kg: f64,
+    /// Centre of mass in the body frame, m.
+    pub local_com_m: [f64; 3],
+    /// Inertia about the centre of mass in body axes, kg m^2.
+    pub inertia_kg_m2: [[f64; 3]; 3],
+    /// Moved at a prescribed velocity (not by forces).
+    pub kinematic: bool,
+    /// Ground-to-body joint whose velocity motors carry the resistive sand force.
+    pub sand_joint: Option<ImpulseJointHandle>,
+}
+
+/// The spring mechanism.
+#[derive(Debug, Clone)]
+pub struct Spring {
+    pub handle: ImpulseJointHandle,
+    pub stiffness_n_per_m: f64,
+    pub damping_n_s_per_m: f64,
+    pub lock_at_natural_length: bool,
+    pub locked: bool,
+    /// Axis of the hopper in the stepper frame.
+    pub axis_local: [f64; 3],
+    pub anchor_on_stepper_m: [f64; 3],
+}
+
+/// Everything rapier and the hook need.
+pub struct SimWorld {
+    pub phys: PhysicsWorld,
+    pub ground: RigidBodyHandle,
+    /// Stepper first, then the body if there is one.
+    pub bodies: Vec<SimBody>,
+    pub spring: Option<Spring>,
+    pub surface_z_m: f64,
+    pub gravity_m_per_s2: f64,
+    /// For the lumped law: plate area and slope.
+    pub plate_area_m2: f64,
+    pub slope_rad: f64,
+}
+
+impl std::fmt::Debug for SimWorld {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SimWorld")
+            .field("bodies", &self.bodies)
+            .field("spring", &self.spring)
+            .field("surface_z_m", &self.surface_z_m)
+            .finish_non_exhaustive()
+    }
+}
+
+pub(crate) fn v3(a: [f64; 3]) -> DVec3 {
+    DVec3::new(a[0], a[1], a[2])
+}
+pub(crate) fn a3(v: DVec3) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// The stepper mesh in the hopper frame, and the plate area for the lumped law.
+fn stepper_mesh(ls: &LoadedScene) -> Result<(TriMesh, Vec<String>), SimError> {
+    let s = &ls.scene.stepper;
+    match s.shape {
+        Shape::Plate => {
+            let [nw, nh] = s.subdivisions;
+            let plate =
+                TriMesh::subdivided_box([s.height_m, s.width_m, s.thickness_m], [nh, nw, 1])
+                    .map_err(|e| SimError::SceneValue {
+                        path: ls.path.clone(),
+                        key: "stepper".into(),
+                        value: "plate".into(),
+                        allowed: e.to_string(),
+                    })?;
+            let beta = (90.0 - s.slope_deg).to_radians();
+            let r = DQuat::from_rotation_y(beta);
+            let vertices = plate.vertices.iter().map(|p| a3(r * v3(*p))).collect();
+            Ok((
+                TriMesh {
+                    vertices,
+                    triangles: plate.triangles,
+                },
+                Vec::new(),
+            ))
+        }
+        Shape::Mesh => {
+            let rel = s.mesh_file.clone().unwrap_or_default();
+            let path = ls.base_dir().join(&rel);
+            let imported = mesh_io::load_mesh(
+                &path,
+                &MeshImportOptions {
+                    scale: s.mesh_scale,
+                    fix_winding: true,
+                },
+            )
+            .map_err(|source| SimError::Mesh {
+                scene: ls.path.clone(),
+                source: Box::new(source),
+            })?;
+            let mut notes = imported.notes.clone();
+            notes.extend(imported.warnings.iter().map(|w| format!("warning: {w}")));
+            // Tilt the mesh like a plate: slope_deg < 90 turns it about y.
+            let beta = (90.0 - s.slope_deg).to_radians();
+            let r = DQuat::from_rotation_y(beta);
+            let mut mesh = imported.mesh;
+            for p in &mut mesh.vertices {
+                *p = a3(r * v3(*p));
+            }
+            Ok((mesh, notes))
+        }
+    }
+}
+
+/// Rotation `world_from_H` of the hopper frame.
+pub fn hopper_rotation(ls: &LoadedScene) -> DQuat {
+    let yaw = ls.scene.stepper.yaw_deg.to_radians();
+    let (tilt, az) = ls
+        .scene
+        .hopper
+        .as_ref()
+        .map(|h| {
+            (
+                h.launch_tilt_deg.to_radians(),
+                h.launch_azimuth_deg.to_radians(),
+            )
+        })
+        .unwrap_or((0.0, 0.0));
+    DQuat::from_rotation_z(yaw)
+        * DQuat::from_rotation_z(az)
+        * DQuat::from_rotation_y(tilt)
+        * DQuat::from_rotation_z(-az)
+}
+
+fn mat3(m: [[f64; 3]; 3]) -> DMat3 {
+    // glam is column-major: columns are the images of the basis vectors.
+    DMat3::from_cols(
+        DVec3::new(m[0][0], m[1][0], m[2][0]),
+        DVec3::new(m[0][1], m[1][1], m[2][1]),
+        DVec3::new(m[0][2], m[1][2], m[2][2]),
+    )
+}
+
+/// Build the world. Returns it with the import notes of the mesh (if any).
+pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
+    let sc = &ls.scene;
+    let bad = |key: &str, value: String, allowed: &str| SimError::SceneValue {
+        path: ls.path.clone(),
+        key: key.into(),
+        value,
+        allowed: allowed.into(),
+    };
+    if sc.medium.law == LawName::Paper && sc.stepper.shape != Shape::Plate {
+        return Err(bad(
+            "medium.law",
+            "\"paper\"".into(),
+            "\"rft\" or \"dynamic-rft\" for a mesh stepper: the paper's lumped law is defined for a flat plate (stepper.shape = \"plate\")",
+        ));
+    }
+    let (step_mesh, notes) = stepper_mesh(ls)?;
+    let step_mp =
+        mesh_io::mass_properties_for_mass(&step_mesh, sc.stepper.mass_kg).map_err(|source| {
+            SimError::Mesh {
+                scene: ls.path.clone(),
+                source: Box::new(source),
+            }
+        })?;
+    let rot = hopper_rotation(ls);
+    // Lowest point of the stepper in world orientation, relative to its origin.
+    let min_z = step_mesh
+        .vertices
+        .iter()
+        .map(|p| (rot * v3(*p)).z)
+        .fold(f64::INFINITY, f64::min);
+    let surface = sc.medium.surface_z_m;
+    let step_origin = DVec3::new(0.0, 0.0, surface - sc.stepper.initial_sinkage_m - min_z);
+    let v0 = v3(sc.stepper.initial_velocity_m_per_s);
+
+    let mut phys = PhysicsWorld::new();
+    phys.gravity = DVec3::new(0.0, 0.0, -sc.world.gravity_m_per_s2);
+    phys.integration_parameters.dt = sc.solver.dt_contact_s;
+    phys.integration_parameters.num_solver_iterations = sc.solver.iterations;
+    let ground = phys.bodies.insert(RigidBodyBuilder::fixed().build());
+
+    let guided = sc
+        .hopper
+        .as_ref()
+        .is_some_and(|h| h.guide == Guide::Vertical);
+    let locks = if guided {
+        LockedAxes::TRANSLATION_LOCKED_X
+            | LockedAxes::TRANSLATION_LOCKED_Y
+            | LockedAxes::ROTATION_LOCKED
+    } else {
+        LockedAxes::empty()
+    };
+    let kinematic = sc.motion.is_some();
+    let mp = |m: &mesh_io::MassProperties| {
+        MassProperties::with_inertia_matrix(
+            v3(m.center_of_mass_m),
+            m.mass_kg,
+            mat3(m.inertia_about_com_kg_m2),
+        )
+    };
+    let step_builder = if kinematic {
+        let mv = sc
+            .motion
+            .as_ref()
+            .map(|m| m.velocity_m_per_s)
+            .unwrap_or([0.0; 3]);
+        RigidBodyBuilder::kinematic_velocity_based().linvel(v3(mv))
+    } else {
+        RigidBodyBuilder::dynamic().linvel(v0)
+    };
+    let step_handle = phys.bodies.insert(
+        step_builder
+            .pose(Pose::from_parts(step_origin, rot))
+            .additional_mass_properties(mp(&step_mp))
+            .locked_axes(locks)
+            .can_sleep(false)
+            .build(),
+    );
+    let mut bodies = vec![SimBody {
+        role: Role::Stepper,
+        handle: step_handle,
+        facets: FacetMesh::from_trimesh(&step_mesh),
+        mesh: step_mesh,
+        mass_kg: sc.stepper.mass_kg,
+        local_com_m: step_mp.center_of_mass_m,
+        inertia_kg_m2: step_mp.inertia_about_com_kg_m2,
+        kinematic,
+        sand_joint: None,
+    }];
+    let mut spring = None;
+    if let (Some(h), Some(b)) = (&sc.hopper, &sc.body) {
+        let body_mesh = TriMesh::subdivided_box(b.size_m, [2, 2, 1])
+            .map_err(|e| bad("body.size_m", format!("{:?}", b.size_m), &e.to_string()))?;
+        let body_mp =
+            mesh_io::mass_properties_for_mass(&body_mesh, b.mass_kg).map_err(|source| {
+                SimError::Mesh {
+                    scene: ls.path.clone(),
+                    source: Box::new(source),
+                }
+            })?;
+        let l = h.natural_length_m;
+        let body_origin = step_origin + rot * DVec3::new(0.0, 0.0, l - h.precompression_m);
+        let body_handle = phys.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .pose(Pose::from_parts(body_origin, rot))
+                .linvel(v0)
+                .additional_mass_properties(mp(&body_mp))
+                .locked_axes(locks)
+                .can_sleep(false)
+                .build(),
+        );
+        bodies.push(SimBody {
+            role: Role::Body,
+            handle: body_handle,
+            facets: FacetMesh::from_trimesh(&body_mesh),
+            mesh: body_mesh,
+            mass_kg: b.mass_kg,
+            local_com_m: body_mp.center_of_mass_m,
+            inertia_kg_m2: body_mp.inertia_about_com_kg_m2,
+            kinematic: false,
+            sand_joint: None,
+        });
+        let joint = PrismaticJointBuilder::new(DVec3::Z)
+            .local_anchor1(DVec3::new(0.0, 0.0, l))
+            .local_anchor2(DVec3::ZERO)
+            .contacts_enabled(false)
+            .motor_model(MotorModel::ForceBased)
+            .motor_position(0.0, h.spring_stiffness_n_per_m, h.damping_n_s_per_m)
+            .build();
+        let handle = phys
+            .impulse_joints
+            .insert(step_handle, body_handle, joint, true);
+        spring = Some(Spring {
+            handle,
+            stiffness_n_per_m: h.spring_stiffness_n_per_m,
+            damping_n_s_per_m: h.damping_n_s_per_m,
+            lock_at_natural_length: h.lock_at_natural_length,
+            locked: false,
+            axis_local: [0.0, 0.0, 1.0],
+            anchor_on_stepper_m: [0.0, 0.0, l],
+        });
+        if h.precompression_m == 0.0 && h.lock_at_natural_length {
+            lock_spring(&mut phys, spring.as_mut(), 0.0);
+        }
+    }
+    // Sand joints carry the resistive law's force on dynamic bodies.
+    if sc.medium.law != LawName::Paper {
+        for b in bodies.iter_mut().filter(|b| !b.kinematic) {
+            let mut j = GenericJointBuilder::new(JointAxesMask::empty()).contacts_enabled(false);
+            for axis in [
+                JointAxis::LinX,
+                JointAxis::LinY,
+                JointAxis::LinZ,
+                JointAxis::AngX,
+                JointAxis::AngY,
+                JointAxis::AngZ,
+            ] {
+                j = j
+                    .motor_model(axis, MotorModel::ForceBased)
+                    .motor_velocity(axis, 0.0, SAND_MOTOR_DAMPING)
+                    .motor_max_force(axis, 0.0);
+            }
+            b.sand_joint = Some(
+                phys.impulse_joints
+                    .insert(ground, b.handle, j.build(), true),
+            );
+        }
+    }
+    let world = SimWorld {
+        phys,
+        ground,
+        bodies,
+        spring,
+        surface_z_m: surface,
+        gravity_m_per_s2: sc.world.gravity_m_per_s2,
+        plate_area_m2: sc.stepper.height_m * sc.stepper.width_m,
+        slope_rad: sc.stepper.slope_deg.to_radians(),
+    };
+    Ok((world, notes))
+}
+
+/// Lock the spring at its current deflection `x_m` (natural length, up to one step's overshoot).
+pub fn lock_spring(phys: &mut PhysicsWorld, spring: Option<&mut Spring>, x_m: f64) {
+    if let Some(s) = spring {
+        if let Some(j) = phys.impulse_joints.get_mut(s.handle, true) {
+            j.data
+                .set_motor(JointAxis::LinX, 0.0, 0.0, 0.0, 0.0)
+                .set_motor_max_force(JointAxis::LinX, 0.0)
+                .set_limits(JointAxis::LinX, [x_m, x_m]);
+        }
+        s.locked = true;
+    }
+}

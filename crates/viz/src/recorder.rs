@@ -1,0 +1,754 @@
+//! [`RerunRecorder`]: the [`Recorder`] that logs a run to Rerun.
+
+use crate::error::VizError;
+use crate::stream::{RrdStream, Sink};
+use rerun::{
+    Arrows3D, Clear, EntityPath, EntityPathPart, LineStrips3D, Mesh3D, Quaternion, RecordingStream,
+    Rotation3D, Scalars, SeriesLines, Transform3D, ViewCoordinates,
+};
+use sandhopper_sim::recorder::{BodyInfo, BodyPose, Frame, Recorder};
+
+/// Group of the body-height series.
+pub(crate) const PLOT_HEIGHT: &str = "/plots/height_m";
+/// Group of the stepper depth and spring deflection series.
+pub(crate) const PLOT_STEPPER: &str = "/plots/stepper_m";
+/// Group of the sand-force series.
+pub(crate) const PLOT_FORCE: &str = "/plots/sand_force_n";
+/// Group of the energy series.
+pub(crate) const PLOT_ENERGY: &str = "/plots/energy_j";
+
+/// Entity names under `world/<prefix>` that are not bodies.
+const RESERVED: [&str; 4] = ["sand", "stress", "submerged", "trajectory"];
+
+/// Translucent sand, RGBA.
+const SAND: [u8; 4] = [194, 178, 128, 89];
+/// Sand grid lines, RGBA.
+const SAND_GRID: [u8; 4] = [150, 132, 90, 160];
+/// Submerged facets: darker, opaque sand.
+const WET_SAND: [u8; 4] = [110, 88, 52, 255];
+
+/// What to log and how.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VizOptions {
+    /// Length of a facet's stress arrow per newton of its force, m/N. The default (0.1 m/N)
+    /// makes the largest arrows of the paper's plate stepper (~0.3 N per 5 mm facet at the deepest
+    /// push) a few cm long; scale it with the facet area of finer or coarser meshes.
+    pub arrow_scale_m_per_n: f64,
+    /// Logs this case under `world/<prefix>/...` and `plots/<group>/<prefix>/...` instead of
+    /// `world/...`, `plots/<group>/...`, so several cases can share one recording (a sweep,
+    /// e.g. `cases/slope_45`). `/`-separated parts; empty parts are dropped.
+    pub entity_prefix: Option<String>,
+    /// Recording id for [`RerunRecorder::new`] (streams with one id merge in the viewer).
+    pub recording_id: Option<String>,
+    /// Shift of everything in `world/<prefix>`, m (a static transform of `world/<prefix>`), to
+    /// lay the cases of a sweep side by side. Ignored without a prefix.
+    pub origin_offset_m: [f64; 3],
+    /// A point is added to the trajectory strip when the centre of mass moved this far from the
+    /// last one, m (also bounds how far the strip lags the body).
+    pub trajectory_step_m: f64,
+    /// Half the side of the square sand patch drawn, m; `None`: six times the largest body's
+    /// bounding radius, at least 0.15 m.
+    pub sand_half_extent_m: Option<f64>,
+    /// Stress (|force| / submerged area, Pa) at the hot end of the arrow colour ramp; `None`:
+    /// the largest stress seen so far on that body in this run.
+    pub stress_colour_max_pa: Option<f64>,
+}
+
+impl Default for VizOptions {
+    fn default() -> Self {
+        VizOptions {
+            arrow_scale_m_per_n: 0.1,
+            entity_prefix: None,
+            recording_id: None,
+            origin_offset_m: [0.0; 3],
+            trajectory_step_m: 1e-3,
+            sand_half_extent_m: None,
+            stress_colour_max_pa: None,
+        }
+    }
+}
+
+impl VizOptions {
+    fn check(&self) -> Result<(), VizError> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(VizError::BadOption(format!("{name} must be finite and > 0, is {v}")))
+            }
+        };
+        positive("arrow_scale_m_per_n", self.arrow_scale_m_per_n)?;
+        positive("trajectory_step_m", self.trajectory_step_m)?;
+        if let Some(h) = self.sand_half_extent_m {
+            positive("sand_half_extent_m", h)?;
+        }
+        if let Some(s) = self.stress_colour_max_pa {
+            positive("stress_colour_max_pa", s)?;
+        }
+        if self.origin_offset_m.iter().any(|v| !v.is_finite()) {
+            return Err(VizError::BadOption("origin_offset_m must be finite".into()));
+        }
+        Ok(())
+    }
+}
+
+/// Per body: its paths and running state.
+#[derive(Debug)]
+struct BodyState {
+    info: BodyInfo,
+    /// `world/<prefix>/<name>`: per-frame transform; the mesh is its child `mesh`.
+    frame_path: EntityPath,
+    stress_path: EntityPath,
+    submerged_path: EntityPath,
+    trajectory_path: EntityPath,
+    /// Outward shift of the submerged overlay, m (so it does not z-fight with the mesh).
+    overlay_offset_m: f64,
+    trajectory: Vec<[f32; 3]>,
+    last_com: Option<[f64; 3]>,
+    /// Centre of mass in the latest frame.
+    final_com: Option<[f64; 3]>,
+    loaded_last_frame: bool,
+    max_stress_pa: f64,
+}
+
+/// Logs a run to Rerun; see the crate docs for what goes where.
+///
+/// Logging failures do not stop the run: the first is kept and returned by
+/// [`close`](RerunRecorder::close).
+#[derive(Debug)]
+pub struct RerunRecorder {
+    rec: RecordingStream,
+    /// The stream this recorder opened itself (closed with it).
+    owned: Option<RrdStream>,
+    opts: VizOptions,
+    /// `world` or `world/<prefix>`.
+    world: EntityPath,
+    /// Prefix parts (empty without a prefix).
+    prefix: Vec<EntityPathPart>,
+    /// Series-name prefix (`"<prefix> "` or empty).
+    label: String,
+    surface_z_m: f64,
+    bodies: Vec<BodyState>,
+    sand_logged: bool,
+    series_logged: bool,
+    error: Option<VizError>,
+}
+
+impl RerunRecorder {
+    /// Opens a recording called `recording_name` on `sink` (see [`Sink`]) and a recorder logging
+    /// into it; `opts` `None` is [`VizOptions::default`].
+    pub fn new(
+        recording_name: &str,
+        sink: Sink,
+        opts: Option<VizOptions>,
+    ) -> Result<RerunRecorder, VizError> {
+        let opts = opts.unwrap_or_default();
+        opts.check()?;
+        let stream = RrdStream::open(recording_name, sink, opts.recording_id.as_deref())?;
+        let mut r = RerunRecorder::new_with_stream(stream.stream().clone(), Some(opts));
+        r.owned = Some(stream);
+        Ok(r)
+    }
+
+    /// A recorder logging into an existing stream, e.g. one [`RrdStream`] shared by the cases of
+    /// a sweep, each with its own [`VizOptions::entity_prefix`]. Closing such a recorder only
+    /// flushes; close the stream itself when all cases are done. Invalid options are reported by
+    /// [`close`](RerunRecorder::close) (nothing is logged then).
+    pub fn new_with_stream(rec: RecordingStream, opts: Option<VizOptions>) -> RerunRecorder {
+        let opts = opts.unwrap_or_default();
+        let error = opts.check().err();
+        let prefix: Vec<EntityPathPart> = opts
+            .entity_prefix
+            .as_deref()
+            .map(|p| {
+                p.split('/')
+                    .filter(|s| !s.is_empty())
+                    .map(EntityPathPart::from)
+                    .collect()
+            })
+            .unwrap_or_default();
+        let label = opts
+            .entity_prefix
+            .as_deref()
+            .map(|p| p.trim_matches('/'))
+            .filter(|p| !p.is_empty())
+            .map(|p| format!("{p} "))
+            .unwrap_or_default();
+        let mut world = vec![EntityPathPart::from("world")];
+        world.extend(prefix.iter().cloned());
+        RerunRecorder {
+            rec,
+            owned: None,
+            opts,
+            world: EntityPath::new(world),
+            prefix,
+            label,
+            surface_z_m: 0.0,
+            bodies: Vec::new(),
+            sand_logged: false,
+            series_logged: false,
+            error,
+        }
+    }
+
+    /// The stream this recorder logs to.
+    pub fn stream(&self) -> &RecordingStream {
+        &self.rec
+    }
+
+    /// Flushes the recording and, if this recorder opened it ([`RerunRecorder::new`]), closes it:
+    /// for a file, the footer is written and `<path>.part` renamed to `<path>`. Returns the first
+    /// logging error of the run, if any.
+    pub fn close(self) -> Result<(), VizError> {
+        let RerunRecorder {
+            rec, owned, error, ..
+        } = self;
+        let closed = match owned {
+            Some(stream) => {
+                drop(rec);
+                stream.close()
+            }
+            None => rec.flush_blocking().map_err(VizError::Flush),
+        };
+        match error {
+            Some(e) => Err(e),
+            None => closed,
+        }
+    }
+
+    fn ok(&self) -> bool {
+        self.error.is_none()
+    }
+
+    fn keep(&mut self, entity: &EntityPath, r: Result<(), rerun::RecordingStreamError>) {
+        if let Err(source) = r
+            && self.error.is_none()
+        {
+            self.error = Some(VizError::Log {
+                entity: entity.to_string(),
+                source,
+            });
+        }
+    }
+
+    fn log(&mut self, path: &EntityPath, what: &dyn rerun::AsComponents) {
+        let r = self.rec.log(path.clone(), what);
+        self.keep(path, r);
+    }
+
+    fn log_static(&mut self, path: &EntityPath, what: &dyn rerun::AsComponents) {
+        let r = self.rec.log_static(path.clone(), what);
+        self.keep(path, r);
+    }
+
+    fn world_path(&self, parts: &[&str]) -> EntityPath {
+        let mut v = self.world.to_vec();
+        v.extend(parts.iter().map(|p| EntityPathPart::from(*p)));
+        EntityPath::new(v)
+    }
+
+    /// `plots/<group>/<prefix>/<leaf>`.
+    fn plot_path(&self, group: &str, leaf: &str) -> EntityPath {
+        let mut v: Vec<EntityPathPart> = EntityPath::from(group).to_vec();
+        v.extend(self.prefix.iter().cloned());
+        v.push(EntityPathPart::from(leaf));
+        EntityPath::new(v)
+    }
+
+    /// The plotted series: (group, leaf, series name).
+    fn series(&self) -> Vec<(&'static str, &'static str, &'static str)> {
+        vec![
+            (PLOT_HEIGHT, "body", "body height"),
+            (PLOT_STEPPER, "depth", "stepper depth"),
+            (PLOT_STEPPER, "spring_deflection", "spring deflection"),
+            (PLOT_FORCE, "x", "sand force x"),
+            (PLOT_FORCE, "y", "sand force y"),
+            (PLOT_FORCE, "z", "sand force z"),
+            (PLOT_ENERGY, "spring", "spring at t = 0"),
+            (PLOT_ENERGY, "kinetic", "kinetic"),
+            (PLOT_ENERGY, "potential", "potential"),
+            (PLOT_ENERGY, "spring_now", "spring now"),
+            (PLOT_ENERGY, "damper", "damper loss"),
+            (PLOT_ENERGY, "sand_work", "sand work"),
+            (PLOT_ENERGY, "lock_loss", "lock loss"),
+            (PLOT_ENERGY, "residual", "residual"),
+        ]
+    }
+
+    fn log_series_styles(&mut self) {
+        for (group, leaf, name) in self.series() {
+            let path = self.plot_path(group, leaf);
+            let style = SeriesLines::new().with_names([format!("{}{name}", self.label)]);
+            self.log_static(&path, &style);
+        }
+        self.series_logged = true;
+    }
+
+    /// The sand patch: a translucent quad with a grid, centred (on grid lines) under `centre`.
+    fn log_sand(&mut self, centre: [f64; 3]) {
+        let radius = self
+            .bodies
+            .iter()
+            .map(|b| bounding_radius(&b.info.vertices))
+            .fold(0.0f64, f64::max);
+        let half = self
+            .opts
+            .sand_half_extent_m
+            .unwrap_or_else(|| (6.0 * radius).max(0.15));
+        let spacing = grid_spacing(half);
+        let cx = (centre[0] / spacing).round() * spacing;
+        let cy = (centre[1] / spacing).round() * spacing;
+        let z = self.surface_z_m;
+        let quad = Mesh3D::new([
+            f32x3([cx - half, cy - half, z]),
+            f32x3([cx + half, cy - half, z]),
+            f32x3([cx + half, cy + half, z]),
+            f32x3([cx - half, cy + half, z]),
+        ])
+        .with_triangle_indices([[0u32, 1, 2], [0, 2, 3]])
+        .with_vertex_normals([[0.0f32, 0.0, 1.0]; 4])
+        .with_albedo_factor(SAND);
+        let surface = self.world_path(&["sand", "surface"]);
+        self.log_static(&surface, &quad);
+
+        let n = (half / spacing).round() as i64;
+        let mut strips: Vec<Vec<[f32; 3]>> = Vec::new();
+        for i in -n..=n {
+            let o = i as f64 * spacing;
+            strips.push(vec![
+                f32x3([cx + o, cy - half, z]),
+                f32x3([cx + o, cy + half, z]),
+            ]);
+            strips.push(vec![
+                f32x3([cx - half, cy + o, z]),
+                f32x3([cx + half, cy + o, z]),
+            ]);
+        }
+        let grid = LineStrips3D::new(strips)
+            .with_colors([SAND_GRID])
+            .with_radii([rerun::Radius::new_ui_points(0.5)]);
+        let grid_path = self.world_path(&["sand", "grid"]);
+        self.log_static(&grid_path, &grid);
+        self.sand_logged = true;
+    }
+
+    fn log_body_frame(&mut self, k: usize, pose: &BodyPose, loads: &[LoadView]) {
+        let b = &self.bodies[k];
+        let frame_path = b.frame_path.clone();
+        let transform = Transform3D::from_translation_rotation(
+            f32x3(pose.translation_m),
+            Rotation3D::from(Quaternion::from_xyzw([
+                pose.rotation_xyzw[0] as f32,
+                pose.rotation_xyzw[1] as f32,
+                pose.rotation_xyzw[2] as f32,
+                pose.rotation_xyzw[3] as f32,
+            ])),
+        );
+        self.log(&frame_path, &transform);
+
+        // Stress arrows and the submerged overlay.
+        let stress_path = b.stress_path.clone();
+        let submerged_path = b.submerged_path.clone();
+        if loads.is_empty() {
+            if b.loaded_last_frame {
+                self.log(&stress_path, &Arrows3D::from_vectors(Vec::<[f32; 3]>::new()));
+                self.log(&submerged_path, &Clear::flat());
+            }
+            self.bodies[k].loaded_last_frame = false;
+        } else {
+            let scale = self.opts.arrow_scale_m_per_n;
+            let frame_max = loads.iter().map(|l| l.stress_pa()).fold(0.0f64, f64::max);
+            let b = &mut self.bodies[k];
+            b.max_stress_pa = b.max_stress_pa.max(frame_max);
+            let hot = self.opts.stress_colour_max_pa.unwrap_or(b.max_stress_pa);
+            let origins: Vec<[f32; 3]> = loads.iter().map(|l| f32x3(l.point_m)).collect();
+            let vectors: Vec<[f32; 3]> = loads
+                .iter()
+                .map(|l| f32x3(l.force_n.map(|f| f * scale)))
+                .collect();
+            let colours: Vec<[u8; 4]> = loads
+                .iter()
+                .map(|l| ramp(if hot > 0.0 { l.stress_pa() / hot } else { 0.0 }))
+                .collect();
+            let arrows = Arrows3D::from_vectors(vectors)
+                .with_origins(origins)
+                .with_colors(colours);
+            let overlay = submerged_triangles(&b.info, pose, loads, b.overlay_offset_m);
+            b.loaded_last_frame = true;
+            self.log(&stress_path, &arrows);
+            if !overlay.is_empty() {
+                let mesh = Mesh3D::new(overlay).with_albedo_factor(WET_SAND);
+                self.log(&submerged_path, &mesh);
+            }
+        }
+
+        // Trajectory of the centre of mass.
+        let step = self.opts.trajectory_step_m;
+        let b = &mut self.bodies[k];
+        b.final_com = Some(pose.com_m);
+        let moved = b.last_com.is_none_or(|c| dist(c, pose.com_m) >= step);
+        if moved {
+            b.last_com = Some(pose.com_m);
+            b.trajectory.push(f32x3(pose.com_m));
+            if b.trajectory.len() >= 2 {
+                let strip = LineStrips3D::new([b.trajectory.clone()])
+                    .with_colors([body_colour(&b.info.name)])
+                    .with_radii([rerun::Radius::new_ui_points(1.5)]);
+                let path = b.trajectory_path.clone();
+                self.log(&path, &strip);
+            }
+        }
+    }
+
+    fn log_scalars(&mut self, row: &sandhopper_sim::run::HistoryRow) {
+        let e = &row.energy;
+        let values = [
+            row.body_com_m[2],
+            row.stepper_depth_m,
+            row.spring_deflection_m,
+            row.sand_force_n[0],
+            row.sand_force_n[1],
+            row.sand_force_n[2],
+            e.spring_j,
+            e.kinetic_j,
+            e.potential_j,
+            e.spring_now_j,
+            e.damper_j,
+            e.sand_work_j,
+            e.lock_loss_j,
+            e.residual_j,
+        ];
+        for ((group, leaf, _), v) in self.series().into_iter().zip(values) {
+            let path = self.plot_path(group, leaf);
+            self.log(&path, &Scalars::single(v));
+        }
+    }
+}
+
+impl Recorder for RerunRecorder {
+    fn begin(&mut self, surface_z_m: f64, bodies: &[BodyInfo]) {
+        if !self.ok() {
+            return;
+        }
+        self.surface_z_m = surface_z_m;
+        self.log_static(&EntityPath::from("world"), &ViewCoordinates::RIGHT_HAND_Z_UP());
+        if !self.prefix.is_empty() {
+            let world = self.world.clone();
+            let offset = Transform3D::from_translation(f32x3(self.opts.origin_offset_m));
+            self.log_static(&world, &offset);
+        }
+        self.bodies.clear();
+        for (k, info) in bodies.iter().enumerate() {
+            let name = entity_name(&info.name, k);
+            let frame_path = self.world_path(&[&name]);
+            let mesh_path = self.world_path(&[&name, "mesh"]);
+            let mesh = Mesh3D::new(info.vertices.iter().map(|v| f32x3(*v)))
+                .with_triangle_indices(info.triangles.iter().copied())
+                .with_vertex_normals(vertex_normals(&info.vertices, &info.triangles))
+                .with_albedo_factor(body_colour(&info.name));
+            self.log_static(&mesh_path, &mesh);
+            let state = BodyState {
+                frame_path,
+                stress_path: self.world_path(&["stress", &name]),
+                submerged_path: self.world_path(&["submerged", &name]),
+                trajectory_path: self.world_path(&["trajectory", &name]),
+                overlay_offset_m: 5e-3 * bounding_radius(&info.vertices),
+                info: info.clone(),
+                trajectory: Vec::new(),
+                last_com: None,
+                final_com: None,
+                loaded_last_frame: false,
+                max_stress_pa: 0.0,
+            };
+            self.bodies.push(state);
+        }
+        self.log_series_styles();
+    }
+
+    fn frame(&mut self, frame: &Frame<'_>) {
+        if !self.ok() {
+            return;
+        }
+        if !self.series_logged {
+            self.log_series_styles();
+        }
+        if !self.sand_logged {
+            let centre = frame.poses.first().map_or([0.0; 3], |p| p.com_m);
+            self.log_sand(centre);
+        }
+        self.rec.set_duration_secs("sim_time", frame.t_s);
+        self.rec
+            .set_time_sequence("step", i64::try_from(frame.step).unwrap_or(i64::MAX));
+        let n = self.bodies.len().min(frame.poses.len());
+        for k in 0..n {
+            let loads: Vec<LoadView> = frame
+                .facet_loads
+                .get(k)
+                .map(|ls| {
+                    ls.iter()
+                        .map(|l| LoadView {
+                            facet: l.facet,
+                            point_m: l.point_m,
+                            force_n: l.force_n,
+                            area_m2: l.area_m2,
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            self.log_body_frame(k, &frame.poses[k], &loads);
+        }
+        self.log_scalars(frame.row);
+    }
+
+    fn end(&mut self) {
+        // Make the trajectory end where the body ended.
+        // It is logged at the time of the last frame (the thread's current time).
+        if self.ok() {
+            for k in 0..self.bodies.len() {
+                let b = &mut self.bodies[k];
+                let Some(last) = b.final_com.map(f32x3) else {
+                    continue;
+                };
+                if b.trajectory.is_empty() || b.trajectory.last() == Some(&last) {
+                    continue;
+                }
+                b.trajectory.push(last);
+                let strip = LineStrips3D::new([b.trajectory.clone()])
+                    .with_colors([body_colour(&b.info.name)])
+                    .with_radii([rerun::Radius::new_ui_points(1.5)]);
+                let path = b.trajectory_path.clone();
+                self.log(&path, &strip);
+            }
+        }
+        if let Err(e) = self.rec.flush_async() {
+            if self.error.is_none() {
+                self.error = Some(VizError::Flush(e));
+            }
+        }
+    }
+}
+
+/// The parts of a facet load the recorder uses (kept independent of the kernel's type).
+#[derive(Debug, Clone, Copy)]
+struct LoadView {
+    facet: u32,
+    point_m: [f64; 3],
+    force_n: [f64; 3],
+    area_m2: f64,
+}
+
+impl LoadView {
+    fn stress_pa(&self) -> f64 {
+        if self.area_m2 > 0.0 {
+            norm(self.force_n) / self.area_m2
+        } else {
+            0.0
+        }
+    }
+}
+
+/// A safe entity name for body `k`.
+fn entity_name(name: &str, k: usize) -> String {
+    let base = if name.trim().is_empty() {
+        format!("body_{k}")
+    } else {
+        name.trim().to_string()
+    };
+    if RESERVED.contains(&base.as_str()) {
+        format!("{base}_body")
+    } else {
+        base
+    }
+}
+
+/// The loaded facets of a body as world-frame triangles (three vertices each), shifted
+/// outward along their normal by `offset_m`.
+fn submerged_triangles(
+    info: &BodyInfo,
+    pose: &BodyPose,
+    loads: &[LoadView],
+    offset_m: f64,
+) -> Vec<[f32; 3]> {
+    let mut out = Vec::with_capacity(3 * loads.len());
+    for l in loads {
+        let Some(tri) = info.triangles.get(l.facet as usize) else {
+            continue;
+        };
+        let mut p = [[0.0f64; 3]; 3];
+        for (i, &vi) in tri.iter().enumerate() {
+            let Some(v) = info.vertices.get(vi as usize) else {
+                return out;
+            };
+            p[i] = add(rotate(pose.rotation_xyzw, *v), pose.translation_m);
+        }
+        let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+        let len = norm(n);
+        let shift = if len > 0.0 {
+            n.map(|c| c / len * offset_m)
+        } else {
+            [0.0; 3]
+        };
+        for q in p {
+            out.push(f32x3(add(q, shift)));
+        }
+    }
+    out
+}
+
+/// Area-weighted vertex normals (for shading the static meshes).
+fn vertex_normals(vertices: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<[f32; 3]> {
+    let mut acc = vec![[0.0f64; 3]; vertices.len()];
+    for t in triangles {
+        let (Some(a), Some(b), Some(c)) = (
+            vertices.get(t[0] as usize),
+            vertices.get(t[1] as usize),
+            vertices.get(t[2] as usize),
+        ) else {
+            continue;
+        };
+        let n = cross(sub(*b, *a), sub(*c, *a));
+        for &i in t {
+            acc[i as usize] = add(acc[i as usize], n);
+        }
+    }
+    acc.into_iter()
+        .map(|n| {
+            let l = norm(n);
+            if l > 0.0 {
+                f32x3(n.map(|c| c / l))
+            } else {
+                [0.0, 0.0, 1.0]
+            }
+        })
+        .collect()
+}
+
+/// Largest distance of a vertex from the centroid of the vertices, m.
+fn bounding_radius(vertices: &[[f64; 3]]) -> f64 {
+    if vertices.is_empty() {
+        return 0.0;
+    }
+    let mut c = [0.0; 3];
+    for v in vertices {
+        c = add(c, *v);
+    }
+    let c = c.map(|x| x / vertices.len() as f64);
+    vertices.iter().map(|v| dist(*v, c)).fold(0.0, f64::max)
+}
+
+/// A round grid spacing (1, 2 or 5 times a power of ten) giving ~10-25 cells per half side.
+fn grid_spacing(half: f64) -> f64 {
+    let raw = half / 10.0;
+    let p = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * p)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * p)
+}
+
+/// Colour ramp for `t` in [0, 1]: blue, cyan, green, yellow, red.
+fn ramp(t: f64) -> [u8; 4] {
+    const STOPS: [[f64; 3]; 5] = [
+        [40.0, 60.0, 230.0],
+        [0.0, 200.0, 230.0],
+        [40.0, 210.0, 60.0],
+        [250.0, 215.0, 0.0],
+        [230.0, 30.0, 20.0],
+    ];
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let x = t * (STOPS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - i as f64;
+    let c = |j: usize| (STOPS[i][j] + f * (STOPS[i + 1][j] - STOPS[i][j])).round() as u8;
+    [c(0), c(1), c(2), 255]
+}
+
+fn body_colour(name: &str) -> [u8; 4] {
+    match name {
+        "stepper" => [70, 110, 190, 255],
+        "body" => [185, 185, 195, 255],
+        _ => [200, 120, 60, 255],
+    }
+}
+
+fn f32x3(v: [f64; 3]) -> [f32; 3] {
+    [v[0] as f32, v[1] as f32, v[2] as f32]
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    norm(sub(a, b))
+}
+
+/// Rotates `v` by the unit quaternion `q = [x, y, z, w]`.
+fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+    let u = [q[0], q[1], q[2]];
+    let w = q[3];
+    let t = cross(u, v).map(|c| 2.0 * c);
+    add(add(v, t.map(|c| w * c)), cross(u, t))
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_by_quarter_turn_about_z() {
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let r = rotate([0.0, 0.0, h, h], [1.0, 0.0, 0.0]);
+        assert!(dist(r, [0.0, 1.0, 0.0]) < 1e-12);
+    }
+
+    #[test]
+    fn ramp_ends_and_clamps() {
+        assert_eq!(ramp(0.0), [40, 60, 230, 255]);
+        assert_eq!(ramp(1.0), [230, 30, 20, 255]);
+        assert_eq!(ramp(7.0), ramp(1.0));
+        assert_eq!(ramp(f64::NAN), ramp(0.0));
+    }
+
+    #[test]
+    fn grid_spacing_is_round() {
+        assert!((grid_spacing(0.45) - 0.05).abs() < 1e-12);
+        assert!((grid_spacing(0.15) - 0.02).abs() < 1e-12);
+        assert!((grid_spacing(1.0) - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn reserved_names_are_renamed() {
+        assert_eq!(entity_name("stepper", 0), "stepper");
+        assert_eq!(entity_name("stress", 1), "stress_body");
+        assert_eq!(entity_name(" ", 2), "body_2");
+    }
+
+    #[test]
+    fn bad_options_are_refused() {
+        let o = VizOptions {
+            arrow_scale_m_per_n: 0.0,
+            ..VizOptions::default()
+        };
+        assert!(o.check().is_err());
+        assert!(VizOptions::default().check().is_ok());
+    }
+}

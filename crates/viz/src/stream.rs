@@ -1,0 +1,178 @@
+//! Opening and closing a Rerun recording stream: [`Sink`], [`RrdStream`].
+
+use crate::error::VizError;
+use crate::recorder::{RerunRecorder, VizOptions};
+use rerun::RecordingStream;
+use rerun::blueprint::{Blueprint, Horizontal, Spatial3DView, TimePanel, TimeSeriesView, Vertical};
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// The application id every sandhopper recording carries (the viewer groups recordings by it).
+pub const APPLICATION_ID: &str = "sandhopper";
+
+/// How long [`RrdStream::close`] waits for a viewer connection to take the data.
+const NETWORK_FLUSH_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// Where a recording goes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Sink {
+    /// An `.rrd` file. It is written as `<path>.part` and renamed to `<path>` when the stream is
+    /// closed, so a killed run leaves a `.part` file, never a truncated `.rrd`.
+    File(PathBuf),
+    /// Start a viewer (`rerun` on `PATH`, e.g. from `pip install rerun-sdk==0.36.*`) and stream
+    /// to it over gRPC; a viewer already listening on the default port is reused.
+    Spawn,
+    /// Stream to a running viewer at this URL; `""` means the default
+    /// [`rerun::DEFAULT_CONNECT_URL`] (`rerun+http://127.0.0.1:9876/proxy`).
+    Connect(String),
+}
+
+#[derive(Debug)]
+struct PendingFile {
+    part: PathBuf,
+    path: PathBuf,
+}
+
+/// An open recording stream with a default layout (3-D view beside four time-series views,
+/// `sim_time` timeline selected), plus what is needed to finish its sink properly.
+///
+/// [`RerunRecorder::new`] opens one of these for a single run. For a sweep, open one yourself,
+/// make a recorder per case with [`RrdStream::recorder`] (each with its own
+/// [`VizOptions::entity_prefix`]), and [`close`](RrdStream::close) the stream once all cases have
+/// been [closed](RerunRecorder::close):
+///
+/// ```no_run
+/// use sandhopper_viz::{RrdStream, Sink, VizOptions};
+/// # fn main() -> Result<(), sandhopper_viz::VizError> {
+/// let stream = RrdStream::open("slope sweep", Sink::File("sweep.rrd".into()), None)?;
+/// for slope in [30, 45, 60] {
+///     let mut rec = stream.recorder(VizOptions {
+///         entity_prefix: Some(format!("cases/slope_{slope}")),
+///         origin_offset_m: [0.5 * f64::from(slope), 0.0, 0.0],
+///         ..VizOptions::default()
+///     });
+///     // ... run the case with `&mut rec` as its recorder ...
+///     rec.close()?;
+/// }
+/// stream.close()?;
+/// # Ok(()) }
+/// ```
+#[derive(Debug)]
+pub struct RrdStream {
+    rec: RecordingStream,
+    file: Option<PendingFile>,
+}
+
+impl RrdStream {
+    /// Opens a recording called `recording_name` on `sink`. `recording_id`, when given, lets
+    /// several processes log into the same recording (the viewer merges streams with one id).
+    pub fn open(
+        recording_name: &str,
+        sink: Sink,
+        recording_id: Option<&str>,
+    ) -> Result<RrdStream, VizError> {
+        let mut builder = rerun::RecordingStreamBuilder::new(APPLICATION_ID)
+            .recording_name(recording_name)
+            .with_default_blueprint(default_blueprint());
+        if let Some(id) = recording_id {
+            builder = builder.recording_id(id);
+        }
+        let (rec, file) = match sink {
+            Sink::File(path) => {
+                let part = part_path(&path)?;
+                let rec = builder.save(&part).map_err(VizError::Open)?;
+                (rec, Some(PendingFile { part, path }))
+            }
+            Sink::Spawn => (builder.spawn().map_err(VizError::Open)?, None),
+            Sink::Connect(url) if url.is_empty() => {
+                (builder.connect_grpc().map_err(VizError::Open)?, None)
+            }
+            Sink::Connect(url) => (builder.connect_grpc_opts(url).map_err(VizError::Open)?, None),
+        };
+        // Only simulated time matters; wall-clock `log_time` and `log_tick` would double the
+        // size of the time columns and clutter the time panel.
+        rec.set_log_time_enabled(false);
+        rec.set_log_tick_enabled(false);
+        Ok(RrdStream { rec, file })
+    }
+
+    /// The underlying stream, to log anything else (it is cheap to clone).
+    pub fn stream(&self) -> &RecordingStream {
+        &self.rec
+    }
+
+    /// A recorder logging into this stream.
+    pub fn recorder(&self, opts: VizOptions) -> RerunRecorder {
+        RerunRecorder::new_with_stream(self.rec.clone(), Some(opts))
+    }
+
+    /// Flushes everything; for a file, writes its footer and renames `<path>.part` to `<path>`.
+    /// Recorders made with [`RrdStream::recorder`] may still hold clones of the stream; they must
+    /// not log after this.
+    pub fn close(self) -> Result<(), VizError> {
+        let RrdStream { rec, file } = self;
+        match file {
+            Some(PendingFile { part, path }) => {
+                rec.flush_blocking().map_err(VizError::Flush)?;
+                // Drops the file sink, whose writer thread then writes the footer and ends.
+                rec.finalize_deferred_sinks();
+                drop(rec);
+                std::fs::rename(&part, &path).map_err(|source| VizError::Rename {
+                    from: part,
+                    to: path,
+                    source,
+                })
+            }
+            None => rec
+                .flush_with_timeout(NETWORK_FLUSH_TIMEOUT)
+                .map_err(VizError::Flush),
+        }
+    }
+}
+
+/// `dir/name.rrd` -> `dir/name.rrd.part`.
+fn part_path(path: &std::path::Path) -> Result<PathBuf, VizError> {
+    let Some(name) = path.file_name() else {
+        return Err(VizError::BadPath(path.to_path_buf()));
+    };
+    let mut part = name.to_os_string();
+    part.push(".part");
+    Ok(path.with_file_name(part))
+}
+
+/// The layout a viewer shows unless the user changed it: the 3-D world on the left, the four
+/// groups of `plots/` on the right, `sim_time` selected.
+fn default_blueprint() -> Blueprint {
+    let plots = Vertical::new([
+        TimeSeriesView::new("body height (m)")
+            .with_origin(crate::recorder::PLOT_HEIGHT)
+            .into(),
+        TimeSeriesView::new("stepper depth, spring deflection (m)")
+            .with_origin(crate::recorder::PLOT_STEPPER)
+            .into(),
+        TimeSeriesView::new("sand force on the stepper (N)")
+            .with_origin(crate::recorder::PLOT_FORCE)
+            .into(),
+        TimeSeriesView::new("energy (J)")
+            .with_origin(crate::recorder::PLOT_ENERGY)
+            .into(),
+    ]);
+    let root = Horizontal::new([
+        Spatial3DView::new("world").with_origin("/world").into(),
+        plots.into(),
+    ])
+    .with_column_shares([3.0, 2.0]);
+    Blueprint::new(root).with_time_panel(TimePanel::new().with_timeline("sim_time"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn part_path_appends_suffix() {
+        let p = part_path(std::path::Path::new("/tmp/x/run.rrd")).unwrap();
+        assert_eq!(p, PathBuf::from("/tmp/x/run.rrd.part"));
+        assert!(part_path(std::path::Path::new("/")).is_err());
+    }
+}
