@@ -27,7 +27,7 @@
 //! [`PARALLEL_THRESHOLD`] facets), so the result is bitwise identical whatever the number of
 //! threads. No allocation happens per call once the [`KernelScratch`] has grown.
 
-use crate::law::ElementLaw;
+use crate::law::{ElementLaw, ElementStress};
 use crate::mesh::TriMesh;
 use rayon::prelude::*;
 
@@ -47,6 +47,13 @@ pub struct FacetMesh {
     normal: Vec<[f64; 3]>,
     /// Area of each facet, m^2.
     area: Vec<f64>,
+    /// Centroid of each facet, body frame, m.
+    centroid: Vec<[f64; 3]>,
+    /// Index of each facet's normal in `class_normals` (facets whose normals agree to 1e-9).
+    /// The kernel uses the class normal for every facet.
+    class: Vec<u32>,
+    /// One normal per class (that of its first facet).
+    class_normals: Vec<[f64; 3]>,
     /// Lowest and highest body-frame vertex, for quick rejection by the caller.
     bbox: ([f64; 3], [f64; 3]),
     radius_m: f64,
@@ -71,6 +78,18 @@ impl FacetMesh {
                 [0.0; 3]
             });
             fm.area.push(0.5 * l);
+            fm.centroid
+                .push([0, 1, 2].map(|k| (p[0][k] + p[1][k] + p[2][k]) / 3.0));
+        }
+        let mut classes: std::collections::HashMap<[i64; 3], u32> = Default::default();
+        for n in &fm.normal {
+            let key = n.map(|c| (c * 1e9).round() as i64);
+            let next = fm.class_normals.len() as u32;
+            let id = *classes.entry(key).or_insert(next);
+            if id == next {
+                fm.class_normals.push(*n);
+            }
+            fm.class.push(id);
         }
         fm.radius_m = mesh
             .vertices
@@ -198,6 +217,8 @@ pub struct Wrench {
     pub power_w: f64,
     /// Number of facets that carried load.
     pub loaded_facets: u32,
+    /// Depth of the deepest vertex below the surface, m (negative when all are above).
+    pub max_depth_m: f64,
 }
 
 impl Wrench {
@@ -234,7 +255,26 @@ pub struct KernelScratch {
     partial: Vec<Wrench>,
     loads: Vec<Vec<FacetLoad>>,
     depth: Vec<f64>,
+    /// Per normal class, the element stress when the body only translates.
+    class_stress: Vec<Option<ElementStress>>,
+    /// Per chunk, per class sums (translation only).
+    class_acc: Vec<Vec<ClassAcc>>,
+    /// Chunk sums of the loads-only pass (discarded).
+    partial_loads_pass: Vec<Wrench>,
 }
+
+/// Sums over the fully submerged facets of one normal class (translation only).
+#[derive(Debug, Clone, Copy, Default)]
+struct ClassAcc {
+    area: f64,
+    m0: [f64; 3],
+    d: f64,
+    m1: [f64; 3],
+    count: u32,
+}
+
+/// At most this many normal classes use the per-class sums (a plate has six).
+const MAX_CLASSES: usize = 256;
 
 /// Integrals over the submerged part of one facet.
 #[derive(Clone, Copy)]
@@ -310,6 +350,8 @@ fn chunk_wrench<L: ElementLaw>(
     law: &L,
     facets: &FacetMesh,
     depth: &[f64],
+    class_stress: Option<&[Option<ElementStress>]>,
+    mut acc: Option<&mut Vec<ClassAcc>>,
     fr: &Frame,
     motion: &BodyMotion,
     range: std::ops::Range<usize>,
@@ -317,6 +359,10 @@ fn chunk_wrench<L: ElementLaw>(
 ) -> Wrench {
     let mut w = Wrench::default();
     let rp = fr.ref_point;
+    if let Some(a) = acc.as_deref_mut() {
+        a.clear();
+        a.resize(facets.class_normals.len(), ClassAcc::default());
+    }
     for i in range {
         let t = facets.tri[i];
         let d = [
@@ -328,9 +374,46 @@ fn chunk_wrench<L: ElementLaw>(
             continue;
         }
         let p = t.map(|k| facets.vertices[k as usize]);
-        let n = facets.normal[i];
-        let s = if d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0 {
+        // The class normal, so that coplanar facets take the same leading-face decision even
+        // when the motion is edge-on (n . v = 0 up to round-off).
+        let n = facets.class_normals[facets.class[i] as usize];
+        let (s, v, es) = if d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0 {
+            // Fully submerged: test the leading rule before any integral.
             let a = facets.area[i];
+            w.submerged_area_m2 += a;
+            let centroid = facets.centroid[i];
+            if let (Some(cs), Some(acc)) = (class_stress, acc.as_deref_mut()) {
+                // Translation, no per-facet output: only sum the integrals per class.
+                let c = facets.class[i] as usize;
+                if cs[c].is_none() {
+                    continue;
+                }
+                let sd = d[0] + d[1] + d[2];
+                let e = &mut acc[c];
+                e.area += a;
+                e.d += a * sd / 3.0;
+                e.count += 1;
+                for k in 0..3 {
+                    e.m0[k] += a * centroid[k];
+                    e.m1[k] += a / 12.0
+                        * (d[0] * p[0][k]
+                            + d[1] * p[1][k]
+                            + d[2] * p[2][k]
+                            + sd * 3.0 * centroid[k]);
+                }
+                continue;
+            }
+            let (v, es) = match class_stress {
+                // Translation only: every facet of a class sees the same stress.
+                Some(cs) => (fr.v_ref, cs[facets.class[i] as usize]),
+                None => {
+                    let v = fr.velocity_at(centroid);
+                    (v, law.element(n, v, fr.up))
+                }
+            };
+            let Some(es) = es else {
+                continue;
+            };
             let sd = d[0] + d[1] + d[2];
             let mut sub = Submerged {
                 area: a,
@@ -339,24 +422,25 @@ fn chunk_wrench<L: ElementLaw>(
                 m1: [0.0; 3],
             };
             for k in 0..3 {
-                let sq = p[0][k] + p[1][k] + p[2][k];
-                sub.m0[k] = a * sq / 3.0;
-                sub.m1[k] = a / 12.0 * (d[0] * p[0][k] + d[1] * p[1][k] + d[2] * p[2][k] + sd * sq);
+                sub.m0[k] = a * centroid[k];
+                sub.m1[k] = a / 12.0
+                    * (d[0] * p[0][k] + d[1] * p[1][k] + d[2] * p[2][k] + sd * 3.0 * centroid[k]);
             }
-            sub
+            (sub, v, es)
         } else {
-            match submerged(p, d, n) {
-                Some(s) => s,
-                None => continue,
-            }
+            let Some(sub) = submerged(p, d, n) else {
+                continue;
+            };
+            w.submerged_area_m2 += sub.area;
+            let inv_a = 1.0 / sub.area;
+            let centroid = [sub.m0[0] * inv_a, sub.m0[1] * inv_a, sub.m0[2] * inv_a];
+            let v = fr.velocity_at(centroid);
+            let Some(es) = law.element(n, v, fr.up) else {
+                continue;
+            };
+            (sub, v, es)
         };
-        w.submerged_area_m2 += s.area;
         let inv_a = 1.0 / s.area;
-        let centroid = [s.m0[0] * inv_a, s.m0[1] * inv_a, s.m0[2] * inv_a];
-        let v = fr.velocity_at(centroid);
-        let Some(es) = law.element(n, v, fr.up) else {
-            continue;
-        };
         let sd = es.per_depth;
         let sa = es.per_area;
         let f = [
@@ -388,7 +472,7 @@ fn chunk_wrench<L: ElementLaw>(
             let cop = if s.d > 0.0 {
                 [s.m1[0] / s.d, s.m1[1] / s.d, s.m1[2] / s.d]
             } else {
-                centroid
+                [s.m0[0] * inv_a, s.m0[1] * inv_a, s.m0[2] * inv_a]
             };
             let cw = motion.rotate_to_world(cop);
             let tr = motion.translation_m;
@@ -399,6 +483,42 @@ fn chunk_wrench<L: ElementLaw>(
                 area_m2: s.area,
                 mean_depth_m: s.d * inv_a,
             });
+        }
+    }
+    if let (Some(cs), Some(acc)) = (class_stress, acc) {
+        for (c, e) in acc.iter().enumerate() {
+            let Some(es) = cs[c] else {
+                continue;
+            };
+            if e.count == 0 {
+                continue;
+            }
+            let (sd, sa) = (es.per_depth, es.per_area);
+            let f = [
+                sd[0] * e.d + sa[0] * e.area,
+                sd[1] * e.d + sa[1] * e.area,
+                sd[2] * e.d + sa[2] * e.area,
+            ];
+            let a1 = [
+                e.m1[0] - e.d * rp[0],
+                e.m1[1] - e.d * rp[1],
+                e.m1[2] - e.d * rp[2],
+            ];
+            let a0 = [
+                e.m0[0] - e.area * rp[0],
+                e.m0[1] - e.area * rp[1],
+                e.m0[2] - e.area * rp[2],
+            ];
+            let t1 = cross(a1, sd);
+            let t0 = cross(a0, sa);
+            for k in 0..3 {
+                w.force_n[k] += f[k];
+                w.torque_n_m[k] += t1[k] + t0[k];
+            }
+            let v = fr.v_ref;
+            w.power_w += f[0] * v[0] + f[1] * v[1] + f[2] * v[2];
+            w.loaded_area_m2 += e.area;
+            w.loaded_facets += e.count;
         }
     }
     w
@@ -447,6 +567,24 @@ pub fn integrate<L: ElementLaw>(
             .zip(facets.vertices.iter())
             .for_each(fill);
     }
+    let translating = fr.omega == [0.0; 3];
+    if translating {
+        scratch.class_stress.clear();
+        scratch.class_stress.extend(
+            facets
+                .class_normals
+                .iter()
+                .map(|n| law.element(*n, fr.v_ref, fr.up)),
+        );
+    }
+    let class_stress = translating.then_some(scratch.class_stress.as_slice());
+    // With per-class sums the wrench is summed in another order than facet by facet, so when
+    // per-facet loads are asked for they come from a second pass and the wrench stays the same
+    // whether or not anybody watches.
+    let use_acc = translating && facets.class_normals.len() <= MAX_CLASSES;
+    if use_acc {
+        scratch.class_acc.resize_with(chunks, Vec::new);
+    }
     let depth = &scratch.depth;
     scratch.partial.clear();
     scratch.partial.resize(chunks, Wrench::default());
@@ -456,43 +594,83 @@ pub fn integrate<L: ElementLaw>(
             l.clear();
         }
     }
-    let run = |c: usize, w: &mut Wrench, loads: Option<&mut Vec<FacetLoad>>| {
+    let run = |c: usize,
+               w: &mut Wrench,
+               loads: Option<&mut Vec<FacetLoad>>,
+               acc: Option<&mut Vec<ClassAcc>>| {
         let range = c * CHUNK..((c + 1) * CHUNK).min(n);
-        *w = chunk_wrench(law, facets, depth, &fr, motion, range, loads);
+        *w = chunk_wrench(
+            law,
+            facets,
+            depth,
+            class_stress,
+            acc,
+            &fr,
+            motion,
+            range,
+            loads,
+        );
     };
-    if n >= PARALLEL_THRESHOLD {
-        if want_loads {
-            scratch
-                .partial
+    let parallel = n >= PARALLEL_THRESHOLD;
+    // Pass 1: the wrench (with the per-facet loads in the same pass unless per-class sums
+    // are used).
+    let partial = &mut scratch.partial;
+    if use_acc {
+        let acc = &mut scratch.class_acc;
+        if parallel {
+            partial
                 .par_iter_mut()
-                .zip(scratch.loads.par_iter_mut())
+                .zip(acc.par_iter_mut())
                 .enumerate()
-                .for_each(|(c, (w, l))| run(c, w, Some(l)));
+                .for_each(|(c, (w, a))| run(c, w, None, Some(a)));
         } else {
-            scratch
-                .partial
+            for (c, (w, a)) in partial.iter_mut().zip(acc.iter_mut()).enumerate() {
+                run(c, w, None, Some(a));
+            }
+        }
+    } else if !want_loads {
+        if parallel {
+            partial
                 .par_iter_mut()
                 .enumerate()
-                .for_each(|(c, w)| run(c, w, None));
+                .for_each(|(c, w)| run(c, w, None, None));
+        } else {
+            for (c, w) in partial.iter_mut().enumerate() {
+                run(c, w, None, None);
+            }
         }
-    } else if want_loads {
-        for (c, (w, l)) in scratch
-            .partial
-            .iter_mut()
-            .zip(scratch.loads.iter_mut())
-            .enumerate()
-        {
-            run(c, w, Some(l));
-        }
-    } else {
-        for (c, w) in scratch.partial.iter_mut().enumerate() {
-            run(c, w, None);
+    }
+    // Pass 2 (or the only pass): per-facet loads.
+    if want_loads {
+        let target = if use_acc {
+            scratch.partial_loads_pass.clear();
+            scratch.partial_loads_pass.resize(chunks, Wrench::default());
+            &mut scratch.partial_loads_pass
+        } else {
+            &mut scratch.partial
+        };
+        let loads = &mut scratch.loads;
+        if parallel {
+            target
+                .par_iter_mut()
+                .zip(loads.par_iter_mut())
+                .enumerate()
+                .for_each(|(c, (w, l))| run(c, w, Some(l), None));
+        } else {
+            for (c, (w, l)) in target.iter_mut().zip(loads.iter_mut()).enumerate() {
+                run(c, w, Some(l), None);
+            }
         }
     }
     let mut total = Wrench::default();
     for w in &scratch.partial {
         total.add(w);
     }
+    total.max_depth_m = scratch
+        .depth
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
     // Back to the world: force, and torque about the reference point.
     total.force_n = motion.rotate_to_world(total.force_n);
     total.torque_n_m = motion.rotate_to_world(total.torque_n_m);

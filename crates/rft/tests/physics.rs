@@ -343,3 +343,59 @@ proptest! {
         }
     }
 }
+
+/// The translation-only shortcut (one stress per normal class) agrees with the general loop
+/// (one evaluation per facet), which a vanishing but non-zero spin forces.
+#[test]
+fn translation_shortcut_matches_general_loop() {
+    let tm = TriMesh::subdivided_box([0.06, 0.08, 0.004], [6, 8, 1]).unwrap();
+    let mesh = FacetMesh::from_trimesh(&tm);
+    for (tilt, v) in [
+        (0.3, [0.2, -0.1, -0.5]),
+        (1.2, [0.0, 0.0, 0.4]),
+        (-0.7, [1.0, 0.5, 0.0]),
+    ] {
+        let r = matmul(rot_z(0.4), rot_y(tilt));
+        let a = wrench(&mesh, &motion(r, [0.0, 0.0, 0.0], v, [0.0; 3]));
+        let b = wrench(&mesh, &motion(r, [0.0, 0.0, 0.0], v, [0.0, 0.0, 1e-200]));
+        let s = a.force_n.iter().map(|x| x.abs()).fold(1e-12, f64::max);
+        for c in 0..3 {
+            assert!(
+                (a.force_n[c] - b.force_n[c]).abs() < 1e-8 * s,
+                "{a:?} {b:?}"
+            );
+            assert!(
+                (a.torque_n_m[c] - b.torque_n_m[c]).abs() < 1e-8 * s,
+                "torque {a:?} {b:?}"
+            );
+        }
+    }
+}
+
+/// Asking for the per-facet loads (a viewer watching) does not change the wrench by one bit.
+#[test]
+fn watching_does_not_change_the_wrench() {
+    let tm = TriMesh::subdivided_box([0.06, 0.08, 0.004], [6, 8, 1]).unwrap();
+    let mesh = FacetMesh::from_trimesh(&tm);
+    for w in [[0.0; 3], [0.3, -1.0, 2.0]] {
+        let m = motion(
+            matmul(rot_z(0.4), rot_y(0.5)),
+            [0.0, 0.0, -0.01],
+            [0.2, -0.1, -0.5],
+            w,
+        );
+        let mut loads = Vec::new();
+        let a = integrate(&law(), &mesh, &m, 0.0, &mut KernelScratch::default(), None);
+        let b = integrate(
+            &law(),
+            &mesh,
+            &m,
+            0.0,
+            &mut KernelScratch::default(),
+            Some(&mut loads),
+        );
+        assert_eq!(a, b);
+        let fz: f64 = loads.iter().map(|l| l.force_n[2]).sum();
+        assert!((fz - a.force_n[2]).abs() < 1e-9 * a.force_n[2].abs());
+    }
+}

@@ -88,6 +88,8 @@ struct BodyState {
     caps: [f64; 6],
     in_sand: bool,
     depth_m: f64,
+    /// Pose of the last kernel evaluation (its depth is `depth_m`).
+    last_pose: Option<([f64; 3], [f64; 4])>,
     probe_pose: Option<([f64; 3], [f64; 4])>,
     probe: [[Option<f64>; 2]; 6],
 }
@@ -184,7 +186,10 @@ impl Coupling {
             };
             let low = lowest_z_bound(rb, b);
             st.in_sand = low < surface;
-            st.depth_m = surface - low;
+            if !st.in_sand {
+                st.depth_m = surface - low;
+                st.last_pose = None;
+            }
             st.explicit = [0.0; 6];
             st.caps = [0.0; 6];
             let mut loads = per_facet.as_deref_mut().and_then(|v| v.get_mut(k));
@@ -197,13 +202,28 @@ impl Coupling {
             } else {
                 st.depth_m = surface - lowest_z(rb, b);
                 let motion = body_motion(rb, b.local_com_m);
-                let wr = self.law.wrench(
-                    &b.facets,
-                    &motion,
-                    surface,
-                    &mut self.scratch,
-                    loads,
-                );
+                let pose = (a3(rb.translation()), rb.rotation().to_array());
+                let at_rest = self.resistive
+                    && !b.kinematic
+                    && v3(motion.linear_velocity_m_per_s).length()
+                        + v3(motion.angular_velocity_rad_per_s).length() * b.facets.radius_m()
+                        <= REST_SPEED_M_PER_S;
+                // A resistive law's wrench of the current motion is only needed while moving
+                // (or drawn); at rest only the probes matter, and the depth of an unchanged pose.
+                let wr = if at_rest && loads.is_none() && st.last_pose == Some(pose) {
+                    Wrench::default()
+                } else {
+                    let wr = self
+                        .law
+                        .wrench(&b.facets, &motion, surface, &mut self.scratch, loads);
+                    st.depth_m = if wr.max_depth_m.is_finite() {
+                        wr.max_depth_m
+                    } else {
+                        surface - lowest_z(rb, b)
+                    };
+                    st.last_pose = Some(pose);
+                    wr
+                };
                 if !self.resistive || b.kinematic {
                     for i in 0..6 {
                         st.explicit[i] = component(&wr, i);
@@ -328,11 +348,12 @@ impl Coupling {
             let st = &mut self.state[k];
             let mut imp = [0.0; 6];
             if let Some(jh) = b.sand_joint
-                && let Some(j) = w.phys.impulse_joints.get(jh) {
-                    for (i, axis) in AXES.iter().enumerate() {
-                        imp[i] = MOTOR_IMPULSE_SIGN * j.data.motors[*axis as usize].impulse;
-                    }
+                && let Some(j) = w.phys.impulse_joints.get(jh)
+            {
+                for (i, axis) in AXES.iter().enumerate() {
+                    imp[i] = MOTOR_IMPULSE_SIGN * j.data.motors[*axis as usize].impulse;
                 }
+            }
             if st.in_sand {
                 st.prev_impulse = imp.map(|p| if p.abs() > 0.0 { p } else { 0.0 });
             }

@@ -24,7 +24,7 @@ pub struct Agarwal2021 {
 }
 
 impl ElementLaw for Agarwal2021 {
-    #[inline]
+    #[inline(always)]
     fn element(&self, n: [f64; 3], v: [f64; 3], up: [f64; 3]) -> Option<ElementStress> {
         let per_depth = self.quasi_static.stress_per_depth_up(n, v, up)?;
         let vn = n[0] * v[0] + n[1] * v[1] + n[2] * v[2];

@@ -11,7 +11,7 @@
 //! | intrusion angle | `gamma = atan2(-v.e_z, v.e_r)`, `+pi/2` straight down | rad |
 //! | stress per depth | `zeta * 1e6 * (-alpha_x e_r + alpha_z e_z)` | N/m^3 |
 //!
-//! Only leading elements (`n . v > 0`) feel stress. `e_r` falls back to the horizontal part of
+//! Only leading elements (`n . v > 0`, beyond round-off: [`LEADING_EPS`]) feel stress. `e_r` falls back to the horizontal part of
 //! the normal when the motion is (nearly) vertical, and to `+x` when both are vertical; the
 //! symmetry `alpha_x(-beta, gamma) = -alpha_x(beta, gamma)` at `gamma = +-pi/2` makes the force
 //! continuous across that switch. With `v.e_r >= 0` by construction `gamma` stays in
@@ -31,6 +31,10 @@
 use super::{ElementLaw, ElementStress};
 use crate::Coefficients;
 use crate::N_PER_CM3_TO_N_PER_M3;
+
+/// A face leads when `n . v > LEADING_EPS |v|`: faces within 1e-12 rad of edge-on count as
+/// trailing, so that round-off cannot switch them on and off.
+pub const LEADING_EPS: f64 = 1e-12;
 
 /// Below this horizontal speed fraction the motion counts as vertical for the choice of `e_r`.
 const VERTICAL_EPS: f64 = 1e-9;
@@ -66,14 +70,12 @@ impl Li2013 {
     }
 
     /// The same in any frame, given the unit vector `up` (opposite to gravity) in that frame.
-    #[inline]
+    #[inline(always)]
     pub fn stress_per_depth_up(&self, n: [f64; 3], v: [f64; 3], up: [f64; 3]) -> Option<[f64; 3]> {
         let vn = n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
-        if vn <= 0.0 {
-            return None;
-        }
         let speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-        if speed2 == 0.0 {
+        // Leading faces only; an edge-on face (n . v = 0 up to round-off) trails.
+        if vn <= LEADING_EPS * speed2.sqrt() || speed2 == 0.0 {
             return None;
         }
         let speed = speed2.sqrt();
@@ -149,7 +151,7 @@ impl Li2013 {
 }
 
 impl ElementLaw for Li2013 {
-    #[inline]
+    #[inline(always)]
     fn element(
         &self,
         normal: [f64; 3],

@@ -84,7 +84,10 @@ impl super::StressLaw for PaperLumped {
         }
         let depth = surface_z_m - lowest;
         let fz = self.force_at_depth_n(depth);
-        let mut w = Wrench::default();
+        let mut w = Wrench {
+            max_depth_m: depth,
+            ..Wrench::default()
+        };
         if let Some(out) = per_facet {
             out.clear();
             if fz > 0.0 {

@@ -1,0 +1,37 @@
+//! Time the kernel on a plate: `cargo run --release -p sandhopper-rft --example kernel_timing -- FACETS SPIN(0|1)`.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+use sandhopper_rft::Coefficients;
+use sandhopper_rft::kernel::{BodyMotion, FacetMesh, KernelScratch, integrate};
+use sandhopper_rft::law::li2013::Li2013;
+use sandhopper_rft::mesh::TriMesh;
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let target: usize = a.get(1).and_then(|s| s.parse().ok()).unwrap_or(100_000);
+    let spin = a.get(2).map(|s| s == "1").unwrap_or(true);
+    let n = ((target as f64 / 4.0).sqrt()).round().max(1.0) as usize;
+    let mesh =
+        FacetMesh::from_trimesh(&TriMesh::subdivided_box([0.1, 0.1, 0.002], [n, n, 1]).unwrap());
+    let (s, c) = 0.5f64.sin_cos();
+    let m = BodyMotion {
+        rotation: [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]],
+        translation_m: [0.0; 3],
+        reference_point_m: [0.0; 3],
+        linear_velocity_m_per_s: [0.3, 0.1, -0.8],
+        angular_velocity_rad_per_s: if spin { [0.5, -1.0, 2.0] } else { [0.0; 3] },
+    };
+    let law = Li2013::new(Coefficients::GENERIC, 2.0);
+    let mut sc = KernelScratch::default();
+    let iters = (2e7 / mesh.len() as f64).max(3.0) as usize;
+    let mut f = 0.0;
+    let t0 = std::time::Instant::now();
+    for _ in 0..iters {
+        f += integrate(&law, &mesh, &m, 0.0, &mut sc, None).force_n[2];
+    }
+    let dt = t0.elapsed().as_secs_f64();
+    println!(
+        "{} facets, spin {spin}: {:.1} ns/facet, {:.3e} facets/s (check {f:.3})",
+        mesh.len(),
+        dt * 1e9 / (iters * mesh.len()) as f64,
+        (iters * mesh.len()) as f64 / dt
+    );
+}
