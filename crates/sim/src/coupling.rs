@@ -88,6 +88,8 @@ struct BodyState {
     caps: [f64; 6],
     in_sand: bool,
     depth_m: f64,
+    /// The sand joint was last set with zero caps out of the sand.
+    joint_idle: bool,
     /// Pose of the last kernel evaluation (its depth is `depth_m`).
     last_pose: Option<([f64; 3], [f64; 4])>,
     probe_pose: Option<([f64; 3], [f64; 4])>,
@@ -322,7 +324,11 @@ impl Coupling {
                     rb.add_torque(DVec3::new(e[3], e[4], e[5]), false);
                 }
             }
-            if let Some(jh) = b.sand_joint {
+            // Out of the sand with the caps already at zero: leave the joint alone (touching
+            // it makes rapier re-stage its joints).
+            let idle = !st.in_sand && st.joint_idle;
+            st.joint_idle = !st.in_sand;
+            if let Some(jh) = b.sand_joint.filter(|_| !idle) {
                 let com = w
                     .phys
                     .bodies

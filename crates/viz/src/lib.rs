@@ -34,7 +34,7 @@
 //! | `W/sand/grid` | `LineStrips3D` | static, first frame | grid on the surface, 1/2/5 x 10^n m spacing |
 //! | `W/<name>` | `Transform3D` | every frame | `world_from_body`: translation, quaternion |
 //! | `W/<name>/mesh` | `Mesh3D` | static | the body's mesh in its own frame, with vertex normals |
-//! | `W/stress/<name>` | `Arrows3D` | every frame with loads; empty once when the loads stop | one arrow per loaded facet, in world coordinates: origin at its centre of pressure, vector `force * arrow_scale_m_per_n`, colour by stress `|F| / submerged area` on a blue-cyan-green-yellow-red ramp up to [`VizOptions::stress_colour_max_pa`] (default: the largest seen so far on that body) |
+//! | `W/stress/<name>` | `Arrows3D` | every frame with loads; empty once when the loads stop | one arrow per loaded facet, in world coordinates: vector `force * arrow_scale_m_per_n`, its head at the facet's centre of pressure (the arrow pushes on the facet from outside), colour by stress `|F| / submerged area` on a blue-cyan-green-yellow-red ramp up to [`VizOptions::stress_colour_max_pa`] (default: the largest seen so far on that body) |
 //! | `W/submerged/<name>` | `Mesh3D` | with the arrows; `Clear` when the loads stop | the loaded facets, in world coordinates, dark wet-sand colour, lifted by 0.5 % of the body's size along their outward normal so they show over the body's mesh |
 //! | `W/trajectory/<name>` | `LineStrips3D` | when the centre of mass moved [`VizOptions::trajectory_step_m`] | the growing path of the centre of mass |
 //! | `plots/height_m/<prefix>/body` | `Scalars` | every frame | body centre of mass height `body_com_m[2]`, m |

@@ -30,15 +30,17 @@ const WET_SAND: [u8; 4] = [110, 88, 52, 255];
 /// What to log and how.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VizOptions {
-    /// Length of a facet's stress arrow per newton of its force, m/N. The default (0.1 m/N)
-    /// makes the largest arrows of the paper's plate stepper (~0.3 N per 5 mm facet at the deepest
-    /// push) a few cm long; scale it with the facet area of finer or coarser meshes.
+    /// Length of a facet's stress arrow per newton of its force, m/N. The default, 0.1 m/N,
+    /// makes the largest arrows of the shipped scenes 1.4 cm (`paper_vertical`, 5 mm facets,
+    /// 0.14 N) to 6 cm (`mesh_foot`, 0.57 N), 17 cm for `lateral_drag` (1.7 N); per-facet
+    /// forces scale with the facet area, so refine the mesh and the arrows shrink.
     pub arrow_scale_m_per_n: f64,
     /// Logs this case under `world/<prefix>/...` and `plots/<group>/<prefix>/...` instead of
     /// `world/...`, `plots/<group>/...`, so several cases can share one recording (a sweep,
     /// e.g. `cases/slope_45`). `/`-separated parts; empty parts are dropped.
     pub entity_prefix: Option<String>,
-    /// Recording id for [`RerunRecorder::new`] (streams with one id merge in the viewer).
+    /// Recording id for [`RerunRecorder::new`] (streams with one id merge in the viewer);
+    /// ignored by [`RerunRecorder::new_with_stream`].
     pub recording_id: Option<String>,
     /// Shift of everything in `world/<prefix>`, m (a static transform of `world/<prefix>`), to
     /// lay the cases of a sweep side by side. Ignored without a prefix.
@@ -46,8 +48,8 @@ pub struct VizOptions {
     /// A point is added to the trajectory strip when the centre of mass moved this far from the
     /// last one, m (also bounds how far the strip lags the body).
     pub trajectory_step_m: f64,
-    /// Half the side of the square sand patch drawn, m; `None`: six times the largest body's
-    /// bounding radius, at least 0.15 m.
+    /// Half the side of the square sand patch drawn, m; `None`: four times the largest body's
+    /// bounding radius, at least 0.1 m.
     pub sand_half_extent_m: Option<f64>,
     /// Stress (|force| / submerged area, Pa) at the hot end of the arrow colour ramp; `None`:
     /// the largest stress seen so far on that body in this run.
@@ -74,7 +76,9 @@ impl VizOptions {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(VizError::BadOption(format!("{name} must be finite and > 0, is {v}")))
+                Err(VizError::BadOption(format!(
+                    "{name} must be finite and > 0, is {v}"
+                )))
             }
         };
         positive("arrow_scale_m_per_n", self.arrow_scale_m_per_n)?;
@@ -294,7 +298,7 @@ impl RerunRecorder {
         let half = self
             .opts
             .sand_half_extent_m
-            .unwrap_or_else(|| (6.0 * radius).max(0.15));
+            .unwrap_or_else(|| (4.0 * radius).max(0.1));
         let spacing = grid_spacing(half);
         let cx = (centre[0] / spacing).round() * spacing;
         let cy = (centre[1] / spacing).round() * spacing;
@@ -335,6 +339,9 @@ impl RerunRecorder {
     fn log_body_frame(&mut self, k: usize, pose: &BodyPose, loads: &[LoadView]) {
         let b = &self.bodies[k];
         let frame_path = b.frame_path.clone();
+        let stress_path = b.stress_path.clone();
+        let submerged_path = b.submerged_path.clone();
+        let loaded_last_frame = b.loaded_last_frame;
         let transform = Transform3D::from_translation_rotation(
             f32x3(pose.translation_m),
             Rotation3D::from(Quaternion::from_xyzw([
@@ -347,11 +354,12 @@ impl RerunRecorder {
         self.log(&frame_path, &transform);
 
         // Stress arrows and the submerged overlay.
-        let stress_path = b.stress_path.clone();
-        let submerged_path = b.submerged_path.clone();
         if loads.is_empty() {
-            if b.loaded_last_frame {
-                self.log(&stress_path, &Arrows3D::from_vectors(Vec::<[f32; 3]>::new()));
+            if loaded_last_frame {
+                self.log(
+                    &stress_path,
+                    &Arrows3D::from_vectors(Vec::<[f32; 3]>::new()),
+                );
                 self.log(&submerged_path, &Clear::flat());
             }
             self.bodies[k].loaded_last_frame = false;
@@ -361,11 +369,15 @@ impl RerunRecorder {
             let b = &mut self.bodies[k];
             b.max_stress_pa = b.max_stress_pa.max(frame_max);
             let hot = self.opts.stress_colour_max_pa.unwrap_or(b.max_stress_pa);
-            let origins: Vec<[f32; 3]> = loads.iter().map(|l| f32x3(l.point_m)).collect();
-            let vectors: Vec<[f32; 3]> = loads
+            // Each arrow ends at its centre of pressure, pushing on the facet from outside.
+            let vectors: Vec<[f64; 3]> =
+                loads.iter().map(|l| l.force_n.map(|f| f * scale)).collect();
+            let origins: Vec<[f32; 3]> = loads
                 .iter()
-                .map(|l| f32x3(l.force_n.map(|f| f * scale)))
+                .zip(&vectors)
+                .map(|(l, v)| f32x3(sub(l.point_m, *v)))
                 .collect();
+            let vectors: Vec<[f32; 3]> = vectors.into_iter().map(f32x3).collect();
             let colours: Vec<[u8; 4]> = loads
                 .iter()
                 .map(|l| ramp(if hot > 0.0 { l.stress_pa() / hot } else { 0.0 }))
@@ -431,7 +443,10 @@ impl Recorder for RerunRecorder {
             return;
         }
         self.surface_z_m = surface_z_m;
-        self.log_static(&EntityPath::from("world"), &ViewCoordinates::RIGHT_HAND_Z_UP());
+        self.log_static(
+            &EntityPath::from("world"),
+            &ViewCoordinates::RIGHT_HAND_Z_UP(),
+        );
         if !self.prefix.is_empty() {
             let world = self.world.clone();
             let offset = Transform3D::from_translation(f32x3(self.opts.origin_offset_m));
@@ -520,10 +535,10 @@ impl Recorder for RerunRecorder {
                 self.log(&path, &strip);
             }
         }
-        if let Err(e) = self.rec.flush_async() {
-            if self.error.is_none() {
-                self.error = Some(VizError::Flush(e));
-            }
+        if let Err(e) = self.rec.flush_async()
+            && self.error.is_none()
+        {
+            self.error = Some(VizError::Flush(e));
         }
     }
 }
@@ -656,7 +671,11 @@ fn ramp(t: f64) -> [u8; 4] {
         [250.0, 215.0, 0.0],
         [230.0, 30.0, 20.0],
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = t * (STOPS.len() - 1) as f64;
     let i = (x.floor() as usize).min(STOPS.len() - 2);
     let f = x - i as f64;

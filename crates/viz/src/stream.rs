@@ -3,7 +3,10 @@
 use crate::error::VizError;
 use crate::recorder::{RerunRecorder, VizOptions};
 use rerun::RecordingStream;
-use rerun::blueprint::{Blueprint, Horizontal, Spatial3DView, TimePanel, TimeSeriesView, Vertical};
+use rerun::blueprint::components::PanelState;
+use rerun::blueprint::{
+    Blueprint, Horizontal, SelectionPanel, Spatial3DView, TimePanel, TimeSeriesView, Vertical,
+};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -77,6 +80,7 @@ impl RrdStream {
         if let Some(id) = recording_id {
             builder = builder.recording_id(id);
         }
+        let explicit_id = recording_id.is_some();
         let (rec, file) = match sink {
             Sink::File(path) => {
                 let part = part_path(&path)?;
@@ -87,12 +91,23 @@ impl RrdStream {
             Sink::Connect(url) if url.is_empty() => {
                 (builder.connect_grpc().map_err(VizError::Open)?, None)
             }
-            Sink::Connect(url) => (builder.connect_grpc_opts(url).map_err(VizError::Open)?, None),
+            Sink::Connect(url) => (
+                builder.connect_grpc_opts(url).map_err(VizError::Open)?,
+                None,
+            ),
         };
         // Only simulated time matters; wall-clock `log_time` and `log_tick` would double the
         // size of the time columns and clutter the time panel.
         rec.set_log_time_enabled(false);
         rec.set_log_tick_enabled(false);
+        if explicit_id {
+            // With an explicit id the builder sends no recording properties; send the name.
+            rec.send_recording_name(recording_name)
+                .map_err(|source| VizError::Log {
+                    entity: "__properties".into(),
+                    source,
+                })?;
+        }
         Ok(RrdStream { rec, file })
     }
 
@@ -162,7 +177,9 @@ fn default_blueprint() -> Blueprint {
         plots.into(),
     ])
     .with_column_shares([3.0, 2.0]);
-    Blueprint::new(root).with_time_panel(TimePanel::new().with_timeline("sim_time"))
+    Blueprint::new(root)
+        .with_time_panel(TimePanel::new().with_timeline("sim_time"))
+        .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
 }
 
 #[cfg(test)]

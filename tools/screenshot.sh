@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Renders a screenshot of a sandhopper recording with the real Rerun viewer (headless).
+#
+#   tools/screenshot.sh FILE.rrd OUT.png [STEP] [WIDTHxHEIGHT]
+#
+# The viewer opens the recording at its last time. With STEP, the recording is first cut at
+# that integrator step (`rerun rrd split --timeline step`; static data and the layout are kept),
+# so the picture shows the last frame before STEP, e.g. the stepper in the sand with its stress
+# arrows. WIDTHxHEIGHT is the window size in logical points (default 1600x900; the PNG is twice
+# that on a HiDPI scale of 2).
+#
+# Not part of CI. Needs:
+#   * the viewer, whose version must match the SDK (0.36.x):
+#       pip install rerun-sdk==0.36.*        # provides the `rerun` binary
+#       rerun analytics disable              # optional: no usage data
+#   * a Vulkan driver; on a machine without a GPU, Mesa's software one (llvmpipe):
+#       apt-get update && apt-get install -y mesa-vulkan-drivers
+#     (the viewer warns "Software rasterizer detected"; that is expected and harmless here).
+# Also handy: `rerun rrd verify FILE.rrd` checks that a recording loads.
+set -euo pipefail
+
+if [[ $# -lt 2 || $# -gt 4 ]]; then
+    echo "usage: $0 FILE.rrd OUT.png [STEP] [WIDTHxHEIGHT]" >&2
+    exit 2
+fi
+rrd=$1
+out=$2
+step=${3:-}
+size=${4:-1600x900}
+
+if ! command -v rerun >/dev/null 2>&1; then
+    echo "error: the Rerun viewer \`rerun\` is not on PATH." >&2
+    echo "       Install it with: pip install rerun-sdk==0.36.*" >&2
+    echo "       (and, without a GPU, Mesa's Vulkan driver: apt-get install -y mesa-vulkan-drivers)" >&2
+    exit 127
+fi
+if [[ ! -f $rrd ]]; then
+    echo "error: no such recording: $rrd" >&2
+    exit 1
+fi
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+input=$rrd
+if [[ -n $step ]]; then
+    if ! [[ $step =~ ^[0-9]+$ ]]; then
+        echo "error: STEP must be a non-negative integer, got '$step'" >&2
+        exit 2
+    fi
+    rerun rrd split --output-dir "$work" --timeline step --time "$step" "$rrd" >"$work/split.log" 2>&1 || {
+        cat "$work/split.log" >&2
+        exit 1
+    }
+    # Parts are named <name>_<first>__<last>.rrd; the one with the smallest <first> covers
+    # (-inf, STEP).
+    input=""
+    best=""
+    for part in "$work"/*.rrd; do
+        [[ -e $part ]] || continue
+        first=$(basename "$part" | sed -E 's/.*_(-?[0-9]+)__-?[0-9]+\.rrd$/\1/')
+        [[ $first =~ ^-?[0-9]+$ ]] || continue
+        if [[ -z $best ]] || ((first < best)); then
+            best=$first
+            input=$part
+        fi
+    done
+    if [[ -z $input ]]; then
+        echo "error: \`rerun rrd split\` wrote no part before step $step" >&2
+        exit 1
+    fi
+fi
+
+# XDG_RUNTIME_DIR silences a warning of the windowing layer on headless machines.
+export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$work}
+# `--port auto`: a viewer already listening on the default port must not take the file instead.
+if ! rerun --headless --port auto "$input" --screenshot-to "$out" --window-size "$size" >"$work/viewer.log" 2>&1; then
+    echo "error: the viewer failed; its log:" >&2
+    cat "$work/viewer.log" >&2
+    exit 1
+fi
+if [[ ! -s $out ]]; then
+    echo "error: the viewer wrote no screenshot; its log:" >&2
+    cat "$work/viewer.log" >&2
+    exit 1
+fi
+echo "wrote $out"
