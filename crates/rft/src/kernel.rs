@@ -222,6 +222,46 @@ pub struct Wrench {
 }
 
 impl Wrench {
+    /// Add the load of a stress on submerged integrals (one facet, or a class of facets moving
+    /// with one velocity `v`) with torque about `rp`; returns the force.
+    #[inline]
+    fn add_load(
+        &mut self,
+        s: &Submerged,
+        es: &ElementStress,
+        rp: [f64; 3],
+        v: [f64; 3],
+        facets: u32,
+    ) -> [f64; 3] {
+        let (sd, sa) = (es.per_depth, es.per_area);
+        let f = [
+            sd[0] * s.d + sa[0] * s.area,
+            sd[1] * s.d + sa[1] * s.area,
+            sd[2] * s.d + sa[2] * s.area,
+        ];
+        // Torque: depth-weighted moment for the per-depth part, area moment for the rest.
+        let a1 = [
+            s.m1[0] - s.d * rp[0],
+            s.m1[1] - s.d * rp[1],
+            s.m1[2] - s.d * rp[2],
+        ];
+        let a0 = [
+            s.m0[0] - s.area * rp[0],
+            s.m0[1] - s.area * rp[1],
+            s.m0[2] - s.area * rp[2],
+        ];
+        let t1 = cross(a1, sd);
+        let t0 = cross(a0, sa);
+        for c in 0..3 {
+            self.force_n[c] += f[c];
+            self.torque_n_m[c] += t1[c] + t0[c];
+        }
+        self.power_w += f[0] * v[0] + f[1] * v[1] + f[2] * v[2];
+        self.loaded_area_m2 += s.area;
+        self.loaded_facets += facets;
+        f
+    }
+
     fn add(&mut self, o: &Wrench) {
         for c in 0..3 {
             self.force_n[c] += o.force_n[c];
@@ -266,18 +306,15 @@ pub struct KernelScratch {
 /// Sums over the fully submerged facets of one normal class (translation only).
 #[derive(Debug, Clone, Copy, Default)]
 struct ClassAcc {
-    area: f64,
-    m0: [f64; 3],
-    d: f64,
-    m1: [f64; 3],
+    sums: Submerged,
     count: u32,
 }
 
 /// At most this many normal classes use the per-class sums (a plate has six).
 const MAX_CLASSES: usize = 256;
 
-/// Integrals over the submerged part of one facet.
-#[derive(Clone, Copy)]
+/// Integrals over the submerged part of one facet (or of several, summed).
+#[derive(Debug, Clone, Copy, Default)]
 struct Submerged {
     area: f64,
     /// integral(r dA)
@@ -390,9 +427,10 @@ fn chunk_wrench<L: ElementLaw>(
                 }
                 let sd = d[0] + d[1] + d[2];
                 let e = &mut acc[c];
+                e.count += 1;
+                let e = &mut e.sums;
                 e.area += a;
                 e.d += a * sd / 3.0;
-                e.count += 1;
                 for k in 0..3 {
                     e.m0[k] += a * centroid[k];
                     e.m1[k] += a / 12.0
@@ -441,33 +479,7 @@ fn chunk_wrench<L: ElementLaw>(
             (sub, v, es)
         };
         let inv_a = 1.0 / s.area;
-        let sd = es.per_depth;
-        let sa = es.per_area;
-        let f = [
-            sd[0] * s.d + sa[0] * s.area,
-            sd[1] * s.d + sa[1] * s.area,
-            sd[2] * s.d + sa[2] * s.area,
-        ];
-        // Torque: depth-weighted moment for the per-depth part, area moment for the rest.
-        let a1 = [
-            s.m1[0] - s.d * rp[0],
-            s.m1[1] - s.d * rp[1],
-            s.m1[2] - s.d * rp[2],
-        ];
-        let a0 = [
-            s.m0[0] - s.area * rp[0],
-            s.m0[1] - s.area * rp[1],
-            s.m0[2] - s.area * rp[2],
-        ];
-        let t1 = cross(a1, sd);
-        let t0 = cross(a0, sa);
-        for c in 0..3 {
-            w.force_n[c] += f[c];
-            w.torque_n_m[c] += t1[c] + t0[c];
-        }
-        w.power_w += f[0] * v[0] + f[1] * v[1] + f[2] * v[2];
-        w.loaded_area_m2 += s.area;
-        w.loaded_facets += 1;
+        let f = w.add_load(&s, &es, rp, v, 1);
         if let Some(out) = loads.as_deref_mut() {
             let cop = if s.d > 0.0 {
                 [s.m1[0] / s.d, s.m1[1] / s.d, s.m1[2] / s.d]
@@ -493,32 +505,7 @@ fn chunk_wrench<L: ElementLaw>(
             if e.count == 0 {
                 continue;
             }
-            let (sd, sa) = (es.per_depth, es.per_area);
-            let f = [
-                sd[0] * e.d + sa[0] * e.area,
-                sd[1] * e.d + sa[1] * e.area,
-                sd[2] * e.d + sa[2] * e.area,
-            ];
-            let a1 = [
-                e.m1[0] - e.d * rp[0],
-                e.m1[1] - e.d * rp[1],
-                e.m1[2] - e.d * rp[2],
-            ];
-            let a0 = [
-                e.m0[0] - e.area * rp[0],
-                e.m0[1] - e.area * rp[1],
-                e.m0[2] - e.area * rp[2],
-            ];
-            let t1 = cross(a1, sd);
-            let t0 = cross(a0, sa);
-            for k in 0..3 {
-                w.force_n[k] += f[k];
-                w.torque_n_m[k] += t1[k] + t0[k];
-            }
-            let v = fr.v_ref;
-            w.power_w += f[0] * v[0] + f[1] * v[1] + f[2] * v[2];
-            w.loaded_area_m2 += e.area;
-            w.loaded_facets += e.count;
+            w.add_load(&e.sums, &es, rp, fr.v_ref, e.count);
         }
     }
     w

@@ -166,21 +166,4 @@ impl ElementLaw for Li2013 {
     }
 }
 
-impl super::StressLaw for Li2013 {
-    fn name(&self) -> &'static str {
-        "rft"
-    }
-    fn is_resistive(&self) -> bool {
-        true
-    }
-    fn wrench(
-        &self,
-        facets: &crate::kernel::FacetMesh,
-        motion: &crate::kernel::BodyMotion,
-        surface_z_m: f64,
-        scratch: &mut crate::kernel::KernelScratch,
-        per_facet: Option<&mut Vec<crate::kernel::FacetLoad>>,
-    ) -> crate::kernel::Wrench {
-        crate::kernel::integrate(self, facets, motion, surface_z_m, scratch, per_facet)
-    }
-}
+super::stress_law_via_kernel!(Li2013, "rft");

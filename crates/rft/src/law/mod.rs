@@ -13,10 +13,6 @@
 //!
 //! A new law is a new file here and one registration in [`LawKind`].
 
-pub mod agarwal2021;
-pub mod li2013;
-pub mod paper_lumped;
-
 use crate::kernel::{BodyMotion, FacetLoad, FacetMesh, KernelScratch, Wrench};
 
 /// Stress on one leading surface element, exerted by the sand on the body.
@@ -60,6 +56,35 @@ pub trait StressLaw: Send + Sync + std::fmt::Debug {
         per_facet: Option<&mut Vec<FacetLoad>>,
     ) -> Wrench;
 }
+
+/// Implement [`StressLaw`] for a per-element law through the shared facet kernel.
+macro_rules! stress_law_via_kernel {
+    ($law:ty, $name:literal) => {
+        impl $crate::law::StressLaw for $law {
+            fn name(&self) -> &'static str {
+                $name
+            }
+            fn is_resistive(&self) -> bool {
+                true
+            }
+            fn wrench(
+                &self,
+                facets: &$crate::kernel::FacetMesh,
+                motion: &$crate::kernel::BodyMotion,
+                surface_z_m: f64,
+                scratch: &mut $crate::kernel::KernelScratch,
+                per_facet: Option<&mut Vec<$crate::kernel::FacetLoad>>,
+            ) -> $crate::kernel::Wrench {
+                $crate::kernel::integrate(self, facets, motion, surface_z_m, scratch, per_facet)
+            }
+        }
+    };
+}
+pub(crate) use stress_law_via_kernel;
+
+pub mod agarwal2021;
+pub mod li2013;
+pub mod paper_lumped;
 
 /// The registry of laws, by the name a scene uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
