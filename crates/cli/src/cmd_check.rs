@@ -1,9 +1,11 @@
 //! `sandhopper check SCENE`: validate a scene and its meshes without running it.
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::Args;
+use sandhopper_sim::scene::{LawName, LoadedScene, Shape};
+use sandhopper_sim::world::SimWorld;
 use sandhopper_sim::{scene, world};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
 pub struct CheckArgs {
@@ -14,27 +16,89 @@ pub struct CheckArgs {
     pub set: Vec<String>,
 }
 
+/// Load and validate a scene with its overrides and build its world, which imports and checks
+/// its meshes: every input error surfaces here, before anything is written. Returns the scene,
+/// the world and the import notes (warnings start with `warning: `).
+pub fn load_and_build(
+    path: &Path,
+    sets: &[String],
+) -> Result<(LoadedScene, SimWorld, Vec<String>)> {
+    let ls = scene::load(path, sets)?;
+    let mesh_sets: Vec<&str> = sets
+        .iter()
+        .map(String::as_str)
+        .filter(|s| {
+            let key = s.split_once('=').map_or(*s, |(k, _)| k).trim();
+            matches!(
+                key,
+                "stepper.shape" | "stepper.mesh_file" | "stepper.mesh_scale"
+            )
+        })
+        .collect();
+    let built = world::build(&ls);
+    let (w, notes) = if mesh_sets.is_empty() {
+        built?
+    } else {
+        built.with_context(|| format!("--set {}", mesh_sets.join(" --set ")))?
+    };
+    Ok((ls, w, notes))
+}
+
+/// Print import notes: warnings on stderr, the rest on stdout.
+pub fn print_notes(notes: &[String], to_stdout: bool) {
+    for n in notes {
+        if let Some(w) = n.strip_prefix("warning: ") {
+            eprintln!("warning: {w}");
+        } else if to_stdout {
+            println!("note: {n}");
+        } else {
+            eprintln!("note: {n}");
+        }
+    }
+}
+
+pub fn law_name(l: LawName) -> &'static str {
+    match l {
+        LawName::Rft => "rft",
+        LawName::Paper => "paper",
+        LawName::DynamicRft => "dynamic-rft",
+    }
+}
+
+fn vec3(v: [f64; 3]) -> String {
+    format!("[{:.6}, {:.6}, {:.6}]", v[0] + 0.0, v[1] + 0.0, v[2] + 0.0)
+}
+
 pub fn run(a: &CheckArgs) -> Result<()> {
-    let ls = scene::load(&a.scene, &a.set)?;
-    let (w, notes) = world::build(&ls)?;
+    let (ls, w, notes) = load_and_build(&a.scene, &a.set)?;
+    let sc = &ls.scene;
+    println!("scene {} ({}): valid", a.scene.display(), sc.scene.name);
     println!(
-        "scene {} ({}): valid",
-        a.scene.display(),
-        ls.scene.scene.name
+        "law {}, coefficients {}, zeta {}, surface at z = {} m",
+        law_name(sc.medium.law),
+        sc.medium.coefficients,
+        sc.medium.zeta,
+        w.surface_z_m
     );
-    println!(
-        "law {:?}, zeta {}, surface at z = {} m",
-        ls.scene.medium.law, ls.scene.medium.zeta, w.surface_z_m
-    );
+    if sc.stepper.shape == Shape::Mesh
+        && let Some(f) = &sc.stepper.mesh_file
+    {
+        println!(
+            "stepper mesh {} (scale {})",
+            ls.base_dir().join(f).display(),
+            sc.stepper.mesh_scale
+        );
+    }
+    println!("bodies {}", w.bodies.len());
     for b in &w.bodies {
         let (lo, hi) = b.mesh.bounding_box();
         println!(
-            "{:<8} {} facets, {} vertices, mass {} kg, centre of mass {:?} m, bounding box {:.4} x {:.4} x {:.4} m{}",
+            "{:<8} {} facets, {} vertices, mass {} kg, centre of mass {} m, bounding box {:.4} x {:.4} x {:.4} m{}",
             b.role.name(),
             b.mesh.triangles.len(),
             b.mesh.vertices.len(),
             b.mass_kg,
-            b.local_com_m,
+            vec3(b.local_com_m),
             hi[0] - lo[0],
             hi[1] - lo[1],
             hi[2] - lo[2],
@@ -56,8 +120,6 @@ pub fn run(a: &CheckArgs) -> Result<()> {
             s.stiffness_n_per_m, s.damping_n_s_per_m, s.lock_at_natural_length
         );
     }
-    for n in notes {
-        println!("note: {n}");
-    }
+    print_notes(&notes, true);
     Ok(())
 }

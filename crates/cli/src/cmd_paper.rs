@@ -4,7 +4,7 @@ use crate::exit::input;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use sandhopper_paper::{
-    HopResult, HopperParams, SandLaw, SolverOptions, experiment_table2, simulate,
+    HopResult, HopperParams, ParamKey, SandLaw, SolverOptions, experiment_table2, simulate,
 };
 use sandhopper_plot::{Line, LinePlot, Markers};
 use serde::Serialize;
@@ -33,15 +33,42 @@ impl LawArg {
     }
 }
 
+/// Which model runs the Table 2 angles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Engine {
+    /// The paper's reduced two-mass model only.
+    Reduced,
+    /// The 3-D sandbox (rapier bodies, per-facet RFT) beside the reduced model.
+    #[value(name = "3d")]
+    ThreeD,
+}
+
 #[derive(Debug, Args)]
 pub struct PaperArgs {
-    /// Sand law of the reduced model.
-    #[arg(long, value_enum, default_value = "paper")]
-    pub law: LawArg,
+    /// Sand law [default: paper; with --engine 3d, the scene's `medium.law`]. With --engine
+    /// 3d, `paper` sets the scene's `medium.law=paper` and `resistive` sets `medium.law=rft`.
+    #[arg(long, value_enum)]
+    pub law: Option<LawArg>,
+    /// `reduced`: the paper's reduced model; `3d`: the 3-D sandbox at the seven angles
+    /// (`stepper.slope_deg` set per angle), beside the reduced model with the same law.
+    #[arg(long, value_enum, default_value = "reduced")]
+    pub engine: Engine,
+    /// Scene of --engine 3d [default: scenes/paper_vertical.toml]. The reduced model beside it
+    /// takes the scene's masses, spring, plate, sinkage, zeta and coefficients.
+    #[arg(long, value_name = "SCENE")]
+    pub scene: Option<PathBuf>,
+    /// Override a value of the --engine 3d scene: --scene-set solver.dt_contact_s=5e-5
+    /// (repeatable).
+    #[arg(long = "scene-set", value_name = "KEY=VALUE")]
+    pub scene_set: Vec<String>,
+    /// Angles run at once with --engine 3d (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
     /// Scaling factor of the medium (Table 1: 2.0).
     #[arg(long)]
     pub zeta: Option<f64>,
-    /// Override a Table 1 parameter by CSV name or symbol: --set ks=1200 (repeatable).
+    /// Override a Table 1 parameter by CSV name or symbol: --set ks=1200 (repeatable). With
+    /// --engine 3d it sets the matching scene key (ks: hopper.spring_stiffness_n_per_m, ...).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
     /// Print JSON.
@@ -109,13 +136,26 @@ fn hop(p: &HopperParams, slope: f64, law: SandLaw, history: bool) -> Result<HopR
     simulate(&p, law, &opts).with_context(|| format!("slope {slope} deg"))
 }
 
+impl PaperArgs {
+    /// The law of the reduced engine (default `paper`).
+    fn reduced_law(&self) -> LawArg {
+        self.law.unwrap_or(LawArg::Paper)
+    }
+}
+
 pub fn run(a: &PaperArgs) -> Result<()> {
+    if a.engine == Engine::ThreeD {
+        return run_3d(a);
+    }
+    if a.scene.is_some() || !a.scene_set.is_empty() || a.jobs.is_some() {
+        return Err(input("--scene, --scene-set and --jobs need --engine 3d"));
+    }
     let p = params(a)?;
     let table = experiment_table2();
     let mut cases = Vec::new();
     let mut results = Vec::new();
     for m in &table {
-        let r = hop(&p, m.slope_deg, a.law.law(), a.history.is_some())?;
+        let r = hop(&p, m.slope_deg, a.reduced_law().law(), a.history.is_some())?;
         cases.push(Case {
             slope_deg: m.slope_deg,
             max_body_rise_m: r.max_body_rise_m,
@@ -138,7 +178,7 @@ pub fn run(a: &PaperArgs) -> Result<()> {
         (d.iter().map(|x| x * x).sum::<f64>() / d.len().max(1) as f64).sqrt()
     };
     let report = Report {
-        law: a.law.name(),
+        law: a.reduced_law().name(),
         zeta: p.zeta,
         rms_error_m: rms(&|_| true),
         rms_error_25_90_m: rms(&|c| c.slope_deg >= 25.0),
@@ -205,7 +245,7 @@ fn plot(
     let laws: Vec<LawArg> = if a.both {
         vec![LawArg::Paper, LawArg::Resistive]
     } else {
-        vec![a.law]
+        vec![a.reduced_law()]
     };
     let mut lines = Vec::new();
     for law in laws {
@@ -232,6 +272,283 @@ fn plot(
             points: table
                 .iter()
                 .map(|m| (m.slope_deg, m.mean_m, m.sd_m))
+                .collect(),
+        }],
+    };
+    sandhopper_plot::line_plot(path, &fig)?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------------
+// --engine 3d: the 3-D sandbox at the Table 2 angles, beside the reduced model.
+
+/// The scene key of a Table 1 parameter (`--set` with --engine 3d).
+fn scene_key(k: ParamKey) -> Option<&'static str> {
+    Some(match k {
+        ParamKey::Gravity => "world.gravity_m_per_s2",
+        ParamKey::BodyMass => "body.mass_kg",
+        ParamKey::StepperMass => "stepper.mass_kg",
+        ParamKey::SpringStiffness => "hopper.spring_stiffness_n_per_m",
+        ParamKey::Damping => "hopper.damping_n_s_per_m",
+        ParamKey::Precompression => "hopper.precompression_m",
+        ParamKey::InitialSinkage => "stepper.initial_sinkage_m",
+        ParamKey::StepperWidth => "stepper.width_m",
+        ParamKey::StepperHeight => "stepper.height_m",
+        ParamKey::StepperThickness => "stepper.thickness_m",
+        ParamKey::Zeta => "medium.zeta",
+        ParamKey::Slope => return None,
+    })
+}
+
+/// The scene overrides of --engine 3d (before the per-angle slope).
+fn scene_overrides(a: &PaperArgs) -> Result<Vec<String>> {
+    let mut o = a.scene_set.clone();
+    for s in &a.set {
+        let (k, v) = s
+            .split_once('=')
+            .ok_or_else(|| input(format!("--set {s}: expected NAME=VALUE, e.g. ks=1200")))?;
+        let key = ParamKey::parse(k.trim()).ok_or_else(|| {
+            input(format!(
+                "--set {s}: unknown hopper parameter `{}`; allowed keys: {}",
+                k.trim(),
+                ParamKey::allowed_keys()
+            ))
+        })?;
+        let sk = scene_key(key).ok_or_else(|| {
+            input(format!(
+                "--set {s}: the slope is set per Table 2 angle by --engine 3d"
+            ))
+        })?;
+        o.push(format!("{sk}={}", v.trim()));
+    }
+    if let Some(z) = a.zeta {
+        o.push(format!("medium.zeta={z}"));
+    }
+    match a.law {
+        Some(LawArg::Paper) => o.push("medium.law=paper".into()),
+        Some(LawArg::Resistive) => o.push("medium.law=rft".into()),
+        None => {}
+    }
+    Ok(o)
+}
+
+/// The reduced model's parameters read from a hopper scene.
+fn params_of_scene(ls: &sandhopper_sim::scene::LoadedScene) -> Result<HopperParams> {
+    let sc = &ls.scene;
+    let (Some(body), Some(h)) = (&sc.body, &sc.hopper) else {
+        return Err(input(format!(
+            "{}: --engine 3d needs a hopper scene ([body] and [hopper]), like scenes/paper_vertical.toml",
+            ls.path.display()
+        )));
+    };
+    if sc.stepper.shape != sandhopper_sim::scene::Shape::Plate {
+        return Err(input(format!(
+            "{}: --engine 3d needs a plate stepper (the reduced model is a flat plate)",
+            ls.path.display()
+        )));
+    }
+    let mut p = HopperParams::table1();
+    p.g_m_per_s2 = sc.world.gravity_m_per_s2;
+    p.body_mass_kg = body.mass_kg;
+    p.stepper_mass_kg = sc.stepper.mass_kg;
+    p.spring_stiffness_n_per_m = h.spring_stiffness_n_per_m;
+    p.damping_n_s_per_m = h.damping_n_s_per_m;
+    p.precompression_m = h.precompression_m;
+    p.initial_sinkage_m = sc.stepper.initial_sinkage_m;
+    p.stepper_width_m = sc.stepper.width_m;
+    p.stepper_height_m = sc.stepper.height_m;
+    p.stepper_thickness_m = sc.stepper.thickness_m;
+    p.zeta = sc.medium.zeta;
+    p.coefficients = sc.coefficients(&ls.path)?;
+    p.validate()
+        .with_context(|| format!("{}: reduced-model parameters", ls.path.display()))?;
+    Ok(p)
+}
+
+#[derive(Debug, Serialize)]
+struct Case3d {
+    slope_deg: f64,
+    rise_3d_m: f64,
+    rise_reduced_m: f64,
+    experiment_mean_m: f64,
+    experiment_sd_m: f64,
+    max_sinkage_3d_m: f64,
+    max_sinkage_reduced_m: f64,
+    complete_3d: bool,
+    stop_reason_3d: String,
+    error_3d: Option<String>,
+}
+
+#[derive(Debug, Serialize)]
+struct Report3d {
+    engine: &'static str,
+    scene: String,
+    law_3d: String,
+    law_reduced: &'static str,
+    zeta: f64,
+    cases: Vec<Case3d>,
+    rms_error_3d_m: f64,
+    rms_error_reduced_m: f64,
+}
+
+fn run_3d(a: &PaperArgs) -> Result<()> {
+    use rayon::prelude::*;
+    use sandhopper_sim::scene::LawName;
+    if a.both || a.history.is_some() {
+        return Err(input(
+            "--both and --history are for the reduced engine; --engine 3d compares one law",
+        ));
+    }
+    let scene_path = a
+        .scene
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("scenes/paper_vertical.toml"));
+    let overrides = scene_overrides(a)?;
+    let base = sandhopper_sim::scene::load(&scene_path, &overrides)?;
+    let p = params_of_scene(&base)?;
+    let (law_3d, law_reduced) = match base.scene.medium.law {
+        LawName::Paper => ("paper", LawArg::Paper),
+        LawName::Rft => ("rft", LawArg::Resistive),
+        LawName::DynamicRft => ("dynamic-rft", LawArg::Resistive),
+    };
+    let table = experiment_table2();
+    // Validate every angle's scene before running any.
+    let scenes = table
+        .iter()
+        .map(|m| {
+            let mut o = overrides.clone();
+            o.push(format!("stepper.slope_deg={}", m.slope_deg));
+            sandhopper_sim::scene::load(&scene_path, &o)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.jobs.unwrap_or(0))
+        .build()
+        .context("cannot start the worker threads")?;
+    let t0 = std::time::Instant::now();
+    let runs = pool.install(|| {
+        scenes
+            .par_iter()
+            .map(|ls| sandhopper_sim::run::run(ls, sandhopper_sim::run::RunOptions::default()))
+            .collect::<Vec<_>>()
+    });
+    let wall = t0.elapsed();
+    let mut cases = Vec::new();
+    let mut numerical = 0usize;
+    for (m, r) in table.iter().zip(runs) {
+        let r = r?;
+        let red = hop(&p, m.slope_deg, law_reduced.law(), false)?;
+        if r.error.as_ref().is_some_and(|e| e.is_numerical()) {
+            numerical += 1;
+        }
+        cases.push(Case3d {
+            slope_deg: m.slope_deg,
+            rise_3d_m: r.summary.max_body_rise_m,
+            rise_reduced_m: red.max_body_rise_m,
+            experiment_mean_m: m.mean_m,
+            experiment_sd_m: m.sd_m,
+            max_sinkage_3d_m: r.summary.max_sinkage_m,
+            max_sinkage_reduced_m: red.max_sinkage_m,
+            complete_3d: r.summary.complete && r.error.is_none(),
+            stop_reason_3d: r.summary.stop_reason.clone(),
+            error_3d: r.error.map(|e| e.to_string()),
+        });
+    }
+    let rms = |f: &dyn Fn(&Case3d) -> f64| {
+        let n = cases.len().max(1) as f64;
+        (cases
+            .iter()
+            .map(|c| (f(c) - c.experiment_mean_m).powi(2))
+            .sum::<f64>()
+            / n)
+            .sqrt()
+    };
+    let report = Report3d {
+        engine: "3d",
+        scene: scene_path.display().to_string(),
+        law_3d: law_3d.into(),
+        law_reduced: law_reduced.name(),
+        zeta: p.zeta,
+        rms_error_3d_m: rms(&|c| c.rise_3d_m),
+        rms_error_reduced_m: rms(&|c| c.rise_reduced_m),
+        cases,
+    };
+    if let Some(path) = &a.plot {
+        plot_3d(path, &report)?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!(
+            "3-D sandbox ({}, law {}) beside the reduced model (law {}), zeta {}",
+            report.scene, report.law_3d, report.law_reduced, report.zeta
+        );
+        println!(
+            "{:>9}  {:>11}  {:>14}  {:>18}",
+            "slope deg", "3-D rise m", "reduced rise m", "measured m"
+        );
+        for c in &report.cases {
+            println!(
+                "{:>9}  {:>11.4}{}  {:>14.4}  {:>9.3} +- {:<6.4}",
+                c.slope_deg,
+                c.rise_3d_m,
+                if c.complete_3d { " " } else { "*" },
+                c.rise_reduced_m,
+                c.experiment_mean_m,
+                c.experiment_sd_m
+            );
+        }
+        println!(
+            "rms difference to the measurements: 3-D {:.4} m, reduced {:.4} m (seven angles)",
+            report.rms_error_3d_m, report.rms_error_reduced_m
+        );
+        if report.cases.iter().any(|c| !c.complete_3d) {
+            println!("* 3-D run incomplete (see stderr)");
+        }
+    }
+    for c in &report.cases {
+        if let Some(e) = &c.error_3d {
+            eprintln!("slope {} deg: {e}", c.slope_deg);
+        }
+    }
+    eprintln!(
+        "{} 3-D runs in {:.2} s wall",
+        report.cases.len(),
+        wall.as_secs_f64()
+    );
+    if numerical > 0 {
+        return Err(anyhow::Error::new(crate::exit::NumericalError(format!(
+            "{numerical} of the 3-D runs went numerically wrong"
+        ))));
+    }
+    Ok(())
+}
+
+fn plot_3d(path: &std::path::Path, r: &Report3d) -> Result<()> {
+    let pts = |f: &dyn Fn(&Case3d) -> f64| r.cases.iter().map(|c| (c.slope_deg, f(c))).collect();
+    let fig = LinePlot {
+        title: "Hop height against stepper angle: 3-D sandbox and reduced model".into(),
+        x_label: "stepper angle phi [deg]".into(),
+        y_label: "maximum body rise [m]".into(),
+        x_range: Some((0.0, 90.0)),
+        y_range: None,
+        lines: vec![
+            Line {
+                name: format!("3-D sandbox, {} law (zeta {})", r.law_3d, r.zeta),
+                points: pts(&|c| c.rise_3d_m),
+            },
+            Line {
+                name: format!("reduced model, {} law", r.law_reduced),
+                points: pts(&|c| c.rise_reduced_m),
+            },
+        ],
+        markers: vec![Markers {
+            name: "experiment (Table 2, mean +- sd)".into(),
+            points: r
+                .cases
+                .iter()
+                .map(|c| (c.slope_deg, c.experiment_mean_m, c.experiment_sd_m))
                 .collect(),
         }],
     };

@@ -4,7 +4,7 @@ use crate::exit::NumericalError;
 use anyhow::{Context, Result};
 use clap::Args;
 use sandhopper_sim::run::{RunOptions, RunResult, Summary};
-use sandhopper_sim::{output, run, scene};
+use sandhopper_sim::{SimError, output, run};
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
@@ -25,7 +25,27 @@ pub struct RunArgs {
 }
 
 pub fn run(a: &RunArgs) -> Result<()> {
-    let ls = scene::load(&a.scene, &a.set)?;
+    // Everything the user gave is checked (scene, overrides, meshes, --out) before any file
+    // or directory is created.
+    let (ls, world, notes) = crate::cmd_check::load_and_build(&a.scene, &a.set)?;
+    drop(world);
+    crate::cmd_check::print_notes(
+        &notes
+            .iter()
+            .filter(|n| n.starts_with("warning: "))
+            .cloned()
+            .collect::<Vec<_>>(),
+        false,
+    );
+    if let Some(dir) = &a.out {
+        if dir.exists() && !dir.is_dir() {
+            return Err(crate::exit::input(format!(
+                "--out {}: exists and is not a directory; allowed: a directory (created if missing)",
+                dir.display()
+            )));
+        }
+        output::prepare_dir(dir).with_context(|| format!("--out {}", dir.display()))?;
+    }
     let t0 = std::time::Instant::now();
     let mut recorder = crate::viz_args::recorder(&a.viz, &ls)?;
     let result = run::run(
@@ -40,17 +60,50 @@ pub fn run(a: &RunArgs) -> Result<()> {
     )?;
     crate::viz_args::finish(recorder)?;
     let wall = t0.elapsed();
-    report(a, &result)?;
+    let written = report(a, &result);
     eprintln!(
         "{} steps, {:.3} s simulated, {:.3} s wall",
         result.summary.steps,
         result.summary.end_time_s,
         wall.as_secs_f64()
     );
-    if let Some(e) = result.error {
-        return Err(anyhow::Error::new(NumericalError(e.to_string())));
+    match (result.error, written) {
+        (None, written) => written,
+        (Some(e), written) => {
+            let outputs = match (&a.out, &written) {
+                (Some(dir), Ok(())) => format!(
+                    "Outputs up to this point: {} and {} (\"complete\": false)",
+                    dir.join("history.csv").display(),
+                    dir.join("summary.json").display()
+                ),
+                (Some(_), Err(w)) => format!(
+                    "The outputs could not be written: {}",
+                    crate::exit::message(w)
+                ),
+                (None, _) => {
+                    "No outputs: rerun with --out DIR to keep the history up to this point".into()
+                }
+            };
+            Err(anyhow::Error::new(NumericalError(numerical_message(
+                &e, &outputs,
+            ))))
+        }
     }
-    Ok(())
+}
+
+/// One message for a run that went wrong: when, which body, what, a hint, where the outputs are.
+fn numerical_message(e: &SimError, outputs: &str) -> String {
+    match e {
+        SimError::Numerical {
+            t_s,
+            body,
+            quantity,
+            hint,
+        } => format!(
+            "the run went wrong at t = {t_s:.6} s: {body}: {quantity}. Hint: {hint}. {outputs}"
+        ),
+        other => format!("{other}. {outputs}"),
+    }
 }
 
 fn report(a: &RunArgs, r: &RunResult) -> Result<()> {

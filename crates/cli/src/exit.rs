@@ -41,7 +41,7 @@ pub fn finish(result: anyhow::Result<()>) -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", message(&e));
             let code = if e.chain().any(|c| c.is::<NumericalError>()) {
                 3
             } else if e.chain().any(|c| c.is::<InputError>()) || is_input(&e) {
@@ -52,6 +52,23 @@ pub fn finish(result: anyhow::Result<()>) -> ExitCode {
             ExitCode::from(code)
         }
     }
+}
+
+/// The error and its causes on one line, each cause once: library errors often repeat their
+/// source in their own message (`{source}` with `#[source]`), which `{:#}` would print twice.
+pub fn message(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if text.is_empty() || out.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out
 }
 
 /// Library errors that are the user's input are classified here.

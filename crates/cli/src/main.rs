@@ -4,6 +4,7 @@ mod cmd_alpha;
 mod cmd_check;
 mod cmd_paper;
 mod cmd_run;
+mod cmd_sweep;
 mod exit;
 mod viz_args;
 
@@ -28,6 +29,10 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Validate a scene and its meshes without running it.
     Check(cmd_check::CheckArgs),
+    /// Run a scene over a grid of parameter values (in parallel, resumable, shardable).
+    Sweep(cmd_sweep::SweepArgs),
+    /// Join the shard directories of one sweep into one results.csv/json.
+    SweepMerge(cmd_sweep::SweepMergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +42,8 @@ fn main() -> ExitCode {
         Command::Paper(a) => cmd_paper::run(&a),
         Command::Run(a) => cmd_run::run(&a),
         Command::Check(a) => cmd_check::run(&a),
+        Command::Sweep(a) => cmd_sweep::run(&a),
+        Command::SweepMerge(a) => cmd_sweep::merge(&a),
     };
     exit::finish(result)
 }

@@ -24,13 +24,18 @@ fn hop(slope: f64) -> f64 {
         "stepper.subdivisions=[16,12]".to_string(),
     ];
     let ls = scene::load(&scene_path(), &sets).unwrap();
-    run(&ls, RunOptions::default()).unwrap().summary.max_body_rise_m
+    run(&ls, RunOptions::default())
+        .unwrap()
+        .summary
+        .max_body_rise_m
 }
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("hop");
     g.sample_size(10);
-    g.bench_function("paper_hop_45deg_rft_880_facets", |b| b.iter(|| black_box(hop(45.0))));
+    g.bench_function("paper_hop_45deg_rft_880_facets", |b| {
+        b.iter(|| black_box(hop(45.0)))
+    });
     g.bench_function("table2_seven_angles_parallel", |b| {
         b.iter(|| {
             let r: Vec<f64> = [90.0, 75.0, 60.0, 45.0, 30.0, 25.0, 20.0]

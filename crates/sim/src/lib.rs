@@ -21,6 +21,7 @@ pub mod output;
 pub mod recorder;
 pub mod run;
 pub mod scene;
+pub mod sweep;
 pub mod world;
 
 use std::path::PathBuf;

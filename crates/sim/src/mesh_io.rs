@@ -923,12 +923,14 @@ fn finish(path: &Path, raw: RawMesh, opts: &MeshImportOptions) -> Result<Importe
     );
     if diag > MAX_PLAUSIBLE_DIAGONAL_M {
         warnings.push(format!(
-            "the mesh spans {span} (diagonal {} m, more than {MAX_PLAUSIBLE_DIAGONAL_M} m); was it in millimetres? set scale = 0.001",
+            "`{}`: the mesh spans {span} (diagonal {} m, more than {MAX_PLAUSIBLE_DIAGONAL_M} m); was it in millimetres? set scale = 0.001 (stepper.mesh_scale in a scene)",
+            path.display(),
             fmt_num(diag)
         ));
     } else if diag < MIN_PLAUSIBLE_DIAGONAL_M {
         warnings.push(format!(
-            "the mesh spans {span} (diagonal {} m, less than 1 mm); is the scale right? (scale = {scale} was applied)",
+            "`{}`: the mesh spans {span} (diagonal {} m, less than 1 mm); is the scale right? (scale = {scale} was applied: stepper.mesh_scale in a scene)",
+            path.display(),
             fmt_num(diag)
         ));
     }

@@ -1,17 +1,24 @@
 //! Outputs written atomically: to a temporary file in the same directory, then renamed, so a
 //! killed run never leaves a truncated CSV or JSON behind.
+//!
+//! The temporary file is a hidden dot-file next to the target, `.NAME.tmp-PID-N` (PID of the
+//! writing process, N a counter within it). It is removed on any error; only a process killed
+//! between creating and renaming it can leave one behind, and nothing reads such files.
+//!
+//! [`write_run`] removes a stale `summary.json` first and writes it last: when `summary.json`
+//! exists, the `history.csv` beside it is the one of the same run.
 
 use crate::SimError;
 use crate::run::{HistoryRow, Summary};
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Write `bytes` to `path` through a temporary file and a rename.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SimError> {
-    let err = |reason: String| SimError::Output {
-        path: path.to_path_buf(),
-        reason,
-    };
+/// Distinguishes temporary files of one process (threads may write at the same time).
+static TMP_COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// The temporary name [`write_atomic`] uses for `path`: `.NAME.tmp-PID-N` in the same directory.
+pub fn temp_path(path: &Path) -> PathBuf {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -20,16 +27,41 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SimError> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let n = TMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+    dir.join(format!(".{name}.tmp-{}-{n}", std::process::id()))
+}
+
+/// Whether `name` is a temporary name of [`write_atomic`] (for cleaning up after a kill).
+pub fn is_temp_name(name: &str) -> bool {
+    name.starts_with('.') && name.contains(".tmp-")
+}
+
+/// Write `bytes` to `path` through a temporary file and a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SimError> {
+    let err = |reason: String| SimError::Output {
+        path: path.to_path_buf(),
+        reason,
+    };
+    if path.is_dir() {
+        return Err(err("it is a directory".into()));
+    }
+    let tmp = temp_path(path);
     let result = (|| -> std::io::Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
         f.sync_all()?;
+        drop(f);
         std::fs::rename(&tmp, path)
     })();
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
         return Err(err(e.to_string()));
+    }
+    // Make the rename itself durable where directories can be synced (best effort).
+    if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty())
+        && let Ok(d) = std::fs::File::open(dir)
+    {
+        let _ = d.sync_all();
     }
     Ok(())
 }
@@ -120,16 +152,38 @@ pub fn history_csv(rows: &[HistoryRow]) -> String {
     s
 }
 
-/// Write `history.csv` and `summary.json` into `dir` (created if missing).
+/// Write `history.csv` and then `summary.json` into `dir` (created if missing), each atomically.
 pub fn write_run(dir: &Path, summary: &Summary, rows: &[HistoryRow]) -> Result<(), SimError> {
-    std::fs::create_dir_all(dir).map_err(|e| SimError::Output {
-        path: dir.to_path_buf(),
-        reason: e.to_string(),
-    })?;
-    write_atomic(&dir.join("history.csv"), history_csv(rows).as_bytes())?;
+    prepare_dir(dir)?;
+    let summary_path = dir.join("summary.json");
     let json = serde_json::to_string_pretty(summary).map_err(|e| SimError::Output {
-        path: dir.join("summary.json"),
+        path: summary_path.clone(),
         reason: e.to_string(),
     })?;
-    write_atomic(&dir.join("summary.json"), format!("{json}\n").as_bytes())
+    // A summary from an earlier run must not sit beside this run's history.
+    match std::fs::remove_file(&summary_path) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => {
+            return Err(SimError::Output {
+                path: summary_path,
+                reason: e.to_string(),
+            });
+        }
+    }
+    write_atomic(&dir.join("history.csv"), history_csv(rows).as_bytes())?;
+    write_atomic(&summary_path, format!("{json}\n").as_bytes())
+}
+
+/// Create the output directory `dir` (and its parents) if missing; refuse a path that exists
+/// and is not a directory. Call it before a long run to fail early.
+pub fn prepare_dir(dir: &Path) -> Result<(), SimError> {
+    let err = |reason: String| SimError::Output {
+        path: dir.to_path_buf(),
+        reason,
+    };
+    if dir.exists() && !dir.is_dir() {
+        return Err(err("it exists and is not a directory".into()));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| err(e.to_string()))
 }

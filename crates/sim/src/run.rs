@@ -360,6 +360,7 @@ fn simulate(
     let mut drag_sum = [0.0f64; 3];
     let mut drag_time = 0.0f64;
     let mut error: Option<SimError> = None;
+    let mut lock_step: Option<u64> = None;
     let mut stop_reason = String::from("t_max_s reached");
     let mut complete = true;
     let motion = sc.motion.clone();
@@ -511,19 +512,24 @@ fn simulate(
         for l in &loads {
             books.sand_work_j += l.work_j;
         }
+
         if let (Some(s), Some(ss)) = (&w.spring, spring_state(w))
-            && !s.locked {
-                books.damper_j += s.damping_n_s_per_m * ss.rel_velocity_m_per_s.powi(2) * dt;
-                if s.lock_at_natural_length && ss.deflection_m >= 0.0 {
-                    // Lock: the relative velocity along the axis is removed (momentum
-                    // conserved); the spring's remaining energy goes with it.
-                    books.lock_loss_j += 0.5 * ss.rel_velocity_m_per_s.powi(2) / ss.inv_mass
-                        + 0.5 * s.stiffness_n_per_m * ss.deflection_m.powi(2);
-                    let x = ss.deflection_m;
-                    world::lock_spring(&mut w.phys, w.spring.as_mut(), x);
-                    release_time = Some(t);
-                }
+            && !s.locked
+        {
+            books.damper_j += s.damping_n_s_per_m * ss.rel_velocity_m_per_s.powi(2) * dt;
+            if s.lock_at_natural_length && ss.deflection_m >= 0.0 {
+                // Lock: the relative velocity along the axis is removed (momentum
+                // conserved) by the joint limit, which engages within the next two steps
+                // (a rapier limit bites once reached); the spring's remaining energy goes
+                // with it.
+                books.lock_loss_j += 0.5 * ss.rel_velocity_m_per_s.powi(2) / ss.inv_mass
+                    + 0.5 * s.stiffness_n_per_m * ss.deflection_m.powi(2);
+                lock_step = Some(step);
+                let x = ss.deflection_m;
+                world::lock_spring(&mut w.phys, w.spring.as_mut(), x);
+                release_time = Some(t);
             }
+        }
         books.kinetic_j = ke(w);
         books.potential_j = pe(w) - pe0;
         books.spring_now_j = spring_energy(w);
@@ -580,15 +586,19 @@ fn simulate(
         prev_vz = vz;
         prev_z = com.z;
         if let Some(m) = &motion
-            && t > m.average_from_s {
-                for c in 0..3 {
-                    drag_sum[c] += loads[0].force_n[c] * dt;
-                }
-                drag_time += dt;
+            && t > m.average_from_s
+        {
+            for c in 0..3 {
+                drag_sum[c] += loads[0].force_n[c] * dt;
             }
+            drag_time += dt;
+        }
 
         // Guard.
-        if let Some(e) = guard(w, t, &books, energy_scale, &loads) {
+        // The lock's loss is booked when it is decided and realised by the limit over the
+        // next steps: the energy check waits for it.
+        let settling_lock = lock_step.is_some_and(|s0| step < s0 + LOCK_GRACE_STEPS);
+        if let Some(e) = guard(w, t, &books, energy_scale, &loads, !settling_lock) {
             error = Some(e);
         }
     }
@@ -685,8 +695,12 @@ fn failed(ls: &LoadedScene, coupling: &Coupling, notes: &[String], why: &str) ->
 
 /// Limits of a sensible run.
 const MAX_DISTANCE_M: f64 = 1e4;
-const MAX_SPEED_M_PER_S: f64 = 1e3;
+/// Below rapier's own clamp of linear speeds (400 m/s), so that the guard fires first.
+const MAX_SPEED_M_PER_S: f64 = 300.0;
 const MAX_DEPTH_M: f64 = 10.0;
+
+/// Steps after the lock during which the energy check waits for the limit to engage.
+const LOCK_GRACE_STEPS: u64 = 5;
 
 fn guard(
     w: &SimWorld,
@@ -694,6 +708,7 @@ fn guard(
     books: &EnergyBooks,
     scale: f64,
     loads: &[SandLoad],
+    check_energy: bool,
 ) -> Option<SimError> {
     let hint =
         "reduce solver.dt_contact_s (and solver.dt_flight_s), or check masses and stiffnesses";
@@ -728,12 +743,17 @@ fn guard(
         }
         let _ = Role::Body;
     }
-    if !books.residual_j.is_finite() || books.residual_j > 0.25 * scale {
+    if !books.residual_j.is_finite() || (check_energy && books.residual_j.abs() > 0.25 * scale) {
+        let how = if books.residual_j < 0.0 {
+            "vanished"
+        } else {
+            "grew"
+        };
         return Some(SimError::Numerical {
             t_s: t,
             body: "system".into(),
             quantity: format!(
-                "energy grew beyond its books: residual {:.4e} J against a scale of {:.4e} J",
+                "energy {how} beyond its books: residual {:.4e} J against a scale of {:.4e} J",
                 books.residual_j, scale
             ),
             hint: hint.into(),

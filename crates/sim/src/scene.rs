@@ -411,54 +411,389 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<LoadedScene, SimError> 
 }
 
 /// Parse scene text (named `path` in messages), apply overrides, validate.
+///
+/// Every error names the file (with line and column when the value is in it) or the `--set`
+/// argument it came from, the key, and what is allowed.
 pub fn parse(text: &str, path: &Path, overrides: &[String]) -> Result<LoadedScene, SimError> {
+    // The document with the spans of its keys and values, for messages.
+    let doc = toml::de::DeTable::parse(text).map_err(|e| syntax_error(path, text, &e))?;
+    let doc = doc.get_ref();
+    check_structure(path, text, doc)?;
     // First the file as written, so that errors carry its line and column.
-    let _: Scene = toml::from_str(text).map_err(|e| toml_error(path, text, &e))?;
-    let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(path, text, &e))?;
-    for o in overrides {
-        apply_override(&mut table, o)?;
+    let mut scene: Scene = toml::from_str(text).map_err(|e| de_error(path, text, doc, &e))?;
+    if !overrides.is_empty() {
+        let mut table: toml::Table =
+            toml::from_str(text).map_err(|e| de_error(path, text, doc, &e))?;
+        // One at a time, so that a value of the wrong type is blamed on its own `--set`.
+        for o in overrides {
+            let (section, key) = apply_override(&mut table, o)?;
+            scene = Scene::deserialize(toml::Value::Table(table.clone()))
+                .map_err(|e| override_de_error(o, &section, &key, &e))?;
+        }
     }
-    let scene: Scene = if overrides.is_empty() {
-        toml::from_str(text).map_err(|e| toml_error(path, text, &e))?
-    } else {
-        Scene::deserialize(toml::Value::Table(table)).map_err(|e| SimError::Override {
-            spec: overrides.join(" "),
-            reason: e.message().to_string(),
-        })?
-    };
-    scene.validate(path)?;
+    scene
+        .validate(path)
+        .map_err(|e| locate_value_error(e, path, text, doc, overrides))?;
     Ok(LoadedScene {
         scene,
         path: path.to_path_buf(),
     })
 }
 
-fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> SimError {
-    let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((0, 0));
+/// A TOML syntax error (the document does not parse).
+fn syntax_error(path: &Path, text: &str, e: &toml::de::Error) -> SimError {
+    let span = e.span();
+    let (line, column) = span
+        .as_ref()
+        .map(|s| line_col(text, s.start))
+        .unwrap_or((0, 0));
+    let mut reason = format!("TOML syntax error: {}", e.message().trim());
+    if let Some(s) = &span {
+        let what = text.get(s.clone()).unwrap_or("").trim();
+        if reason.ends_with("duplicate key") && !what.is_empty() && what.len() <= 60 {
+            reason.push_str(&format!(" `{what}` (each key and section may appear once)"));
+        }
+    }
+    if let Some(l) = text.lines().nth(line.saturating_sub(1)) {
+        let l = l.trim();
+        if line > 0 && !l.is_empty() && l.chars().count() <= 80 {
+            reason.push_str(&format!(", in `{l}`"));
+        }
+    }
     SimError::SceneSyntax {
         path: path.to_path_buf(),
         line,
         column,
-        reason: e.message().trim().to_string(),
+        reason,
+    }
+}
+
+/// Sections must be known and be tables (`[stepper]`, not `stepper = 5` or `[[stepper]]`).
+fn check_structure(path: &Path, text: &str, doc: &toml::de::DeTable<'_>) -> Result<(), SimError> {
+    for (k, v) in doc.iter() {
+        let name = k.get_ref().as_ref();
+        let (line, column) = line_col(text, k.span().start);
+        let err = |reason: String| SimError::SceneSyntax {
+            path: path.to_path_buf(),
+            line,
+            column,
+            reason,
+        };
+        if !SETTABLE_SECTIONS.contains(&name) {
+            let what = if v.get_ref().is_table() {
+                format!("unknown section `{name}`")
+            } else {
+                format!("unknown top-level key `{name}` (keys go inside a section)")
+            };
+            return Err(err(format!(
+                "{what}; allowed sections: {}",
+                SETTABLE_SECTIONS.join(", ")
+            )));
+        }
+        let Some(t) = v.get_ref().as_table() else {
+            return Err(err(format!(
+                "`{name}` must be a table written `[{name}]` followed by its keys, found {} {}",
+                article(v.get_ref().type_str()),
+                v.get_ref().type_str()
+            )));
+        };
+        for (kk, vv) in t.iter() {
+            let key = kk.get_ref().as_ref();
+            if let Some(n) = fixed_length(name, key)
+                && let Some(a) = vv.get_ref().as_array()
+                && a.len() != n
+            {
+                let (line, column) = line_col(text, vv.span().start);
+                return Err(SimError::SceneSyntax {
+                    path: path.to_path_buf(),
+                    line,
+                    column,
+                    reason: format!(
+                        "`{name}.{key}` has {} element(s); allowed: {}",
+                        a.len(),
+                        allowed_of(name, key).unwrap_or("see scenes/README.md")
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn article(type_name: &str) -> &'static str {
+    if type_name.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
+/// Arrays of a fixed length (serde reads the first elements of a longer array silently).
+fn fixed_length(section: &str, key: &str) -> Option<usize> {
+    match (section, key) {
+        ("body", "size_m")
+        | ("stepper", "initial_velocity_m_per_s")
+        | ("motion", "velocity_m_per_s") => Some(3),
+        ("stepper", "subdivisions") => Some(2),
+        ("medium", "custom_coefficients") => Some(9),
+        _ => None,
+    }
+}
+
+/// The dotted key (with `[i]` for an array element) whose key or value contains `pos`.
+fn key_at(table: &toml::de::DeTable<'_>, pos: usize) -> Option<String> {
+    let inside = |s: std::ops::Range<usize>| s.start <= pos && pos < s.end;
+    for (k, v) in table.iter() {
+        let name = k.get_ref().as_ref();
+        if let Some(t) = v.get_ref().as_table()
+            && let Some(inner) = key_at(t, pos)
+        {
+            return Some(format!("{name}.{inner}"));
+        }
+        if inside(k.span()) || inside(v.span()) {
+            if let Some(a) = v.get_ref().as_array()
+                && let Some(i) = a.iter().position(|e| inside(e.span()))
+            {
+                return Some(format!("{name}[{i}]"));
+            }
+            return Some(name.to_string());
+        }
+    }
+    None
+}
+
+/// The span of the value of a dotted key (`section.key`, `section.key[i]` or `section`), or
+/// of the deepest part of it that the file has (the section header when the key is missing).
+fn span_of(doc: &toml::de::DeTable<'_>, key: &str) -> Option<std::ops::Range<usize>> {
+    let (base, index) = split_index(key);
+    let mut parts = base.split('.');
+    let section = parts.next()?;
+    let (_, sv) = doc.iter().find(|(k, _)| k.get_ref().as_ref() == section)?;
+    let Some(name) = parts.next() else {
+        return Some(sv.span());
+    };
+    let found = sv
+        .get_ref()
+        .as_table()
+        .and_then(|t| t.iter().find(|(k, _)| k.get_ref().as_ref() == name));
+    let Some((_, v)) = found else {
+        return Some(sv.span());
+    };
+    if let (Some(i), Some(a)) = (index, v.get_ref().as_array())
+        && let Some(e) = a.get(i)
+    {
+        return Some(e.span());
+    }
+    Some(v.span())
+}
+
+/// `body.size_m[1]` -> (`body.size_m`, Some(1)).
+fn split_index(key: &str) -> (&str, Option<usize>) {
+    match key.split_once('[') {
+        Some((base, rest)) => (base, rest.trim_end_matches(']').parse().ok()),
+        None => (key, None),
+    }
+}
+
+/// What a dotted key allows, for messages.
+fn allowed_of_dotted(key: &str) -> Option<&'static str> {
+    let (base, _) = split_index(key);
+    let (section, name) = base.split_once('.')?;
+    allowed_of(section, name)
+}
+
+/// The field named by serde's "missing field `x`" / "unknown field `x`".
+fn field_in(message: &str, prefix: &str) -> Option<String> {
+    let rest = message.strip_prefix(prefix)?.strip_prefix('`')?;
+    rest.split('`').next().map(str::to_string)
+}
+
+/// serde's wording, made readable where it is cryptic.
+fn plain(message: &str) -> String {
+    let m = message.trim();
+    if m == "wanted string or table" {
+        "expected a string".into()
+    } else {
+        m.replace("expected f64", "expected a number")
+            .replace("expected usize", "expected a whole number >= 0")
+    }
+}
+
+/// A scene that parses as TOML but does not fit the scene's keys and types.
+fn de_error(path: &Path, text: &str, doc: &toml::de::DeTable<'_>, e: &toml::de::Error) -> SimError {
+    let span = e.span().filter(|s| s.end > s.start);
+    let (line, column) = span
+        .as_ref()
+        .map(|s| line_col(text, s.start))
+        .unwrap_or((0, 0));
+    let at = span.as_ref().and_then(|s| key_at(doc, s.start));
+    let msg = e.message().trim();
+    let reason = if let Some(field) = field_in(msg, "missing field ") {
+        // The span is the section's header (or nothing for a missing section).
+        match at.as_deref() {
+            Some(section) => format!(
+                "`{section}.{field}` is required but missing from [{section}]; allowed: {}",
+                allowed_of(section, &field).unwrap_or("see scenes/README.md")
+            ),
+            None => {
+                return SimError::SceneValue {
+                    path: path.to_path_buf(),
+                    key: field.clone(),
+                    value: "(missing)".into(),
+                    allowed: format!("a [{field}] section with at least {}", required_of(&field)),
+                };
+            }
+        }
+    } else if let Some(field) = field_in(msg, "unknown field ") {
+        match at.as_deref().and_then(|k| k.rsplit_once('.')) {
+            Some((section, _)) => format!(
+                "unknown key `{section}.{field}`; allowed in [{section}]: {}",
+                keys_of(section).join(", ")
+            ),
+            None => format!(
+                "unknown key `{field}`; allowed sections: {}",
+                SETTABLE_SECTIONS.join(", ")
+            ),
+        }
+    } else {
+        match &at {
+            Some(key) => match allowed_of_dotted(key) {
+                Some(allowed) => format!("`{key}`: {}; allowed: {allowed}", plain(msg)),
+                None => format!("`{key}`: {}", plain(msg)),
+            },
+            None => plain(msg),
+        }
+    };
+    SimError::SceneSyntax {
+        path: path.to_path_buf(),
+        line,
+        column,
+        reason,
+    }
+}
+
+/// The required keys of a section, for messages.
+fn required_of(section: &str) -> &'static str {
+    match section {
+        "stepper" => "stepper.mass_kg",
+        "body" => "body.mass_kg",
+        "hopper" => "hopper.spring_stiffness_n_per_m and hopper.precompression_m",
+        "motion" => "motion.velocity_m_per_s",
+        _ => "its keys (see scenes/README.md)",
+    }
+}
+
+/// A `--set` value that does not fit the scene's types (or a section it creates that misses a
+/// required key).
+fn override_de_error(spec: &str, section: &str, key: &str, e: &toml::de::Error) -> SimError {
+    let msg = e.message().trim();
+    let reason = if let Some(field) = field_in(msg, "missing field ") {
+        let owner = if keys_of(section).contains(&field.as_str()) {
+            section.to_string()
+        } else {
+            SETTABLE_SECTIONS
+                .iter()
+                .find(|s| keys_of(s).contains(&field.as_str()))
+                .map_or_else(|| section.to_string(), |s| (*s).to_string())
+        };
+        format!(
+            "the scene has no [{owner}] section, and a new one also needs `{owner}.{field}`, {}; add it with another --set or in the file",
+            allowed_of(&owner, &field).unwrap_or("see scenes/README.md")
+        )
+    } else {
+        format!(
+            "{}; `{section}.{key}` allows {}",
+            plain(msg),
+            allowed_of(section, key).unwrap_or("see scenes/README.md")
+        )
+    };
+    SimError::Override {
+        spec: spec.to_string(),
+        reason,
+    }
+}
+
+/// A value refused by [`Scene::validate`]: with the file's line and column when the key is in
+/// the file, or naming the `--set` that put it there.
+fn locate_value_error(
+    e: SimError,
+    path: &Path,
+    text: &str,
+    doc: &toml::de::DeTable<'_>,
+    overrides: &[String],
+) -> SimError {
+    let SimError::SceneValue {
+        key,
+        value,
+        allowed,
+        ..
+    } = &e
+    else {
+        return e;
+    };
+    let (base, _) = split_index(key);
+    let culprit = overrides.iter().rev().find(|o| {
+        let k = o.split_once('=').map_or(o.as_str(), |(k, _)| k).trim();
+        k == base || (!base.contains('.') && k.split('.').next() == Some(base))
+    });
+    let what = format!("`{key}` = {value} is not allowed; expected {allowed}");
+    if let Some(o) = culprit {
+        return SimError::Override {
+            spec: o.clone(),
+            reason: format!("{what} (scene `{}`)", path.display()),
+        };
+    }
+    let Some(span) = span_of(doc, key) else {
+        return e;
+    };
+    let (line, column) = line_col(text, span.start);
+    let applied = if overrides.is_empty() {
+        String::new()
+    } else {
+        format!(" (with --set {} applied)", overrides.join(" --set "))
+    };
+    SimError::SceneSyntax {
+        path: path.to_path_buf(),
+        line,
+        column,
+        reason: format!("{what}{applied}"),
     }
 }
 
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
     let column = before
         .rfind('\n')
-        .map_or(before.len(), |i| before.len() - i - 1)
+        .map_or(before.chars().count(), |i| before[i + 1..].chars().count())
         + 1;
     (line, column)
 }
 
-/// Every key that `--set` may name (dotted), for messages and checks.
+/// Every section that `--set section.key=value` may name.
 pub const SETTABLE_SECTIONS: &[&str] = &[
     "scene", "world", "medium", "body", "stepper", "hopper", "motion", "solver", "stop", "output",
 ];
 
-fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(), SimError> {
+/// Keys whose value is text: a `--set` value for them is taken as written (`--set
+/// scene.name=2024` is the name "2024", not a number).
+fn is_text_key(section: &str, key: &str) -> bool {
+    matches!(
+        (section, key),
+        ("scene", _)
+            | ("medium", "law" | "coefficients")
+            | ("stepper", "shape" | "mesh_file")
+            | ("hopper", "guide")
+            | ("stop", "at")
+    )
+}
+
+/// Apply one `--set section.key=value`; returns the section and key it set.
+fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(String, String), SimError> {
     let bad = |reason: String| SimError::Override {
         spec: spec.to_string(),
         reason,
@@ -474,38 +809,107 @@ fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(), SimError> {
             SETTABLE_SECTIONS.join(", ")
         )));
     }
-    if !SETTABLE_SECTIONS.contains(&parts[0]) {
+    let (section, name) = (parts[0], parts[1]);
+    if !SETTABLE_SECTIONS.contains(&section) {
         return Err(bad(format!(
-            "unknown section `{}`; allowed: {}",
-            parts[0],
+            "unknown section `{section}`; allowed: {}",
             SETTABLE_SECTIONS.join(", ")
+        )));
+    }
+    if !known_key(section, name) {
+        return Err(bad(format!(
+            "unknown key `{key}`; allowed in [{section}]: {}",
+            keys_of(section).join(", ")
         )));
     }
     let raw = value.trim();
     // A TOML value if it parses as one (numbers, booleans, arrays), else a bare string.
     let parsed: toml::Value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
-        Ok(mut t) => t
-            .remove("v")
-            .unwrap_or(toml::Value::String(raw.to_string())),
+        Ok(mut t) => match t.remove("v") {
+            Some(toml::Value::String(s)) => toml::Value::String(s),
+            Some(_) if is_text_key(section, name) => toml::Value::String(raw.to_string()),
+            Some(v) => v,
+            None => toml::Value::String(raw.to_string()),
+        },
+        // Only text keys take a bare word; for the others say why the value is not TOML.
+        Err(e) if !is_text_key(section, name) => {
+            return Err(bad(format!(
+                "`{raw}` is not a TOML value ({}); `{key}` allows {}",
+                e.message().trim(),
+                allowed_of(section, name).unwrap_or("see scenes/README.md")
+            )));
+        }
         Err(_) => toml::Value::String(raw.to_string()),
     };
-    if !known_key(parts[0], parts[1]) {
+    if let (Some(n), toml::Value::Array(a)) = (fixed_length(section, name), &parsed)
+        && a.len() != n
+    {
         return Err(bad(format!(
-            "unknown key `{key}`; allowed in [{}]: {}",
-            parts[0],
-            keys_of(parts[0]).join(", ")
+            "`{key}` got {} element(s); allowed: {}",
+            a.len(),
+            allowed_of(section, name).unwrap_or("see scenes/README.md")
         )));
     }
-    let section = table
-        .entry(parts[0].to_string())
+    let entry = table
+        .entry(section.to_string())
         .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-    match section {
+    match entry {
         toml::Value::Table(t) => {
-            t.insert(parts[1].to_string(), parsed);
-            Ok(())
+            t.insert(name.to_string(), parsed);
+            Ok((section.to_string(), name.to_string()))
         }
-        _ => Err(bad(format!("`{}` is not a table in the scene", parts[0]))),
+        _ => Err(bad(format!("`{section}` is not a table in the scene"))),
     }
+}
+
+/// What each key allows (value range and unit), for messages; mirrors `scenes/README.md`.
+pub fn allowed_of(section: &str, key: &str) -> Option<&'static str> {
+    Some(match (section, key) {
+        ("scene", "name" | "description") => "text (a TOML string)",
+        ("world", "gravity_m_per_s2") => "a finite number >= 0 (m/s^2)",
+        ("medium", "law") => "\"rft\", \"paper\" or \"dynamic-rft\"",
+        ("medium", "coefficients") => "\"generic\", \"lp-poppy\", \"cp-poppy\" or \"custom\"",
+        ("medium", "custom_coefficients") => {
+            "nine finite numbers (N/cm^3: A00 A10 B11 B01 B-11 C11 C01 C-11 D10), with coefficients = \"custom\""
+        }
+        ("medium", "zeta") => "a finite number >= 0",
+        ("medium", "surface_z_m") => "a finite number (m)",
+        ("medium", "density_kg_per_m3") => "a finite number >= 0 (kg/m^3)",
+        ("medium", "lambda") => "a finite number >= 0",
+        ("body", "mass_kg") | ("stepper", "mass_kg") => "a finite number > 0 (kg)",
+        ("body", "size_m") => "three finite numbers > 0 (m), e.g. [0.10, 0.10, 0.04]",
+        ("stepper", "shape") => "\"plate\" or \"mesh\"",
+        ("stepper", "width_m" | "height_m" | "thickness_m") => "a finite number > 0 (m)",
+        ("stepper", "subdivisions") => "two whole numbers in [1, 2000], e.g. [8, 6]",
+        ("stepper", "mesh_file") => {
+            "a path to an .stl or .obj file (relative to the scene file), with shape = \"mesh\""
+        }
+        ("stepper", "mesh_scale") => "a finite number > 0 (file units to metres: 0.001 for mm)",
+        ("stepper", "slope_deg") => "a number in [0, 90] (deg; 90 = horizontal plate)",
+        ("stepper", "yaw_deg") => "a finite number (deg)",
+        ("stepper", "initial_sinkage_m") => "a finite number (m; negative: above the surface)",
+        ("stepper", "initial_velocity_m_per_s") | ("motion", "velocity_m_per_s") => {
+            "three finite numbers (m/s), a speed of at most 400 m/s"
+        }
+        ("hopper", "spring_stiffness_n_per_m") => "a finite number > 0 (N/m)",
+        ("hopper", "damping_n_s_per_m") => "a finite number >= 0 (N s/m)",
+        ("hopper", "precompression_m") => "a finite number >= 0 and < hopper.natural_length_m (m)",
+        ("hopper", "natural_length_m") => "a finite number > 0 (m)",
+        ("hopper", "lock_at_natural_length") => "true or false",
+        ("hopper", "launch_tilt_deg") => "a number in [-89, 89] (deg)",
+        ("hopper", "launch_azimuth_deg") => "a finite number (deg)",
+        ("hopper", "guide") => "\"vertical\" or \"free\"",
+        ("motion", "average_from_s") => "a finite number >= 0 (s)",
+        ("solver", "dt_contact_s") => "a number in [1e-8, 1e-2] (s)",
+        ("solver", "dt_flight_s") => "a number in [1e-8, 1e-1] (s)",
+        ("solver", "flight_margin_m") => "a finite number >= 0 (m)",
+        ("solver", "iterations") => "a whole number in [1, 64]",
+        ("stop", "at") => "\"apex\", \"landing\", \"settle\" or \"time\"",
+        ("stop", "t_max_s") => "a number in [1e-6, 1e4] (s)",
+        ("stop", "settle_speed_m_per_s") => "a finite number > 0 (m/s)",
+        ("output", "history_dt_s" | "history_flight_dt_s") => "a finite number > 0 (s)",
+        _ => return None,
+    })
 }
 
 /// The keys of each section (kept beside the structs above; a test checks they match).
@@ -564,6 +968,29 @@ fn known_key(section: &str, key: &str) -> bool {
     keys_of(section).contains(&key)
 }
 
+/// A limit as people write it: `1e-8` rather than `0.00000001`.
+fn num(x: f64) -> String {
+    if x != 0.0 && (x.abs() < 0.05 || x.abs() >= 1e5) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A value in a message: short even when huge or tiny (`1e308`, not 309 digits).
+fn value(x: f64) -> String {
+    if x.is_finite() && x != 0.0 && (x.abs() < 1e-5 || x.abs() >= 1e16) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// Fastest a body may be set moving, m/s: rapier clamps linear velocities to
+/// `IntegrationParameters::max_linear_velocity()` (400 m/s with a length unit of 1 m), so a
+/// faster scene would run at a speed other than the one asked for.
+pub const MAX_SPEED_M_PER_S: f64 = 400.0;
+
 struct Check<'a> {
     path: &'a Path,
 }
@@ -581,28 +1008,55 @@ impl Check<'_> {
         if v.is_finite() {
             Ok(())
         } else {
-            Err(self.err(key, v.to_string(), "a finite number"))
+            Err(self.err(key, value(v), "a finite number"))
         }
     }
     fn positive(&self, key: &str, v: f64) -> Result<(), SimError> {
         if v.is_finite() && v > 0.0 {
             Ok(())
         } else {
-            Err(self.err(key, v.to_string(), "a finite number > 0"))
+            Err(self.err(key, value(v), "a finite number > 0"))
         }
     }
     fn non_negative(&self, key: &str, v: f64) -> Result<(), SimError> {
         if v.is_finite() && v >= 0.0 {
             Ok(())
         } else {
-            Err(self.err(key, v.to_string(), "a finite number >= 0"))
+            Err(self.err(key, value(v), "a finite number >= 0"))
         }
+    }
+    /// Three finite components of at most [`MAX_SPEED_M_PER_S`] in magnitude.
+    fn velocity(&self, key: &str, v: [f64; 3]) -> Result<(), SimError> {
+        for (i, x) in v.iter().enumerate() {
+            self.finite(&format!("{key}[{i}]"), *x)?;
+        }
+        let speed = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if speed > MAX_SPEED_M_PER_S {
+            return Err(self.err(
+                key,
+                format!(
+                    "[{}, {}, {}] (speed {} m/s)",
+                    value(v[0]),
+                    value(v[1]),
+                    value(v[2]),
+                    value(speed)
+                ),
+                &format!(
+                    "a speed of at most {MAX_SPEED_M_PER_S} m/s (rapier clamps faster bodies silently)"
+                ),
+            ));
+        }
+        Ok(())
     }
     fn range(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<(), SimError> {
         if v.is_finite() && v >= lo && v <= hi {
             Ok(())
         } else {
-            Err(self.err(key, v.to_string(), &format!("a number in [{lo}, {hi}]")))
+            Err(self.err(
+                key,
+                value(v),
+                &format!("a number in [{}, {}]", num(lo), num(hi)),
+            ))
         }
     }
 }
@@ -642,9 +1096,10 @@ impl Scene {
         c.range("stepper.slope_deg", s.slope_deg, 0.0, 90.0)?;
         c.finite("stepper.yaw_deg", s.yaw_deg)?;
         c.finite("stepper.initial_sinkage_m", s.initial_sinkage_m)?;
-        for (i, v) in s.initial_velocity_m_per_s.iter().enumerate() {
-            c.finite(&format!("stepper.initial_velocity_m_per_s[{i}]"), *v)?;
-        }
+        c.velocity(
+            "stepper.initial_velocity_m_per_s",
+            s.initial_velocity_m_per_s,
+        )?;
         match (s.shape, &s.mesh_file) {
             (Shape::Mesh, None) => {
                 return Err(c.err(
@@ -712,9 +1167,7 @@ impl Scene {
             }
         }
         if let Some(mo) = &self.motion {
-            for (i, v) in mo.velocity_m_per_s.iter().enumerate() {
-                c.finite(&format!("motion.velocity_m_per_s[{i}]"), *v)?;
-            }
+            c.velocity("motion.velocity_m_per_s", mo.velocity_m_per_s)?;
             c.non_negative("motion.average_from_s", mo.average_from_s)?;
         }
         let so = &self.solver;
@@ -751,7 +1204,7 @@ impl Scene {
             let v = m.custom_coefficients.as_ref().ok_or_else(|| {
                 err(
                     "\"custom\"".into(),
-                    "custom needs medium.custom_coefficients = [nine numbers, N/cm^3]",
+                    "\"custom\" only together with medium.custom_coefficients = [nine numbers, N/cm^3], or a named set: generic, lp-poppy, cp-poppy",
                 )
             })?;
             let arr: [f64; 9] = v.as_slice().try_into().map_err(|_| SimError::SceneValue {
@@ -785,5 +1238,139 @@ impl Scene {
                     )
                 })
         }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = "[stepper]\nmass_kg = 0.016\n";
+
+    fn err(text: &str, sets: &[&str]) -> String {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        match parse(text, Path::new("s.toml"), &sets) {
+            Ok(_) => panic!("accepted: {text} {sets:?}"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn keys_of_match_the_structs_and_have_allowed_text() {
+        // A scene with every optional table present, serialised back: its keys are the fields.
+        let text = "[body]\nmass_kg = 1\n[stepper]\nmass_kg = 1\n[hopper]\nspring_stiffness_n_per_m = 1\nprecompression_m = 0.01\n";
+        let mut ls = parse(text, Path::new("s.toml"), &[]).unwrap();
+        ls.scene.stepper.mesh_file = Some("x.stl".into());
+        ls.scene.medium.custom_coefficients = Some(vec![0.0; 9]);
+        ls.scene.motion = Some(Motion {
+            velocity_m_per_s: [0.0; 3],
+            average_from_s: 0.0,
+        });
+        let v = toml::Value::try_from(&ls.scene).unwrap();
+        let t = v.as_table().unwrap();
+        let mut sections: Vec<&str> = t.keys().map(String::as_str).collect();
+        let mut expected = SETTABLE_SECTIONS.to_vec();
+        sections.sort_unstable();
+        expected.sort_unstable();
+        assert_eq!(sections, expected);
+        for (s, inner) in t {
+            let mut keys: Vec<&str> = inner
+                .as_table()
+                .unwrap()
+                .keys()
+                .map(String::as_str)
+                .collect();
+            let mut known = keys_of(s).to_vec();
+            keys.sort_unstable();
+            known.sort_unstable();
+            assert_eq!(keys, known, "[{s}]");
+            for k in known {
+                assert!(allowed_of(s, k).is_some(), "{s}.{k} has no allowed text");
+            }
+        }
+    }
+
+    #[test]
+    fn max_speed_is_rapiers() {
+        let p = rapier3d_f64::prelude::IntegrationParameters::default();
+        assert_eq!(p.max_linear_velocity(), MAX_SPEED_M_PER_S);
+    }
+
+    #[test]
+    fn messages_name_line_key_and_allowed() {
+        let e = err("[stepper]\nmass_kg = \"heavy\"\n", &[]);
+        assert!(e.starts_with("s.toml:2:11: `stepper.mass_kg`"), "{e}");
+        assert!(e.contains("> 0 (kg)"), "{e}");
+        let e = err("[stepper]\nmass_kg = -1\n", &[]);
+        assert!(e.starts_with("s.toml:2:11: `stepper.mass_kg` = -1"), "{e}");
+        let e = err("[stepper]\nshape = \"plate\"\n", &[]);
+        assert!(
+            e.starts_with("s.toml:1:1: `stepper.mass_kg` is required"),
+            "{e}"
+        );
+        let e = err("[world]\ngravity_m_per_s2 = 1\n", &[]);
+        assert_eq!(
+            e,
+            "s.toml: `stepper` = (missing) is not allowed; expected a [stepper] section with at least stepper.mass_kg"
+        );
+        let e = err(MINIMAL, &["solver.dt_contact_s=1"]);
+        assert!(e.contains("expected a number in [1e-8, 1e-2]"), "{e}");
+        let e = err("[stepper]\nmass_kg = 1\nfoo = 2\n", &[]);
+        assert!(
+            e.starts_with("s.toml:3:1: unknown key `stepper.foo`"),
+            "{e}"
+        );
+        assert!(e.contains("slope_deg"), "{e}");
+        let e = err("bar = 1\n[stepper]\nmass_kg = 1\n", &[]);
+        assert!(
+            e.starts_with("s.toml:1:1: unknown top-level key `bar`"),
+            "{e}"
+        );
+        let e = err("stepper = 5\n", &[]);
+        assert!(e.contains("must be a table"), "{e}");
+        let e = err("[[stepper]]\nmass_kg = 1\n", &[]);
+        assert!(e.contains("must be a table"), "{e}");
+        let e = err(
+            "[body]\nmass_kg = 1\nsize_m = [1, 2, 3, 4]\n[stepper]\nmass_kg = 1\n",
+            &[],
+        );
+        assert!(
+            e.starts_with("s.toml:3:10: `body.size_m` has 4 element(s)"),
+            "{e}"
+        );
+        let e = err(
+            "[stepper]\nmass_kg = 1\ninitial_velocity_m_per_s = [0, 0, nan]\n",
+            &[],
+        );
+        assert!(
+            e.starts_with("s.toml:3:35: `stepper.initial_velocity_m_per_s[2]` = NaN"),
+            "{e}"
+        );
+        let e = err("[medium]\nlaw = 3\n[stepper]\nmass_kg = 1\n", &[]);
+        assert!(
+            e.starts_with("s.toml:2:7: `medium.law`: expected a string"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn override_messages_name_the_set() {
+        let e = err(MINIMAL, &["stepper.mass_kg=heavy"]);
+        assert!(e.starts_with("--set stepper.mass_kg=heavy: "), "{e}");
+        assert!(e.contains("> 0 (kg)"), "{e}");
+        let e = err(MINIMAL, &["stepper.slope_deg=10", "stepper.mass_kg=nan"]);
+        assert!(
+            e.starts_with("--set stepper.mass_kg=nan: `stepper.mass_kg` = NaN"),
+            "{e}"
+        );
+        let e = err(MINIMAL, &["stepper.slope_deg=100"]);
+        assert!(e.starts_with("--set stepper.slope_deg=100: "), "{e}");
+        let e = err(MINIMAL, &["stepper.subdivisions=[1,2,3]"]);
+        assert!(e.contains("3 element(s)"), "{e}");
+        let e = err(MINIMAL, &["hopper.guide=free"]);
+        assert!(e.contains("hopper.spring_stiffness_n_per_m"), "{e}");
+        let ok = parse(MINIMAL, Path::new("s.toml"), &["scene.name=2024".into()]).unwrap();
+        assert_eq!(ok.scene.scene.name, "2024");
     }
 }

@@ -113,14 +113,18 @@ fn stepper_mesh(ls: &LoadedScene) -> Result<(TriMesh, Vec<String>), SimError> {
     match s.shape {
         Shape::Plate => {
             let [nw, nh] = s.subdivisions;
-            let plate =
-                TriMesh::subdivided_box([s.height_m, s.width_m, s.thickness_m], [nh, nw, 1])
-                    .map_err(|e| SimError::SceneValue {
-                        path: ls.path.clone(),
-                        key: "stepper".into(),
-                        value: "plate".into(),
-                        allowed: e.to_string(),
-                    })?;
+            let plate = TriMesh::subdivided_box(
+                [s.height_m, s.width_m, s.thickness_m],
+                [nh, nw, 1],
+            )
+            .map_err(|e| SimError::SceneValue {
+                path: ls.path.clone(),
+                key: "stepper".into(),
+                value: plate_value(ls),
+                allowed: format!(
+                    "a plate (width_m, height_m, thickness_m) whose vertices are finite: {e}"
+                ),
+            })?;
             let beta = (90.0 - s.slope_deg).to_radians();
             let r = DQuat::from_rotation_y(beta);
             let vertices = plate.vertices.iter().map(|p| a3(r * v3(*p))).collect();
@@ -157,6 +161,44 @@ fn stepper_mesh(ls: &LoadedScene) -> Result<(TriMesh, Vec<String>), SimError> {
             }
             Ok((mesh, notes))
         }
+    }
+}
+
+/// The plate's sizes and mass, for messages.
+fn plate_value(ls: &LoadedScene) -> String {
+    let s = &ls.scene.stepper;
+    format!(
+        "a plate {:?} x {:?} x {:?} m (width x height x thickness), stepper.mass_kg = {:?} kg",
+        s.width_m, s.height_m, s.thickness_m, s.mass_kg
+    )
+}
+
+/// Mass properties whose every number is finite, with a positive inertia (rapier needs both).
+fn finite_mass_properties(
+    ls: &LoadedScene,
+    mp: mesh_io::MassProperties,
+    key: &str,
+    value: &str,
+) -> Result<mesh_io::MassProperties, SimError> {
+    let inertia = mp.inertia_about_com_kg_m2;
+    let finite = mp.volume_m3.is_finite()
+        && mp.volume_m3 > 0.0
+        && mp.mass_kg.is_finite()
+        && mp.center_of_mass_m.iter().all(|c| c.is_finite())
+        && inertia.iter().flatten().all(|c| c.is_finite())
+        && (0..3).all(|i| inertia[i][i] > 0.0);
+    if finite {
+        Ok(mp)
+    } else {
+        Err(SimError::SceneValue {
+            path: ls.path.clone(),
+            key: key.into(),
+            value: value.into(),
+            allowed: format!(
+                "sizes and a mass whose volume, centre of mass and inertia are finite and > 0 (got volume {:e} m^3, inertia diagonal [{:e}, {:e}, {:e}] kg m^2)",
+                mp.volume_m3, inertia[0][0], inertia[1][1], inertia[2][2]
+            ),
+        })
     }
 }
 
@@ -206,13 +248,36 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
         ));
     }
     let (step_mesh, notes) = stepper_mesh(ls)?;
-    let step_mp =
-        mesh_io::mass_properties_for_mass(&step_mesh, sc.stepper.mass_kg).map_err(|source| {
-            SimError::Mesh {
+    // Sizes and masses that are each valid can still overflow together (a volume of 1e400
+    // m^3, an inertia of inf): refuse them here, on the keys that set them.
+    let step_keys = match sc.stepper.shape {
+        Shape::Plate => ("stepper", plate_value(ls)),
+        Shape::Mesh => (
+            "stepper.mesh_scale",
+            format!(
+                "{:?} (mesh {:?}, stepper.mass_kg = {:?} kg)",
+                sc.stepper.mesh_scale,
+                sc.stepper.mesh_file.as_deref().unwrap_or_default(),
+                sc.stepper.mass_kg
+            ),
+        ),
+    };
+    let step_mp = match mesh_io::mass_properties_for_mass(&step_mesh, sc.stepper.mass_kg) {
+        Ok(mp) => finite_mass_properties(ls, mp, step_keys.0, &step_keys.1)?,
+        Err(source) if sc.stepper.shape == Shape::Plate => {
+            return Err(bad(
+                step_keys.0,
+                step_keys.1,
+                &format!("sizes and a mass with finite mass properties: {source}"),
+            ));
+        }
+        Err(source) => {
+            return Err(SimError::Mesh {
                 scene: ls.path.clone(),
                 source: Box::new(source),
-            }
-        })?;
+            });
+        }
+    };
     let rot = hopper_rotation(ls);
     // Lowest point of the stepper in world orientation, relative to its origin.
     let min_z = step_mesh
@@ -282,13 +347,17 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
     if let (Some(h), Some(b)) = (&sc.hopper, &sc.body) {
         let body_mesh = TriMesh::subdivided_box(b.size_m, [2, 2, 1])
             .map_err(|e| bad("body.size_m", format!("{:?}", b.size_m), &e.to_string()))?;
-        let body_mp =
-            mesh_io::mass_properties_for_mass(&body_mesh, b.mass_kg).map_err(|source| {
-                SimError::Mesh {
-                    scene: ls.path.clone(),
-                    source: Box::new(source),
-                }
-            })?;
+        let body_value = format!("{:?} m (body.mass_kg = {:?} kg)", b.size_m, b.mass_kg);
+        let body_mp = match mesh_io::mass_properties_for_mass(&body_mesh, b.mass_kg) {
+            Ok(mp) => finite_mass_properties(ls, mp, "body.size_m", &body_value)?,
+            Err(source) => {
+                return Err(bad(
+                    "body.size_m",
+                    body_value,
+                    &format!("sizes and a mass with finite mass properties: {source}"),
+                ));
+            }
+        };
         let l = h.natural_length_m;
         let body_origin = step_origin + rot * DVec3::new(0.0, 0.0, l - h.precompression_m);
         let body_handle = phys.bodies.insert(

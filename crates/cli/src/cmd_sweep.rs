@@ -1,0 +1,347 @@
+//! `sandhopper sweep SCENE --vary key=LIST_OR_RANGE ...` and `sandhopper sweep-merge DIR...`:
+//! thin wrappers around `sandhopper_sim::sweep` (case expansion, ordering, resume, merge), plus
+//! the progress bar and the plots.
+
+use crate::exit::{NumericalError, input};
+use anyhow::{Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use sandhopper_plot::{Line, LinePlot};
+use sandhopper_sim::sweep::{
+    self, CaseRow, FailureKind, Shard, Sweep, SweepError, SweepOptions, SweepOutcome, SweepPlan,
+    Vary,
+};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// Metrics drawn by `--plot`, one file each.
+const PLOT_METRICS: &[(&str, &str)] = &[
+    ("max_body_rise_m", "maximum body rise [m]"),
+    ("max_sinkage_m", "maximum stepper sinkage [m]"),
+    (
+        "horizontal_displacement_m",
+        "horizontal displacement at apex [m]",
+    ),
+];
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Scene file (TOML).
+    pub scene: PathBuf,
+    /// A varied key: KEY=START:STOP:STEP (inclusive) or KEY=V1,V2,... (repeatable; the cases
+    /// are the cartesian product, the first --vary varying slowest).
+    #[arg(long = "vary", value_name = "KEY=LIST|START:STOP:STEP")]
+    pub vary: Vec<String>,
+    /// Override a scene value in every case: --set solver.dt_contact_s=5e-5 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Cases run at once (default: all cores).
+    #[arg(long, short = 'j', value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Output directory (default: sweep-<scene name>).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Continue the sweep in DIR: skip the cases recorded in DIR/cases.jsonl, run the rest.
+    #[arg(long)]
+    pub resume: bool,
+    /// Run only the cases i with i % N == I.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Print the results as JSON (the content of results.json).
+    #[arg(long)]
+    pub json: bool,
+    /// Plot each metric against the first varied key, one line per value of the others, to
+    /// FILE_<metric>.png|.svg.
+    #[arg(long, value_name = "FILE.png|FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Save every case into one Rerun recording, each under `world/cases/NNNN` and
+    /// `plots/.../cases/NNNN`.
+    #[cfg(feature = "rerun")]
+    #[arg(long, value_name = "FILE.rrd")]
+    pub rrd: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepMergeArgs {
+    /// Shard directories of one sweep (outputs of `sweep --shard I/N`).
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Directory for the merged results.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Print the merged results as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Plot as `sweep --plot`.
+    #[arg(long, value_name = "FILE.png|FILE.svg")]
+    pub plot: Option<PathBuf>,
+}
+
+fn lift(e: SweepError) -> anyhow::Error {
+    if e.is_input() {
+        input(e.to_string())
+    } else {
+        anyhow::Error::new(e)
+    }
+}
+
+/// Refuse a plot file of another format before anything runs.
+fn check_plot_path(plot: Option<&Path>) -> Result<()> {
+    if let Some(p) = plot {
+        let ext = p
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        if !matches!(ext.as_deref(), Some("png" | "svg")) {
+            return Err(input(format!(
+                "--plot {}: the file must end in .png or .svg",
+                p.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+pub fn run(a: &SweepArgs) -> Result<()> {
+    check_plot_path(a.plot.as_deref())?;
+    let varies = a
+        .vary
+        .iter()
+        .map(|v| sweep::parse_vary(v))
+        .collect::<Result<Vec<Vary>, _>>()
+        .map_err(lift)?;
+    let shard = a
+        .shard
+        .as_deref()
+        .map(str::parse::<Shard>)
+        .transpose()
+        .map_err(lift)?;
+    let plan = SweepPlan::new(a.scene.clone(), varies, a.set.clone(), shard).map_err(lift)?;
+    let out = a.out.clone().unwrap_or_else(|| {
+        let stem = a
+            .scene
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scene".into());
+        PathBuf::from(format!("sweep-{stem}"))
+    });
+    let mut opts = SweepOptions::new(out.clone());
+    opts.jobs = a.jobs.unwrap_or(0);
+    opts.resume = a.resume;
+    let prepared = Sweep::prepare(plan, opts).map_err(lift)?;
+    #[cfg(feature = "rerun")]
+    let (prepared, stream) = match &a.rrd {
+        Some(path) => {
+            let name = a.scene.display().to_string();
+            let stream = std::sync::Arc::new(sandhopper_viz::RrdStream::open(
+                &format!("sweep of {name}"),
+                sandhopper_viz::Sink::File(path.clone()),
+                None,
+            )?);
+            let s2 = std::sync::Arc::clone(&stream);
+            let factory: Box<sandhopper_sim::sweep::RecorderFactory> = Box::new(move |case| {
+                let opts = sandhopper_viz::VizOptions {
+                    entity_prefix: Some(format!("cases/{:04}", case.index)),
+                    ..Default::default()
+                };
+                Some(Box::new(s2.recorder(opts))
+                    as Box<dyn sandhopper_sim::recorder::Recorder + Send>)
+            });
+            (prepared.with_recorders(factory), Some(stream))
+        }
+        None => (prepared, None),
+    };
+    let total = prepared.total();
+    let resumed = prepared.resumed();
+    if resumed > 0 {
+        eprintln!(
+            "resuming {}: {resumed} of {total} cases already done",
+            out.display()
+        );
+    }
+    let bar = progress_bar(total as u64, resumed as u64);
+    let t0 = std::time::Instant::now();
+    let outcome = prepared
+        .run(&mut |p| {
+            bar.set_position(p.done as u64);
+            if let Some(f) = &p.row.failure
+                && !bar.is_hidden()
+            {
+                bar.suspend(|| eprintln!("case {} failed: {}", p.row.index, f.message));
+            }
+        })
+        .map_err(lift)?;
+    bar.finish_and_clear();
+    #[cfg(feature = "rerun")]
+    if let Some(stream) = stream {
+        let stream = std::sync::Arc::try_unwrap(stream)
+            .map_err(|_| anyhow::anyhow!("the recording is still in use"))?;
+        stream.close()?;
+    }
+    eprintln!(
+        "{} cases ({} run now, {} resumed) in {:.1} s; wrote {} and {}",
+        outcome.rows.len(),
+        outcome.ran,
+        outcome.resumed,
+        t0.elapsed().as_secs_f64(),
+        out.join(sweep::RESULTS_CSV).display(),
+        out.join(sweep::RESULTS_JSON).display()
+    );
+    report(&outcome, a.json, a.plot.as_deref())
+}
+
+pub fn merge(a: &SweepMergeArgs) -> Result<()> {
+    check_plot_path(a.plot.as_deref())?;
+    let outcome = sweep::merge(&a.dirs, &a.out).map_err(lift)?;
+    eprintln!(
+        "merged {} cases from {} directories into {}",
+        outcome.rows.len(),
+        a.dirs.len(),
+        a.out.join(sweep::RESULTS_CSV).display()
+    );
+    report(&outcome, a.json, a.plot.as_deref())
+}
+
+fn progress_bar(total: u64, done: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(total);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{bar:40.cyan/blue} {pos}/{len} cases  {per_sec}  elapsed {elapsed}  ETA {eta}",
+    ) {
+        bar.set_style(style);
+    }
+    bar.set_position(done);
+    bar.reset_eta();
+    bar
+}
+
+fn report(o: &SweepOutcome, json: bool, plot: Option<&Path>) -> Result<()> {
+    if let Some(path) = plot {
+        plots(path, o)?;
+    }
+    if json {
+        print!("{}", sweep::results_json(&o.manifest, &o.rows));
+    } else {
+        print_table(o);
+    }
+    let failed: Vec<&CaseRow> = o.failures().collect();
+    for r in &failed {
+        if let Some(f) = &r.failure {
+            eprintln!(
+                "case {} ({}) failed: {}",
+                r.index,
+                o.manifest
+                    .varies
+                    .iter()
+                    .zip(&r.values)
+                    .map(|(v, x)| format!("{}={x}", v.key))
+                    .collect::<Vec<_>>()
+                    .join(" "),
+                f.message
+            );
+        }
+    }
+    let numerical = o.count_failures(FailureKind::Numerical);
+    if numerical > 0 {
+        return Err(anyhow::Error::new(NumericalError(format!(
+            "{numerical} of {} cases failed numerically (recorded with complete=false)",
+            o.rows.len()
+        ))));
+    }
+    let inputs = o.count_failures(FailureKind::Input);
+    if inputs > 0 {
+        return Err(input(format!(
+            "{inputs} of {} cases could not be built (recorded with complete=false)",
+            o.rows.len()
+        )));
+    }
+    if !failed.is_empty() {
+        anyhow::bail!(
+            "{} of {} cases failed (recorded with complete=false)",
+            failed.len(),
+            o.rows.len()
+        );
+    }
+    Ok(())
+}
+
+fn print_table(o: &SweepOutcome) {
+    let keys: Vec<&str> = o.manifest.varies.iter().map(|v| v.key.as_str()).collect();
+    let widths: Vec<usize> = keys.iter().map(|k| k.len().max(8)).collect();
+    let mut head = format!("{:>6}", "case");
+    for (k, w) in keys.iter().zip(&widths) {
+        head.push_str(&format!("  {k:>w$}"));
+    }
+    head.push_str(&format!(
+        "  {:>12}  {:>12}  {:>12}  stop",
+        "rise m", "sinkage m", "horiz m"
+    ));
+    println!("{head}");
+    let num = |r: &CaseRow, m: &str| {
+        r.metric(m)
+            .map_or_else(|| "-".to_string(), |v| format!("{v:.6}"))
+    };
+    for r in &o.rows {
+        let mut line = format!("{:>6}", r.index);
+        for (v, w) in r.values.iter().zip(&widths) {
+            line.push_str(&format!("  {v:>w$}"));
+        }
+        let stop = match r.metrics.last() {
+            Some(sweep::Value::Text(t)) => t.clone(),
+            _ => String::new(),
+        };
+        line.push_str(&format!(
+            "  {:>12}  {:>12}  {:>12}  {stop}",
+            num(r, "max_body_rise_m"),
+            num(r, "max_sinkage_m"),
+            num(r, "horizontal_displacement_m")
+        ));
+        println!("{line}");
+    }
+}
+
+/// `FILE.png` -> `FILE_<metric>.png`.
+fn metric_path(path: &Path, metric: &str) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let name = match path.extension() {
+        Some(ext) => format!("{stem}_{metric}.{}", ext.to_string_lossy()),
+        None => format!("{stem}_{metric}"),
+    };
+    path.with_file_name(name)
+}
+
+fn plots(path: &Path, o: &SweepOutcome) -> Result<()> {
+    let varies = &o.manifest.varies;
+    let x_key = varies.first().map(|v| v.key.clone()).unwrap_or_default();
+    let scene = Path::new(&o.manifest.scene)
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    for (metric, label) in PLOT_METRICS {
+        let series = sweep::plot_series(varies, &o.rows, metric).map_err(lift)?;
+        let fig = LinePlot {
+            title: format!("{metric} against {x_key} ({scene})"),
+            x_label: x_key.clone(),
+            y_label: (*label).to_string(),
+            x_range: None,
+            y_range: None,
+            lines: series
+                .into_iter()
+                .map(|s| Line {
+                    name: s.label,
+                    points: s.points,
+                })
+                .collect(),
+            markers: Vec::new(),
+        };
+        let file = metric_path(path, metric);
+        sandhopper_plot::line_plot(&file, &fig)
+            .with_context(|| format!("--plot {}", path.display()))?;
+        eprintln!("wrote {}", file.display());
+    }
+    Ok(())
+}

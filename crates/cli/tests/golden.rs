@@ -1,0 +1,210 @@
+//! Golden digests and determinism of `sandhopper run`.
+//!
+//! For every shipped scene (`scenes/*.toml`, plus a fine-mesh variant that crosses the facet
+//! kernel's parallel threshold), `sandhopper run SCENE --out DIR --json` runs twice, with
+//! `RAYON_NUM_THREADS=1` and `=2`:
+//!
+//! 1. **Determinism (never regenerated).** `history.csv`, `summary.json` and the JSON printed on
+//!    stdout must be byte-identical between the two thread counts, and stdout must equal
+//!    `summary.json`. This holds whatever the physics is; a failure here is a bug (an
+//!    order-dependent sum, a hash map iteration, a clock), not a reason to update anything.
+//!    `summary.json` must not carry wall-clock times.
+//! 2. **Golden digests.** The SHA-256 of `history.csv` and `summary.json` must match
+//!    `tests/golden/digests.txt`. When the physics changes on purpose, regenerate them with
+//!
+//!    ```sh
+//!    SANDHOPPER_UPDATE_GOLDEN=1 cargo test --release -p sandhopper --test golden
+//!    ```
+//!
+//!    and commit the new `tests/golden/digests.txt` with the change that explains it (see
+//!    `tests/golden/README.md`).
+//!
+//! Runs use paths relative to the repository root (its working directory), so the digests do
+//! not depend on where the repository is checked out. About 10 s in release.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_sandhopper");
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn digests_path() -> PathBuf {
+    repo().join("tests/golden/digests.txt")
+}
+
+/// A golden case: its name, scene (relative to the repository) and extra arguments.
+struct Case {
+    name: String,
+    scene: String,
+    args: Vec<String>,
+}
+
+fn cases() -> Vec<Case> {
+    let mut scenes: Vec<String> = std::fs::read_dir(repo().join("scenes"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    scenes.sort();
+    assert!(scenes.len() >= 6, "shipped scenes: {scenes:?}");
+    let mut v: Vec<Case> = scenes
+        .iter()
+        .map(|s| Case {
+            name: s.trim_end_matches(".toml").to_string(),
+            scene: format!("scenes/{s}"),
+            args: Vec::new(),
+        })
+        .collect();
+    // More than 8192 facets: the kernel sums in parallel, which must not change a bit.
+    v.push(Case {
+        name: "paper_vertical_fine".into(),
+        scene: "scenes/paper_vertical.toml".into(),
+        args: ["--set", "stepper.subdivisions=[64,48]"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+    });
+    v
+}
+
+struct Outputs {
+    history: Vec<u8>,
+    summary: Vec<u8>,
+    stdout: Vec<u8>,
+}
+
+fn run(c: &Case, threads: usize, out: &Path) -> Outputs {
+    let o = Command::new(BIN)
+        .current_dir(repo())
+        .env("RAYON_NUM_THREADS", threads.to_string())
+        .arg("run")
+        .arg(&c.scene)
+        .args(&c.args)
+        .arg("--out")
+        .arg(out)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{} with {threads} thread(s): {}",
+        c.name,
+        String::from_utf8_lossy(&o.stderr)
+    );
+    Outputs {
+        history: std::fs::read(out.join("history.csv")).unwrap(),
+        summary: std::fs::read(out.join("summary.json")).unwrap(),
+        stdout: o.stdout,
+    }
+}
+
+fn sha256(b: &[u8]) -> String {
+    format!("{:x}", Sha256::digest(b))
+}
+
+/// `name file digest` lines (comments and blank lines skipped).
+fn read_digests(path: &Path) -> BTreeMap<(String, String), String> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    text.lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .filter_map(|l| {
+            let mut w = l.split_whitespace();
+            Some(((w.next()?.into(), w.next()?.into()), w.next()?.into()))
+        })
+        .collect()
+}
+
+fn write_digests(path: &Path, digests: &BTreeMap<(String, String), String>, cases: &[Case]) {
+    let mut s = String::from(
+        "# SHA-256 of the outputs of `sandhopper run SCENE [ARGS] --out DIR --json`, one line per\n\
+         # case and file: NAME FILE DIGEST. Written by crates/cli/tests/golden.rs; regenerate with\n\
+         #   SANDHOPPER_UPDATE_GOLDEN=1 cargo test --release -p sandhopper --test golden\n",
+    );
+    for c in cases.iter().filter(|c| !c.args.is_empty()) {
+        s.push_str(&format!("# {}: {} {}\n", c.name, c.scene, c.args.join(" ")));
+    }
+    for ((name, file), d) in digests {
+        s.push_str(&format!("{name} {file} {d}\n"));
+    }
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    std::fs::write(path, s).unwrap();
+}
+
+#[test]
+fn runs_are_deterministic_and_match_the_golden_digests() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cases = cases();
+    let mut got = BTreeMap::new();
+    for c in &cases {
+        let one = run(c, 1, &tmp.path().join(format!("{}-1", c.name)));
+        let two = run(c, 2, &tmp.path().join(format!("{}-2", c.name)));
+        // 1. Determinism: independent of the physics, never regenerated.
+        assert!(
+            one.history == two.history,
+            "{}: history.csv differs between 1 and 2 threads",
+            c.name
+        );
+        assert!(
+            one.summary == two.summary,
+            "{}: summary.json differs between 1 and 2 threads",
+            c.name
+        );
+        assert!(
+            one.stdout == two.stdout,
+            "{}: --json output differs between 1 and 2 threads",
+            c.name
+        );
+        let printed: serde_json::Value = serde_json::from_slice(&one.stdout).unwrap();
+        let file: serde_json::Value = serde_json::from_slice(&one.summary).unwrap();
+        assert_eq!(printed, file, "{}: stdout is not summary.json", c.name);
+        let text = String::from_utf8_lossy(&one.summary).to_lowercase();
+        assert!(
+            !text.contains("wall") && !text.contains("elapsed"),
+            "{}: summary.json carries a wall-clock time",
+            c.name
+        );
+        assert_eq!(file["complete"], true, "{}", c.name);
+        got.insert((c.name.clone(), "history.csv".into()), sha256(&one.history));
+        got.insert(
+            (c.name.clone(), "summary.json".into()),
+            sha256(&one.summary),
+        );
+    }
+
+    // 2. Golden digests: regenerate on purpose only.
+    let path = digests_path();
+    if std::env::var_os("SANDHOPPER_UPDATE_GOLDEN").is_some() {
+        write_digests(&path, &got, &cases);
+        eprintln!("wrote {}", path.display());
+        return;
+    }
+    let want = read_digests(&path);
+    let mut diffs = Vec::new();
+    for (k, d) in &got {
+        match want.get(k) {
+            Some(w) if w == d => {}
+            Some(w) => diffs.push(format!("{} {}: {d} (golden {w})", k.0, k.1)),
+            None => diffs.push(format!("{} {}: {d} (no golden digest)", k.0, k.1)),
+        }
+    }
+    for k in want.keys().filter(|k| !got.contains_key(*k)) {
+        diffs.push(format!(
+            "{} {}: golden digest for a case that no longer runs",
+            k.0, k.1
+        ));
+    }
+    assert!(
+        diffs.is_empty(),
+        "outputs differ from {}:\n  {}\nIf the physics changed on purpose, regenerate with \
+         SANDHOPPER_UPDATE_GOLDEN=1 cargo test --release -p sandhopper --test golden",
+        path.display(),
+        diffs.join("\n  ")
+    );
+}
