@@ -191,7 +191,7 @@ struct Frame {
 }
 
 impl Frame {
-    #[inline]
+    #[inline(always)]
     fn velocity_at(&self, p: [f64; 3]) -> [f64; 3] {
         let c = cross(self.omega, sub(p, self.ref_point));
         [
@@ -224,7 +224,7 @@ pub struct Wrench {
 impl Wrench {
     /// Add the load of a stress on submerged integrals (one facet, or a class of facets moving
     /// with one velocity `v`) with torque about `rp`; returns the force.
-    #[inline]
+    #[inline(always)]
     fn add_load(
         &mut self,
         s: &Submerged,

@@ -73,9 +73,12 @@ impl Li2013 {
     #[inline(always)]
     pub fn stress_per_depth_up(&self, n: [f64; 3], v: [f64; 3], up: [f64; 3]) -> Option<[f64; 3]> {
         let vn = n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
-        let speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        if vn <= 0.0 {
+            return None;
+        }
         // Leading faces only; an edge-on face (n . v = 0 up to round-off) trails.
-        if vn <= LEADING_EPS * speed2.sqrt() || speed2 == 0.0 {
+        let speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        if vn * vn <= LEADING_EPS * LEADING_EPS * speed2 {
             return None;
         }
         let speed = speed2.sqrt();
