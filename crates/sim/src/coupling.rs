@@ -57,7 +57,8 @@ const LOCK_BITS: [LockedAxes; 6] = [
     LockedAxes::ROTATION_LOCKED_Z,
 ];
 
-const AXES: [JointAxis; 6] = [
+/// The six axes of a sand joint, in the order of the hook's wrench components.
+pub(crate) const AXES: [JointAxis; 6] = [
     JointAxis::LinX,
     JointAxis::LinY,
     JointAxis::LinZ,

@@ -407,14 +407,7 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
     if sc.medium.law != LawName::Paper {
         for b in bodies.iter_mut().filter(|b| !b.kinematic) {
             let mut j = GenericJointBuilder::new(JointAxesMask::empty()).contacts_enabled(false);
-            for axis in [
-                JointAxis::LinX,
-                JointAxis::LinY,
-                JointAxis::LinZ,
-                JointAxis::AngX,
-                JointAxis::AngY,
-                JointAxis::AngZ,
-            ] {
+            for axis in crate::coupling::AXES {
                 j = j
                     .motor_model(axis, MotorModel::ForceBased)
                     .motor_velocity(axis, 0.0, SAND_MOTOR_DAMPING)
