@@ -28,7 +28,6 @@ pub fn run(a: &RunArgs) -> Result<()> {
     // Everything the user gave is checked (scene, overrides, meshes, --out) before any file
     // or directory is created.
     let (ls, world, notes) = crate::cmd_check::load_and_build(&a.scene, &a.set)?;
-    drop(world);
     crate::cmd_check::print_notes(
         &notes
             .iter()
@@ -48,8 +47,10 @@ pub fn run(a: &RunArgs) -> Result<()> {
     }
     let t0 = std::time::Instant::now();
     let mut recorder = crate::viz_args::recorder(&a.viz, &ls)?;
-    let result = run::run(
+    let result = run::run_built(
         &ls,
+        world,
+        &notes,
         RunOptions {
             record_history: a.out.is_some() || a.viz.wants_history(),
             recorder: recorder

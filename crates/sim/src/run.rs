@@ -258,10 +258,21 @@ fn com_world(w: &SimWorld, k: usize) -> Option<DVec3> {
 
 /// Run a loaded scene.
 pub fn run(ls: &LoadedScene, opts: RunOptions<'_>) -> Result<RunResult, SimError> {
-    let (mut w, notes) = world::build(ls)?;
+    let (w, notes) = world::build(ls)?;
+    run_built(ls, w, &notes, opts)
+}
+
+/// Run a world already built from `ls` by [`world::build`] (with its import `notes`), so that a
+/// caller who validated the scene by building it does not build it twice.
+pub fn run_built(
+    ls: &LoadedScene,
+    mut w: SimWorld,
+    notes: &[String],
+    opts: RunOptions<'_>,
+) -> Result<RunResult, SimError> {
     let law = law_of(ls, &w)?;
     let mut coupling = Coupling::new(law, w.bodies.len());
-    Ok(simulate(ls, &mut w, &mut coupling, opts, &notes))
+    Ok(simulate(ls, &mut w, &mut coupling, opts, notes))
 }
 
 fn simulate(
