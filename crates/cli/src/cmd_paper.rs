@@ -267,13 +267,9 @@ fn plot(
         x_range: Some((10.0, 90.0)),
         y_range: None,
         lines,
-        markers: vec![Markers {
-            name: "experiment (Table 2, mean +- sd)".into(),
-            points: table
-                .iter()
-                .map(|m| (m.slope_deg, m.mean_m, m.sd_m))
-                .collect(),
-        }],
+        markers: vec![experiment_markers(
+            table.iter().map(|m| (m.slope_deg, m.mean_m, m.sd_m)),
+        )],
     };
     sandhopper_plot::line_plot(path, &fig)?;
     eprintln!("wrote {}", path.display());
@@ -543,16 +539,21 @@ fn plot_3d(path: &std::path::Path, r: &Report3d) -> Result<()> {
                 points: pts(&|c| c.rise_reduced_m),
             },
         ],
-        markers: vec![Markers {
-            name: "experiment (Table 2, mean +- sd)".into(),
-            points: r
-                .cases
+        markers: vec![experiment_markers(
+            r.cases
                 .iter()
-                .map(|c| (c.slope_deg, c.experiment_mean_m, c.experiment_sd_m))
-                .collect(),
-        }],
+                .map(|c| (c.slope_deg, c.experiment_mean_m, c.experiment_sd_m)),
+        )],
     };
     sandhopper_plot::line_plot(path, &fig)?;
     eprintln!("wrote {}", path.display());
     Ok(())
+}
+
+/// The measured hop heights (slope, mean, sd) as the figure's markers with error bars.
+fn experiment_markers(points: impl Iterator<Item = (f64, f64, f64)>) -> Markers {
+    Markers {
+        name: "experiment (Table 2, mean +- sd)".into(),
+        points: points.collect(),
+    }
 }

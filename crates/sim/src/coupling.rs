@@ -242,7 +242,7 @@ impl Coupling {
                         + v3(motion.angular_velocity_rad_per_s).length() * radius;
                     let moving = speed > REST_SPEED_M_PER_S;
                     // Probe caps are reused while the pose stays within the tolerance.
-                    let key = (a3(rb.translation()), rb.rotation().to_array());
+                    let key = pose;
                     let stale = st.probe_pose.is_none_or(|(t0, q0)| {
                         let dt = (v3(t0) - v3(key.0)).length();
                         let dq = (0..4).map(|i| (q0[i] - key.1[i]).abs()).fold(0.0, f64::max);
