@@ -1,4 +1,5 @@
-//! Time the kernel on a plate: `cargo run --release -p sandhopper-rft --example kernel_timing -- FACETS SPIN(0|1)`.
+//! Time the kernel on the criterion bench's plate and motion:
+//! `THREADS=1 ISA=portable|avx2|avx512 LIFT=0 cargo run --release -p sandhopper-rft --example kernel_timing -- FACETS SPIN(0|1)`.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 use sandhopper_rft::Coefficients;
 use sandhopper_rft::kernel::{BodyMotion, FacetMesh, KernelScratch, integrate};
@@ -13,21 +14,63 @@ fn main() {
         FacetMesh::from_trimesh(&TriMesh::subdivided_box([0.1, 0.1, 0.002], [n, n, 1]).unwrap());
     let (s, c) = 0.5f64.sin_cos();
     let m = BodyMotion {
-        rotation: [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]],
-        translation_m: [0.0; 3],
+        // world_from_body = Rz(0.3) Ry(0.5), as in the criterion bench.
+        rotation: {
+            let (sy, cy) = std::env::var("YAW")
+                .ok()
+                .and_then(|s| s.parse::<f64>().ok())
+                .unwrap_or(0.3)
+                .sin_cos();
+            let ry = [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]];
+            let rz = [[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]];
+            let mut r = [[0.0; 3]; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    r[i][j] = (0..3).map(|k| rz[i][k] * ry[k][j]).sum();
+                }
+            }
+            r
+        },
+        translation_m: [
+            0.0,
+            0.0,
+            std::env::var("LIFT")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(0.0),
+        ],
         reference_point_m: [0.0; 3],
         linear_velocity_m_per_s: [0.3, 0.1, -0.8],
         angular_velocity_rad_per_s: if spin { [0.5, -1.0, 2.0] } else { [0.0; 3] },
     };
     let law = Li2013::new(Coefficients::GENERIC, 2.0);
-    let mut sc = KernelScratch::default();
-    let iters = (2e7 / mesh.len() as f64).max(3.0) as usize;
+    let isa = match std::env::var("ISA").as_deref() {
+        Ok("portable") => sandhopper_rft::kernel::Isa::Portable,
+        Ok("avx2") => sandhopper_rft::kernel::Isa::Avx2,
+        _ => sandhopper_rft::kernel::Isa::Avx512,
+    };
+    let mut sc = KernelScratch::with_isa(isa);
+    let iters = (1e8 / mesh.len() as f64).max(3.0) as usize;
+    // Inside a pool of THREADS workers (default 1), as the criterion bench runs it: a call from
+    // outside a pool would also time the wake-up of the workers.
+    let threads: usize = std::env::var("THREADS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     let mut f = 0.0;
     let t0 = std::time::Instant::now();
-    for _ in 0..iters {
-        f += integrate(&law, &mesh, &m, 0.0, &mut sc, None).force_n[2];
-    }
+    pool.install(|| {
+        for _ in 0..iters {
+            f += integrate(&law, &mesh, &m, 0.0, &mut sc, None).force_n[2];
+        }
+    });
     let dt = t0.elapsed().as_secs_f64();
+    let w = integrate(&law, &mesh, &m, 0.0, &mut sc, None);
+    eprintln!("loaded facets {} of {}", w.loaded_facets, mesh.len());
     println!(
         "{} facets, spin {spin}: {:.1} ns/facet, {:.3e} facets/s (check {f:.3})",
         mesh.len(),

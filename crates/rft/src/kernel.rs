@@ -8,8 +8,9 @@
 //! | element velocity | `v = v_ref + omega x (p - p_ref)` | m/s |
 //! | depth | `surface_z_m - z`, positive below the surface | m |
 //!
-//! A facet crossing the surface is clipped to its submerged polygon (one or two triangles).
-//! Depth is linear on a triangle, so the integrals the quasi-static law needs are exact:
+//! A facet crossing the surface is clipped to its submerged part (the small triangle at the
+//! lone corner, or the facet minus it: see [`submerged`]). Depth is linear on a triangle, so
+//! the integrals the quasi-static law needs are exact:
 //! `D = integral(depth dA) = A (d0+d1+d2)/3` and the depth-weighted first moment
 //! `integral(depth r dA) = A/12 (sum d_i r_i + (sum d_i)(sum r_i))`, which places the force at
 //! the facet's centre of pressure. The element velocity (and so the direction-dependent stress)
@@ -17,17 +18,31 @@
 //! as it crosses the surface, and the net force converges with mesh refinement.
 //!
 //! **Body frame.** The loop runs in the body frame: the pose is applied once per call to the
-//! direction `up` and the twist, each shared vertex's depth is computed once, and the summed
-//! force and torque are rotated back to the world at the end. A facet entirely above the
-//! surface costs three loads and compares.
+//! direction `up` and the twist; force and torque (about the body origin, moved to the
+//! reference point once: `T_ref = T_0 - r_ref x F`) are rotated back to the world at the end.
+//!
+//! **Where the time goes, and what is done about it** (BENCHMARKS.md has the figures):
+//! * Facets are processed in blocks of [`BLOCK`]. A block whose bounding sphere is clear of the
+//!   sand is skipped whole; otherwise the corner depths of its facets are computed several
+//!   facets wide from the per-corner coordinate arrays.
+//! * General motion: a conservative vectorised first test of the leading rule drops clearly
+//!   trailing facets; the law then runs on batches of [`BATCH`] leading candidates
+//!   ([`ElementLaw::element_batch`]; the quasi-static law has no branch in it, so the processor
+//!   evaluates several elements side by side).
+//! * Translation (every guided hop): the law is evaluated once per normal class and the
+//!   integrals of fully submerged facets are summed per class.
+//! * The loop is compiled three times, for SSE2, AVX2 and AVX-512, and the widest the
+//!   processor has is chosen at run time ([`Isa`]). The arithmetic is the same IEEE operations
+//!   in the same order in each, so all three give the same bits (a test checks it).
 //!
 //! **Batching and determinism.** Facets are stored as structure of arrays ([`FacetMesh`]) and
-//! processed in fixed chunks of [`CHUNK`] facets. Each chunk is summed in facet order and the
-//! chunk sums are added in chunk order, both on one thread and with rayon (used above
-//! [`PARALLEL_THRESHOLD`] facets), so the result is bitwise identical whatever the number of
-//! threads. No allocation happens per call once the [`KernelScratch`] has grown.
+//! processed in fixed chunks of [`CHUNK`] facets. The order of summation inside a chunk
+//! depends on the facets and the motion only, and the chunk sums are added in chunk order, both
+//! on one thread and with rayon (used above [`PARALLEL_THRESHOLD`] facets), so the result is
+//! bitwise identical whatever the number of threads. No allocation happens per call once the
+//! [`KernelScratch`] has grown.
 
-use crate::law::{ElementLaw, ElementStress};
+use crate::law::{BATCH, ElementLaw, ElementStress, LawBatch};
 use crate::mesh::TriMesh;
 use rayon::prelude::*;
 
@@ -37,22 +52,36 @@ pub const CHUNK: usize = 2048;
 pub const PARALLEL_THRESHOLD: usize = 8192;
 
 /// Facets of a mesh in the body frame, as structure of arrays.
+///
+/// The loop reads each facet's three corners from `corners` (one array per coordinate of each
+/// corner, indexed by facet: no gather through vertex indices, and the depths of a block of
+/// facets are computed several facets wide); the shared vertices and the index triples are
+/// kept for callers.
 #[derive(Debug, Clone, Default)]
 pub struct FacetMesh {
     /// Shared vertices, body frame, m.
     vertices: Vec<[f64; 3]>,
     /// Vertex indices of each facet.
     tri: Vec<[u32; 3]>,
-    /// Outward unit normal of each facet (zero for a degenerate facet), body frame.
-    normal: Vec<[f64; 3]>,
+    /// The three corners of the facets, body frame, m: `corners[3 k + c][i]` is coordinate `c`
+    /// of corner `k` of facet `i`.
+    corners: [Vec<f64>; 9],
+    /// Per block of [`BLOCK`] facets, a sphere holding all their corners (centre, radius),
+    /// body frame, m: a block whose sphere is clear of the sand is skipped whole.
+    block_sphere: Vec<([f64; 3], f64)>,
+    /// The shared vertices again, one array per coordinate (for the deepest-vertex pass).
+    vertex_cols: [Vec<f64>; 3],
+    /// Per facet, its (class) normal `n` and `c x n` with `c` its centroid, body frame: the
+    /// normal speed at the centroid is `n . v0 + omega . (c x n)` for the velocity field
+    /// `v(p) = v0 + omega x p`, several facets wide (a conservative first test of the leading
+    /// rule).
+    lead_cols: [Vec<f64>; 6],
     /// Area of each facet, m^2.
     area: Vec<f64>,
-    /// Centroid of each facet, body frame, m.
-    centroid: Vec<[f64; 3]>,
     /// Index of each facet's normal in `class_normals` (facets whose normals agree to 1e-9).
-    /// The kernel uses the class normal for every facet.
+    /// The kernel uses the class normal for every facet (zero for a degenerate facet).
     class: Vec<u32>,
-    /// One normal per class (that of its first facet).
+    /// One outward unit normal per class (that of its first facet).
     class_normals: Vec<[f64; 3]>,
     /// Lowest and highest body-frame vertex, for quick rejection by the caller.
     bbox: ([f64; 3], [f64; 3]),
@@ -68,28 +97,67 @@ impl FacetMesh {
             bbox: mesh.bounding_box(),
             ..Default::default()
         };
+        let mut classes: std::collections::HashMap<[i64; 3], u32> = Default::default();
         for t in &mesh.triangles {
             let p = t.map(|i| mesh.vertices[i as usize]);
             let nn = cross(sub(p[1], p[0]), sub(p[2], p[0]));
             let l = crate::mesh::norm(nn);
-            fm.normal.push(if l > 0.0 {
+            let n = if l > 0.0 {
                 [nn[0] / l, nn[1] / l, nn[2] / l]
             } else {
                 [0.0; 3]
-            });
+            };
             fm.area.push(0.5 * l);
-            fm.centroid
-                .push([0, 1, 2].map(|k| (p[0][k] + p[1][k] + p[2][k]) / 3.0));
-        }
-        let mut classes: std::collections::HashMap<[i64; 3], u32> = Default::default();
-        for n in &fm.normal {
+            for (j, col) in fm.corners.iter_mut().enumerate() {
+                col.push(p[j / 3][j % 3]);
+            }
             let key = n.map(|c| (c * 1e9).round() as i64);
             let next = fm.class_normals.len() as u32;
             let id = *classes.entry(key).or_insert(next);
             if id == next {
-                fm.class_normals.push(*n);
+                fm.class_normals.push(n);
             }
             fm.class.push(id);
+        }
+        for (i, &cl) in fm.class.iter().enumerate() {
+            let n = fm.class_normals[cl as usize];
+            let c = [0, 1, 2].map(|k| {
+                (fm.corners[k][i] + fm.corners[3 + k][i] + fm.corners[6 + k][i]) * (1.0 / 3.0)
+            });
+            let q = cross(c, n);
+            for k in 0..3 {
+                fm.lead_cols[k].push(n[k]);
+                fm.lead_cols[3 + k].push(q[k]);
+            }
+        }
+        for b in 0..fm.area.len().div_ceil(BLOCK) {
+            let r = b * BLOCK..((b + 1) * BLOCK).min(fm.area.len());
+            let mut lo = [f64::INFINITY; 3];
+            let mut hi = [f64::NEG_INFINITY; 3];
+            for i in r.clone() {
+                for j in 0..9 {
+                    let x = fm.corners[j][i];
+                    lo[j % 3] = lo[j % 3].min(x);
+                    hi[j % 3] = hi[j % 3].max(x);
+                }
+            }
+            let centre = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
+            let mut radius: f64 = 0.0;
+            for i in r {
+                for k in 0..3 {
+                    let p = [0, 1, 2].map(|c| fm.corners[3 * k + c][i]);
+                    radius = radius.max(crate::mesh::norm(sub(p, centre)));
+                }
+            }
+            // Widened far beyond round-off, so that a skipped block certainly has every
+            // corner at or above the surface as the loop would compute it.
+            let radius = radius + 1e-9 * (crate::mesh::norm(centre) + radius) + 1e-300;
+            fm.block_sphere.push((centre, radius));
+        }
+        for v in &mesh.vertices {
+            for k in 0..3 {
+                fm.vertex_cols[k].push(v[k]);
+            }
         }
         fm.radius_m = mesh
             .vertices
@@ -217,44 +285,40 @@ pub struct Wrench {
     pub power_w: f64,
     /// Number of facets that carried load.
     pub loaded_facets: u32,
-    /// Depth of the deepest vertex below the surface, m (negative when all are above).
+    /// Depth of the deepest facet corner below the surface, m (negative when all are above;
+    /// minus infinity for a mesh without facets).
     pub max_depth_m: f64,
 }
 
 impl Wrench {
     /// Add the load of a stress on submerged integrals (one facet, or a class of facets moving
-    /// with one velocity `v`) with torque about `rp`; returns the force.
+    /// with one velocity `v`); the torque is taken about the body origin (the caller moves it
+    /// to the reference point once). `depth_only` skips the depth-independent part (a law
+    /// whose `per_area` is always zero). Returns the force.
     #[inline(always)]
     fn add_load(
         &mut self,
         s: &Submerged,
         es: &ElementStress,
-        rp: [f64; 3],
         v: [f64; 3],
         facets: u32,
+        depth_only: bool,
     ) -> [f64; 3] {
-        let (sd, sa) = (es.per_depth, es.per_area);
-        let f = [
-            sd[0] * s.d + sa[0] * s.area,
-            sd[1] * s.d + sa[1] * s.area,
-            sd[2] * s.d + sa[2] * s.area,
-        ];
+        let sd = es.per_depth;
+        let mut f = [sd[0] * s.d, sd[1] * s.d, sd[2] * s.d];
         // Torque: depth-weighted moment for the per-depth part, area moment for the rest.
-        let a1 = [
-            s.m1[0] - s.d * rp[0],
-            s.m1[1] - s.d * rp[1],
-            s.m1[2] - s.d * rp[2],
-        ];
-        let a0 = [
-            s.m0[0] - s.area * rp[0],
-            s.m0[1] - s.area * rp[1],
-            s.m0[2] - s.area * rp[2],
-        ];
-        let t1 = cross(a1, sd);
-        let t0 = cross(a0, sa);
+        let mut t = cross(s.m1, sd);
+        if !depth_only {
+            let sa = es.per_area;
+            let t0 = cross(s.m0, sa);
+            for c in 0..3 {
+                f[c] += sa[c] * s.area;
+                t[c] += t0[c];
+            }
+        }
         for c in 0..3 {
             self.force_n[c] += f[c];
-            self.torque_n_m[c] += t1[c] + t0[c];
+            self.torque_n_m[c] += t[c];
         }
         self.power_w += f[0] * v[0] + f[1] * v[1] + f[2] * v[2];
         self.loaded_area_m2 += s.area;
@@ -294,13 +358,24 @@ pub struct FacetLoad {
 pub struct KernelScratch {
     partial: Vec<Wrench>,
     loads: Vec<Vec<FacetLoad>>,
-    depth: Vec<f64>,
     /// Per normal class, the element stress when the body only translates.
     class_stress: Vec<Option<ElementStress>>,
     /// Per chunk, per class sums (translation only).
     class_acc: Vec<Vec<ClassAcc>>,
     /// Chunk sums of the loads-only pass (discarded).
     partial_loads_pass: Vec<Wrench>,
+    /// The widest instruction set the loop may use (`None`: the widest there is).
+    isa: Option<Isa>,
+}
+
+impl KernelScratch {
+    /// Scratch whose loop uses at most `isa` (for tests and benchmarks of the variants).
+    pub fn with_isa(isa: Isa) -> Self {
+        KernelScratch {
+            isa: Some(isa),
+            ..Default::default()
+        }
+    }
 }
 
 /// Sums over the fully submerged facets of one normal class (translation only).
@@ -310,10 +385,31 @@ struct ClassAcc {
     count: u32,
 }
 
+/// Facets whose corner depths are computed together.
+const BLOCK: usize = 64;
+
+/// The running sum over consecutive facets of one class (translation only).
+#[derive(Debug, Clone, Copy, Default)]
+struct ClassRun {
+    class: usize,
+    count: u32,
+    sums: Submerged,
+}
+
+impl ClassRun {
+    #[inline(always)]
+    fn move_into(&mut self, acc: &mut [ClassAcc]) {
+        let e = &mut acc[self.class];
+        e.count += self.count;
+        e.sums.accumulate(&self.sums);
+        *self = ClassRun::default();
+    }
+}
+
 /// At most this many normal classes use the per-class sums (a plate has six).
 const MAX_CLASSES: usize = 256;
 
-/// Integrals over the submerged part of one facet (or of several, summed).
+/// Integrals over the submerged part of one facet (or of several, summed), body frame.
 #[derive(Debug, Clone, Copy, Default)]
 struct Submerged {
     area: f64,
@@ -325,21 +421,38 @@ struct Submerged {
     m1: [f64; 3],
 }
 
-#[inline]
-fn tri_integrals(q: [[f64; 3]; 3], e: [f64; 3], n: [f64; 3], acc: &mut Submerged) {
-    let c = cross(sub(q[1], q[0]), sub(q[2], q[0]));
-    let area = 0.5 * (c[0] * n[0] + c[1] * n[1] + c[2] * n[2]).abs();
-    let se = e[0] + e[1] + e[2];
-    acc.area += area;
-    acc.d += area * se / 3.0;
-    for k in 0..3 {
-        let sq = q[0][k] + q[1][k] + q[2][k];
-        acc.m0[k] += area * sq / 3.0;
-        acc.m1[k] += area / 12.0 * (e[0] * q[0][k] + e[1] * q[1][k] + e[2] * q[2][k] + se * sq);
+impl Submerged {
+    /// Integrals over a whole triangle of area `a`, corners `c` and corner depths `d`.
+    #[inline(always)]
+    fn whole(c: &[f64; 9], d: [f64; 3], a: f64) -> Submerged {
+        let sd = d[0] + d[1] + d[2];
+        let (a3, a12) = (a / 3.0, a / 12.0);
+        let mut s = Submerged {
+            area: a,
+            m0: [0.0; 3],
+            d: a3 * sd,
+            m1: [0.0; 3],
+        };
+        for k in 0..3 {
+            let sq = c[k] + c[3 + k] + c[6 + k];
+            s.m0[k] = a3 * sq;
+            s.m1[k] = a12 * (d[0] * c[k] + d[1] * c[3 + k] + d[2] * c[6 + k] + sd * sq);
+        }
+        s
+    }
+
+    #[inline(always)]
+    fn accumulate(&mut self, o: &Submerged) {
+        self.area += o.area;
+        self.d += o.d;
+        for k in 0..3 {
+            self.m0[k] += o.m0[k];
+            self.m1[k] += o.m1[k];
+        }
     }
 }
 
-#[inline]
+#[inline(always)]
 fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
     [
         a[0] + t * (b[0] - a[0]),
@@ -348,167 +461,471 @@ fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
     ]
 }
 
-/// Clip triangle `p` with depths `d` (positive below the surface) to its submerged part.
-#[inline]
-fn submerged(p: [[f64; 3]; 3], d: [f64; 3], n: [f64; 3]) -> Option<Submerged> {
+/// Clip the triangle of corners `c`, depths `d` (positive below the surface, at least one
+/// positive and one not) and area `a` to its submerged part.
+///
+/// One corner (the lone corner `L`) is on the other side of the surface from the other two,
+/// `j` and `k`. The surface cuts the edges from `L` at `t_j = d_L / (d_L - d_j)` and
+/// `t_k = d_L / (d_L - d_k)`; the small triangle at `L` has area `a t_j t_k`, and with depth
+/// `d_L` at `L` and zero at the cuts its integrals are closed forms. When `L` is below, that
+/// triangle is the submerged part; when `L` is above, the submerged part is the whole facet
+/// minus it (depth is linear, so the integrals subtract exactly). No branch depends on which
+/// case it is, so a stream of clipped facets costs no mispredictions.
+#[inline(always)]
+fn submerged(c: &[f64; 9], d: [f64; 3], a: f64) -> Option<Submerged> {
     let below = [d[0] > 0.0, d[1] > 0.0, d[2] > 0.0];
-    let count = below.iter().filter(|b| **b).count();
-    let mut acc = Submerged {
-        area: 0.0,
+    let l = if below[0] == below[1] {
+        2
+    } else if below[0] == below[2] {
+        1
+    } else {
+        0
+    };
+    let (j, k) = ([1, 2, 0][l], [2, 0, 1][l]);
+    let corner = |i: usize| [c[3 * i], c[3 * i + 1], c[3 * i + 2]];
+    let (pl, pj, pk) = (corner(l), corner(j), corner(k));
+    let dl = d[l];
+    let tj = dl / (dl - d[j]);
+    let tk = dl / (dl - d[k]);
+    let qj = lerp(pl, pj, tj);
+    let qk = lerp(pl, pk, tk);
+    let al = a * tj * tk;
+    let (al3, ald12) = (al * (1.0 / 3.0), al * dl * (1.0 / 12.0));
+    let mut small = Submerged {
+        area: al,
         m0: [0.0; 3],
-        d: 0.0,
+        d: al3 * dl,
         m1: [0.0; 3],
     };
-    match count {
-        0 => return None,
-        3 => tri_integrals(p, d, n, &mut acc),
-        1 => {
-            let i = below.iter().position(|b| *b).unwrap_or(0);
-            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-            let pij = lerp(p[i], p[j], d[i] / (d[i] - d[j]));
-            let pik = lerp(p[i], p[k], d[i] / (d[i] - d[k]));
-            tri_integrals([p[i], pij, pik], [d[i], 0.0, 0.0], n, &mut acc);
-        }
-        _ => {
-            // Two below: the emerged vertex k, the quad (i, j, pjk, pki).
-            let k = below.iter().position(|b| !*b).unwrap_or(0);
-            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-            let pjk = lerp(p[j], p[k], d[j] / (d[j] - d[k]));
-            let pik = lerp(p[i], p[k], d[i] / (d[i] - d[k]));
-            tri_integrals([p[i], p[j], pjk], [d[i], d[j], 0.0], n, &mut acc);
-            tri_integrals([p[i], pjk, pik], [d[i], 0.0, 0.0], n, &mut acc);
-        }
+    for m in 0..3 {
+        let sq = pl[m] + qj[m] + qk[m];
+        small.m0[m] = al3 * sq;
+        small.m1[m] = ald12 * (pl[m] + sq);
     }
-    if acc.area > 0.0 { Some(acc) } else { None }
+    let whole = Submerged::whole(c, d, a);
+    let rest = Submerged {
+        area: whole.area - small.area,
+        m0: [0, 1, 2].map(|m| whole.m0[m] - small.m0[m]),
+        d: whole.d - small.d,
+        m1: [0, 1, 2].map(|m| whole.m1[m] - small.m1[m]),
+    };
+    let s = if below[l] { small } else { rest };
+    (s.area > 0.0).then_some(s)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn chunk_wrench<L: ElementLaw>(
-    law: &L,
-    facets: &FacetMesh,
-    depth: &[f64],
-    class_stress: Option<&[Option<ElementStress>]>,
-    mut acc: Option<&mut Vec<ClassAcc>>,
-    fr: &Frame,
-    motion: &BodyMotion,
-    range: std::ops::Range<usize>,
-    mut loads: Option<&mut Vec<FacetLoad>>,
-) -> Wrench {
-    let mut w = Wrench::default();
-    let rp = fr.ref_point;
-    if let Some(a) = acc.as_deref_mut() {
-        a.clear();
-        a.resize(facets.class_normals.len(), ClassAcc::default());
-    }
-    for i in range {
-        let t = facets.tri[i];
-        let d = [
-            depth[t[0] as usize],
-            depth[t[1] as usize],
-            depth[t[2] as usize],
-        ];
-        if d[0] <= 0.0 && d[1] <= 0.0 && d[2] <= 0.0 {
-            continue;
+/// Leading candidates waiting for the law (general motion).
+struct Batch {
+    facet: [u32; BATCH],
+    sub: [Submerged; BATCH],
+    law: LawBatch,
+}
+
+impl Batch {
+    fn new() -> Self {
+        Batch {
+            facet: [0; BATCH],
+            sub: [Submerged::default(); BATCH],
+            law: LawBatch::default(),
         }
-        let p = t.map(|k| facets.vertices[k as usize]);
-        // The class normal, so that coplanar facets take the same leading-face decision even
-        // when the motion is edge-on (n . v = 0 up to round-off).
-        let n = facets.class_normals[facets.class[i] as usize];
-        let (s, v, es) = if d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0 {
-            // Fully submerged: test the leading rule before any integral.
-            let a = facets.area[i];
-            w.submerged_area_m2 += a;
-            let centroid = facets.centroid[i];
-            if let (Some(cs), Some(acc)) = (class_stress, acc.as_deref_mut()) {
-                // Translation, no per-facet output: only sum the integrals per class.
-                let c = facets.class[i] as usize;
-                if cs[c].is_none() {
-                    continue;
-                }
-                let sd = d[0] + d[1] + d[2];
-                let e = &mut acc[c];
-                e.count += 1;
-                let e = &mut e.sums;
-                e.area += a;
-                e.d += a * sd / 3.0;
-                for k in 0..3 {
-                    e.m0[k] += a * centroid[k];
-                    e.m1[k] += a / 12.0
-                        * (d[0] * p[0][k]
-                            + d[1] * p[1][k]
-                            + d[2] * p[2][k]
-                            + sd * 3.0 * centroid[k]);
-                }
-                continue;
+    }
+
+    #[inline(always)]
+    fn push(&mut self, facet: usize, sub: Submerged, n: [f64; 3], v: [f64; 3]) -> bool {
+        let k = self.law.len;
+        self.facet[k] = facet as u32;
+        self.sub[k] = sub;
+        for c in 0..3 {
+            self.law.n[c][k] = n[c];
+            self.law.v[c][k] = v[c];
+        }
+        self.law.len = k + 1;
+        self.law.len == BATCH
+    }
+}
+
+/// What a chunk is asked to do.
+struct ChunkJob<'a, L> {
+    law: &'a L,
+    facets: &'a FacetMesh,
+    fr: &'a Frame,
+    motion: &'a BodyMotion,
+    /// Per normal class, the stress when the body only translates.
+    class_stress: Option<&'a [Option<ElementStress>]>,
+}
+
+impl<L: ElementLaw> ChunkJob<'_, L> {
+    /// Evaluate the law on the batch and add its loads in facet order.
+    #[inline(always)]
+    fn flush(&self, b: &mut Batch, w: &mut Wrench, mut loads: Option<&mut Vec<FacetLoad>>) {
+        let k = b.law.len;
+        if k == 0 {
+            return;
+        }
+        self.law.element_batch(self.fr.up, &mut b.law);
+        let lb = &b.law;
+        // Summed here first (few live values: they stay in registers), then added once.
+        let mut sum = Wrench::default();
+        for j in 0..k {
+            if lb.loaded[j] {
+                let es = ElementStress {
+                    per_depth: [lb.per_depth[0][j], lb.per_depth[1][j], lb.per_depth[2][j]],
+                    per_area: if L::DEPTH_ONLY {
+                        [0.0; 3]
+                    } else {
+                        [lb.per_area[0][j], lb.per_area[1][j], lb.per_area[2][j]]
+                    },
+                };
+                let v = [lb.v[0][j], lb.v[1][j], lb.v[2][j]];
+                self.emit(
+                    &mut sum,
+                    loads.as_deref_mut(),
+                    b.facet[j] as usize,
+                    &b.sub[j],
+                    &es,
+                    v,
+                );
             }
-            let (v, es) = match class_stress {
-                // Translation only: every facet of a class sees the same stress.
-                Some(cs) => (fr.v_ref, cs[facets.class[i] as usize]),
-                None => {
-                    let v = fr.velocity_at(centroid);
-                    (v, law.element(n, v, fr.up))
-                }
-            };
-            let Some(es) = es else {
-                continue;
-            };
-            let sd = d[0] + d[1] + d[2];
-            let mut sub = Submerged {
-                area: a,
-                m0: [0.0; 3],
-                d: a * sd / 3.0,
-                m1: [0.0; 3],
-            };
-            for k in 0..3 {
-                sub.m0[k] = a * centroid[k];
-                sub.m1[k] = a / 12.0
-                    * (d[0] * p[0][k] + d[1] * p[1][k] + d[2] * p[2][k] + sd * 3.0 * centroid[k]);
-            }
-            (sub, v, es)
-        } else {
-            let Some(sub) = submerged(p, d, n) else {
-                continue;
-            };
-            w.submerged_area_m2 += sub.area;
-            let inv_a = 1.0 / sub.area;
-            let centroid = [sub.m0[0] * inv_a, sub.m0[1] * inv_a, sub.m0[2] * inv_a];
-            let v = fr.velocity_at(centroid);
-            let Some(es) = law.element(n, v, fr.up) else {
-                continue;
-            };
-            (sub, v, es)
-        };
-        let inv_a = 1.0 / s.area;
-        let f = w.add_load(&s, &es, rp, v, 1);
-        if let Some(out) = loads.as_deref_mut() {
+        }
+        w.add(&sum);
+        b.law.len = 0;
+    }
+
+    /// Add one facet's load to the wrench (and to the per-facet output when asked).
+    #[inline(always)]
+    fn emit(
+        &self,
+        w: &mut Wrench,
+        loads: Option<&mut Vec<FacetLoad>>,
+        facet: usize,
+        s: &Submerged,
+        es: &ElementStress,
+        v: [f64; 3],
+    ) {
+        let f = w.add_load(s, es, v, 1, L::DEPTH_ONLY);
+        if let Some(out) = loads {
+            let inv_a = 1.0 / s.area;
             let cop = if s.d > 0.0 {
                 [s.m1[0] / s.d, s.m1[1] / s.d, s.m1[2] / s.d]
             } else {
                 [s.m0[0] * inv_a, s.m0[1] * inv_a, s.m0[2] * inv_a]
             };
-            let cw = motion.rotate_to_world(cop);
-            let tr = motion.translation_m;
+            let m = self.motion;
+            let cw = m.rotate_to_world(cop);
+            let tr = m.translation_m;
             out.push(FacetLoad {
-                facet: i as u32,
+                facet: facet as u32,
                 point_m: [cw[0] + tr[0], cw[1] + tr[1], cw[2] + tr[2]],
-                force_n: motion.rotate_to_world(f),
+                force_n: m.rotate_to_world(f),
                 area_m2: s.area,
                 mean_depth_m: s.d * inv_a,
             });
         }
     }
-    if let (Some(cs), Some(acc)) = (class_stress, acc) {
-        for (c, e) in acc.iter().enumerate() {
-            let Some(es) = cs[c] else {
-                continue;
+
+    /// One facet with at least one corner below the surface.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn facet(
+        &self,
+        i: usize,
+        d: [f64; 3],
+        w: &mut Wrench,
+        batch: Option<&mut Batch>,
+        run: &mut ClassRun,
+        acc: Option<&mut Vec<ClassAcc>>,
+        mut loads: Option<&mut Vec<FacetLoad>>,
+    ) -> f64 {
+        let (facets, fr) = (self.facets, self.fr);
+        let cols = &facets.corners;
+        let c: [f64; 9] = std::array::from_fn(|k| cols[k][i]);
+        let a = facets.area[i];
+        let cl = facets.class[i] as usize;
+        // The class normal, so that coplanar facets take the same leading-face decision even
+        // when the motion is edge-on (n . v = 0 up to round-off).
+        let n = facets.class_normals[cl];
+        let cs = self.class_stress;
+        let sub = if d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0 {
+            if let Some(cs) = cs {
+                // Translation only: every facet of a class sees the same stress.
+                let Some(es) = cs[cl] else {
+                    return a;
+                };
+                let s = Submerged::whole(&c, d, a);
+                match acc {
+                    // No per-facet output: only sum the integrals per class.
+                    Some(acc) => {
+                        // Runs of facets of one class are summed in `run` (registers) and
+                        // moved to the class total when the class changes.
+                        if run.count > 0 && run.class != cl {
+                            run.move_into(acc);
+                        }
+                        run.class = cl;
+                        run.count += 1;
+                        run.sums.accumulate(&s);
+                    }
+                    None => self.emit(w, loads, i, &s, &es, fr.v_ref),
+                }
+                return a;
+            }
+            // General motion: the velocity at the centroid; trailing facets leave before any
+            // integral.
+            let centroid = [
+                (c[0] + c[3] + c[6]) * (1.0 / 3.0),
+                (c[1] + c[4] + c[7]) * (1.0 / 3.0),
+                (c[2] + c[5] + c[8]) * (1.0 / 3.0),
+            ];
+            let v = fr.velocity_at(centroid);
+            if n[0] * v[0] + n[1] * v[1] + n[2] * v[2] > 0.0
+                && let Some(batch) = batch
+                && batch.push(i, Submerged::whole(&c, d, a), n, v)
+            {
+                self.flush(batch, w, loads.as_deref_mut());
+            }
+            return a;
+        } else {
+            let Some(sub) = submerged(&c, d, a) else {
+                return 0.0;
             };
-            if e.count == 0 {
+            if let Some(cs) = cs {
+                if let Some(es) = cs[cl] {
+                    self.emit(w, loads, i, &sub, &es, fr.v_ref);
+                }
+                return sub.area;
+            }
+            sub
+        };
+        // A clipped facet in general motion: the velocity at the centroid of its submerged part.
+        let inv_a = 1.0 / sub.area;
+        let centroid = [sub.m0[0] * inv_a, sub.m0[1] * inv_a, sub.m0[2] * inv_a];
+        let v = fr.velocity_at(centroid);
+        if n[0] * v[0] + n[1] * v[1] + n[2] * v[2] > 0.0
+            && let Some(batch) = batch
+            && batch.push(i, sub, n, v)
+        {
+            self.flush(batch, w, loads);
+        }
+        sub.area
+    }
+
+    /// One chunk, with the widest instruction set allowed.
+    fn run(
+        &self,
+        range: std::ops::Range<usize>,
+        acc: Option<&mut Vec<ClassAcc>>,
+        loads: Option<&mut Vec<FacetLoad>>,
+        isa: Isa,
+    ) -> Wrench {
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[allow(unsafe_code)]
+            match isa {
+                // SAFETY: an `Isa` above `Portable` only comes out of `Isa::detect` (or is
+                // capped by it in `Isa::at_most`), which checked with
+                // `is_x86_feature_detected!` every feature the called function enables.
+                Isa::Avx512 => return unsafe { run_avx512(self, range, acc, loads) },
+                // SAFETY: as above.
+                Isa::Avx2 => return unsafe { run_avx2(self, range, acc, loads) },
+                Isa::Portable => {}
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = isa;
+        self.run_body(range, acc, loads)
+    }
+
+    /// The chunk loop itself, inlined into one copy per instruction set.
+    #[inline(always)]
+    fn run_body(
+        &self,
+        range: std::ops::Range<usize>,
+        mut acc: Option<&mut Vec<ClassAcc>>,
+        mut loads: Option<&mut Vec<FacetLoad>>,
+    ) -> Wrench {
+        let (facets, fr) = (self.facets, self.fr);
+        let mut w = Wrench::default();
+        if let Some(a) = acc.as_deref_mut() {
+            a.clear();
+            a.resize(facets.class_normals.len(), ClassAcc::default());
+        }
+        let cs = self.class_stress;
+        let u = fr.up;
+        // The law's batch, for general motion only (a translating body needs none, and its
+        // 20 kB are not worth clearing then).
+        let mut store;
+        let mut batch = if cs.is_none() {
+            store = Batch::new();
+            Some(&mut store)
+        } else {
+            None
+        };
+        let cols = &facets.corners;
+        let mut depth = [[0.0f64; BLOCK]; 3];
+        let mut trailing = [false; BLOCK];
+        let mut run = ClassRun::default();
+        // General motion: v(p) = v0 + omega x p with v0 = v_ref - omega x r_ref, and a
+        // tolerance far above the round-off of either form of the normal speed.
+        let lead_test = cs.is_none().then(|| {
+            let wr = cross(fr.omega, fr.ref_point);
+            let v0 = [
+                fr.v_ref[0] - wr[0],
+                fr.v_ref[1] - wr[1],
+                fr.v_ref[2] - wr[2],
+            ];
+            let om = norm3(fr.omega);
+            let scale =
+                norm3(v0) + norm3(fr.v_ref) + om * (norm3(fr.ref_point) + 2.0 * facets.radius_m);
+            (v0, 1e-9 * scale)
+        });
+        let mut submerged_area = 0.0;
+        let mut start = range.start;
+        while start < range.end {
+            let end = (start + BLOCK).min(range.end);
+            // A block whose bounding sphere is clear of the sand has no facet to evaluate.
+            let (centre, radius) = facets.block_sphere[start / BLOCK];
+            if fr.depth0 - (u[0] * centre[0] + u[1] * centre[1] + u[2] * centre[2]) + radius <= 0.0
+            {
+                start = end;
                 continue;
             }
-            w.add_load(&e.sums, &es, rp, fr.v_ref, e.count);
+            // Corner depths of the block, several facets wide.
+            for (k, dk) in depth.iter_mut().enumerate() {
+                let (x, y, z) = (
+                    &cols[3 * k][start..end],
+                    &cols[3 * k + 1][start..end],
+                    &cols[3 * k + 2][start..end],
+                );
+                for (((d, x), y), z) in dk.iter_mut().zip(x).zip(y).zip(z) {
+                    *d = fr.depth0 - (u[0] * x + u[1] * y + u[2] * z);
+                }
+            }
+            if let Some((v0, tol)) = lead_test {
+                // Normal speed at each centroid, several facets wide; a whole facet clearly
+                // trailing (beyond any round-off between this form and the exact test in
+                // `facet`) is skipped here.
+                let lc = &facets.lead_cols;
+                let om = fr.omega;
+                let cols6: [&[f64]; 6] = std::array::from_fn(|k| &lc[k][start..end]);
+                for (j, t) in trailing.iter_mut().enumerate().take(end - start) {
+                    let vn = cols6[0][j] * v0[0]
+                        + cols6[1][j] * v0[1]
+                        + cols6[2][j] * v0[2]
+                        + om[0] * cols6[3][j]
+                        + om[1] * cols6[4][j]
+                        + om[2] * cols6[5][j];
+                    *t = vn < -tol;
+                }
+            }
+            for i in start..end {
+                let j = i - start;
+                let d = [depth[0][j], depth[1][j], depth[2][j]];
+                if d[0] <= 0.0 && d[1] <= 0.0 && d[2] <= 0.0 {
+                    continue;
+                }
+                if trailing[j] && d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0 {
+                    submerged_area += facets.area[i];
+                    continue;
+                }
+                submerged_area += self.facet(
+                    i,
+                    d,
+                    &mut w,
+                    batch.as_deref_mut(),
+                    &mut run,
+                    acc.as_deref_mut(),
+                    loads.as_deref_mut(),
+                );
+            }
+            start = end;
         }
+        if let Some(batch) = batch {
+            self.flush(batch, &mut w, loads);
+        }
+        w.submerged_area_m2 += submerged_area;
+        if let Some(acc) = acc.as_deref_mut()
+            && run.count > 0
+        {
+            run.move_into(acc);
+        }
+        if let (Some(cs), Some(acc)) = (cs, acc) {
+            for (c, e) in acc.iter().enumerate() {
+                let Some(es) = cs[c] else {
+                    continue;
+                };
+                if e.count == 0 {
+                    continue;
+                }
+                w.add_load(&e.sums, &es, fr.v_ref, e.count, L::DEPTH_ONLY);
+            }
+        }
+        w
     }
-    w
+}
+
+/// The instruction set the facet loop runs with. The arithmetic is the same IEEE operations
+/// in the same order in every variant (Rust never fuses a multiply and an add on its own), so
+/// the result is bit for bit the same; only the speed differs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Isa {
+    /// Whatever the compilation target guarantees (SSE2 on x86-64).
+    Portable,
+    /// x86-64 with AVX2 and FMA.
+    Avx2,
+    /// x86-64 with AVX-512 (F, DQ, VL, BW).
+    Avx512,
+}
+
+impl Isa {
+    /// The widest set this processor has (detected once).
+    pub fn detect() -> Isa {
+        static DETECTED: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+        *DETECTED.get_or_init(|| {
+            #[cfg(target_arch = "x86_64")]
+            {
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512dq")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                    && std::arch::is_x86_feature_detected!("avx512bw")
+                    && std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+                {
+                    return Isa::Avx512;
+                }
+                if std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+                {
+                    return Isa::Avx2;
+                }
+            }
+            Isa::Portable
+        })
+    }
+
+    /// `self`, but no wider than this processor allows.
+    pub fn at_most(self) -> Isa {
+        self.min(Isa::detect())
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw,avx2,fma")]
+fn run_avx512<L: ElementLaw>(
+    job: &ChunkJob<'_, L>,
+    range: std::ops::Range<usize>,
+    acc: Option<&mut Vec<ClassAcc>>,
+    loads: Option<&mut Vec<FacetLoad>>,
+) -> Wrench {
+    job.run_body(range, acc, loads)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn run_avx2<L: ElementLaw>(
+    job: &ChunkJob<'_, L>,
+    range: std::ops::Range<usize>,
+    acc: Option<&mut Vec<ClassAcc>>,
+    loads: Option<&mut Vec<FacetLoad>>,
+) -> Wrench {
+    job.run_body(range, acc, loads)
 }
 
 /// Wrench of a per-element law on a body: the shared facet loop of every [`ElementLaw`].
@@ -526,6 +943,7 @@ pub fn integrate<L: ElementLaw>(
     let n = facets.len();
     let chunks = n.div_ceil(CHUNK);
     let want_loads = per_facet.is_some();
+    let isa = scratch.isa.unwrap_or(Isa::Avx512).at_most();
     let r = &motion.rotation;
     let up = [r[2][0], r[2][1], r[2][2]];
     let tr = motion.translation_m;
@@ -536,24 +954,6 @@ pub fn integrate<L: ElementLaw>(
         omega: motion.rotate_to_body(motion.angular_velocity_rad_per_s),
         ref_point: motion.rotate_to_body(sub(motion.reference_point_m, tr)),
     };
-    let nv = facets.vertices.len();
-    scratch.depth.resize(nv, 0.0);
-    let fill = |(d, p): (&mut f64, &[f64; 3])| {
-        *d = fr.depth0 - (up[0] * p[0] + up[1] * p[1] + up[2] * p[2]);
-    };
-    if nv >= PARALLEL_THRESHOLD {
-        scratch
-            .depth
-            .par_iter_mut()
-            .zip(facets.vertices.par_iter())
-            .for_each(fill);
-    } else {
-        scratch
-            .depth
-            .iter_mut()
-            .zip(facets.vertices.iter())
-            .for_each(fill);
-    }
     let translating = fr.omega == [0.0; 3];
     if translating {
         scratch.class_stress.clear();
@@ -564,7 +964,13 @@ pub fn integrate<L: ElementLaw>(
                 .map(|n| law.element(*n, fr.v_ref, fr.up)),
         );
     }
-    let class_stress = translating.then_some(scratch.class_stress.as_slice());
+    let job = ChunkJob {
+        law,
+        facets,
+        fr: &fr,
+        motion,
+        class_stress: translating.then_some(scratch.class_stress.as_slice()),
+    };
     // With per-class sums the wrench is summed in another order than facet by facet, so when
     // per-facet loads are asked for they come from a second pass and the wrench stays the same
     // whether or not anybody watches.
@@ -572,7 +978,6 @@ pub fn integrate<L: ElementLaw>(
     if use_acc {
         scratch.class_acc.resize_with(chunks, Vec::new);
     }
-    let depth = &scratch.depth;
     scratch.partial.clear();
     scratch.partial.resize(chunks, Wrench::default());
     if want_loads {
@@ -585,18 +990,7 @@ pub fn integrate<L: ElementLaw>(
                w: &mut Wrench,
                loads: Option<&mut Vec<FacetLoad>>,
                acc: Option<&mut Vec<ClassAcc>>| {
-        let range = c * CHUNK..((c + 1) * CHUNK).min(n);
-        *w = chunk_wrench(
-            law,
-            facets,
-            depth,
-            class_stress,
-            acc,
-            &fr,
-            motion,
-            range,
-            loads,
-        );
+        *w = job.run(c * CHUNK..((c + 1) * CHUNK).min(n), acc, loads, isa);
     };
     let parallel = n >= PARALLEL_THRESHOLD;
     // Pass 1: the wrench (with the per-facet loads in the same pass unless per-class sums
@@ -653,11 +1047,12 @@ pub fn integrate<L: ElementLaw>(
     for w in &scratch.partial {
         total.add(w);
     }
-    total.max_depth_m = scratch
-        .depth
-        .iter()
-        .copied()
-        .fold(f64::NEG_INFINITY, f64::max);
+    total.max_depth_m = fr.depth0 - lowest_along(&facets.vertex_cols, up);
+    // Torque about the reference point: T_ref = T_origin - r_ref x F (body frame).
+    let shift = cross(fr.ref_point, total.force_n);
+    for c in 0..3 {
+        total.torque_n_m[c] -= shift[c];
+    }
     // Back to the world: force, and torque about the reference point.
     total.force_n = motion.rotate_to_world(total.force_n);
     total.torque_n_m = motion.rotate_to_world(total.torque_n_m);
@@ -668,6 +1063,40 @@ pub fn integrate<L: ElementLaw>(
         }
     }
     total
+}
+
+/// `min over vertices of up . p` (plus infinity without vertices), over the coordinate arrays,
+/// with four independent running minima so that the loop is not one long dependency chain and
+/// runs several vertices wide. The minimum does not depend on the order, so this is exact and
+/// deterministic.
+fn lowest_along(cols: &[Vec<f64>; 3], up: [f64; 3]) -> f64 {
+    const W: usize = 4;
+    let mut m = [f64::INFINITY; W];
+    let n = cols[0].len().min(cols[1].len()).min(cols[2].len());
+    let (x, y, z) = (&cols[0][..n], &cols[1][..n], &cols[2][..n]);
+    let full = n / W * W;
+    for ((xs, ys), zs) in x[..full]
+        .chunks_exact(W)
+        .zip(y[..full].chunks_exact(W))
+        .zip(z[..full].chunks_exact(W))
+    {
+        for l in 0..W {
+            let h = up[0] * xs[l] + up[1] * ys[l] + up[2] * zs[l];
+            m[l] = if h < m[l] { h } else { m[l] };
+        }
+    }
+    for i in full..n {
+        let h = up[0] * x[i] + up[1] * y[i] + up[2] * z[i];
+        m[0] = if h < m[0] { h } else { m[0] };
+    }
+    let a = if m[0] < m[1] { m[0] } else { m[1] };
+    let b = if m[2] < m[3] { m[2] } else { m[3] };
+    if a < b { a } else { b }
+}
+
+#[inline]
+fn norm3(a: [f64; 3]) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
 #[inline]

@@ -399,3 +399,64 @@ fn watching_does_not_change_the_wrench() {
         assert!((fz - a.force_n[2]).abs() < 1e-9 * a.force_n[2].abs());
     }
 }
+
+/// The loop's instruction-set variants (portable, AVX2, AVX-512, as far as this processor has
+/// them) give the same wrench and per-facet loads bit for bit: the same IEEE operations in the
+/// same order. Spinning and translating, partly buried (clipped facets), dynamic law too.
+#[test]
+fn instruction_sets_agree_bit_for_bit() {
+    use sandhopper_rft::kernel::Isa;
+    use sandhopper_rft::law::agarwal2021::Agarwal2021;
+    let tm = TriMesh::subdivided_box([0.1, 0.08, 0.02], [60, 50, 10]).unwrap();
+    let mesh = FacetMesh::from_trimesh(&tm);
+    let dynamic = Agarwal2021 {
+        quasi_static: law(),
+        density_kg_per_m3: 1600.0,
+        lambda: 1.0,
+    };
+    for (w, centre) in [
+        ([1.0, 2.0, -3.0], [0.0, 0.0, 0.0]),
+        ([0.0; 3], [0.0, 0.0, 0.01]),
+        ([0.0, 0.0, 5.0], [0.0, 0.0, -0.1]),
+    ] {
+        let m = motion(matmul(rot_z(0.4), rot_y(0.7)), centre, [0.2, -0.1, -0.5], w);
+        let run = |isa: Isa| {
+            let mut loads = Vec::new();
+            let a = integrate(
+                &law(),
+                &mesh,
+                &m,
+                0.0,
+                &mut KernelScratch::with_isa(isa),
+                None,
+            );
+            let b = integrate(
+                &law(),
+                &mesh,
+                &m,
+                0.0,
+                &mut KernelScratch::with_isa(isa),
+                Some(&mut loads),
+            );
+            let c = integrate(
+                &dynamic,
+                &mesh,
+                &m,
+                0.0,
+                &mut KernelScratch::with_isa(isa),
+                None,
+            );
+            (a, b, loads, c)
+        };
+        let portable = run(Isa::Portable);
+        assert!(portable.0.loaded_facets > 100, "{:?}", portable.0);
+        for isa in [Isa::Avx2, Isa::Avx512] {
+            assert_eq!(
+                run(isa),
+                portable,
+                "{isa:?} (at most {:?} here)",
+                isa.at_most()
+            );
+        }
+    }
+}

@@ -203,7 +203,6 @@ impl Coupling {
                 st.prev_impulse = [0.0; 6];
                 st.probe_pose = None;
             } else {
-                st.depth_m = surface - lowest_z(rb, b);
                 let motion = body_motion(rb, b.local_com_m);
                 let pose = (a3(rb.translation()), rb.rotation().to_array());
                 let at_rest = self.resistive
@@ -214,6 +213,7 @@ impl Coupling {
                 // A resistive law's wrench of the current motion is only needed while moving
                 // (or drawn); at rest only the probes matter, and the depth of an unchanged pose.
                 let wr = if at_rest && loads.is_none() && st.last_pose == Some(pose) {
+                    // The depth of this pose is already in `st.depth_m`.
                     Wrench::default()
                 } else {
                     let wr = self
@@ -374,12 +374,6 @@ impl Coupling {
                 .get(b.handle)
                 .map(|rb| (a3(rb.linvel()), a3(rb.angvel())))
                 .unwrap_or(([0.0; 3], [0.0; 3]));
-            if std::env::var_os("SH_DEBUG").is_some() {
-                eprintln!(
-                    "body {k} caps {:?} imp {:?} expl {:?} v {:?} om {:?}",
-                    st.caps, imp, st.explicit, v, om
-                );
-            }
             let work = if b.kinematic {
                 0.0
             } else {

@@ -1,8 +1,9 @@
 //! The step loop: step size, energy books, stop conditions, the numerical guard, the summary.
 //!
-//! **Step size.** `solver.dt_contact_s` while any body is within `solver.flight_margin_m`
-//! (plus two flight steps of its vertical travel) of the surface, while the spring is unlocked,
-//! or while a prescribed motion runs; `solver.dt_flight_s` otherwise. In flight only gravity
+//! **Step size.** `solver.dt_contact_s` while any body approaching the sand is within
+//! `solver.flight_margin_m` (plus two flight steps of its vertical travel) of the surface, while
+//! a body rising clear of it is within one flight step's fall under gravity, while the spring is
+//! unlocked, or while a prescribed motion runs; `solver.dt_flight_s` otherwise. In flight only gravity
 //! and the locked joint act: rapier's symplectic Euler is exact for the velocity and lags the
 //! position by `g t dt / 2`, and the joint is a rigid constraint, so the large step is stable
 //! and its error small (0.03 % of a 0.6 m rise at 2e-4 s). The sand force and the free spring
@@ -428,12 +429,10 @@ fn simulate(
         let spring_free = w.spring.as_ref().is_some_and(|s| !s.locked);
         let mut near = motion.is_some() || spring_free;
         for b in w.bodies.iter() {
-            if let Some(rb) = w.phys.bodies.get(b.handle) {
-                let margin =
-                    sc.solver.flight_margin_m + 2.0 * rb.linvel().z.abs() * sc.solver.dt_flight_s;
-                if lowest_z_bound(rb, b) < w.surface_z_m + margin {
-                    near = true;
-                }
+            if let Some(rb) = w.phys.bodies.get(b.handle)
+                && lowest_z_bound(rb, b) < w.surface_z_m + approach_margin_m(rb, b, sc, g)
+            {
+                near = true;
             }
         }
         let dt = if near {
@@ -706,6 +705,25 @@ fn failed(ls: &LoadedScene, coupling: &Coupling, notes: &[String], why: &str) ->
 
 /// Limits of a sensible run.
 const MAX_DISTANCE_M: f64 = 1e4;
+/// How far above the surface a body still counts as near the sand (it gets the contact step).
+///
+/// A body whose every point rises (the centre of mass's vertical speed beats what the spin
+/// can take off any vertex) cannot reach the sand within one flight step: gravity brings it
+/// back by at most `g dt^2 / 2`, so it is near only within `g dt^2` of the surface. Any other
+/// body is near within `solver.flight_margin_m` plus two flight steps of the vertical travel
+/// of its lowest-moving point.
+fn approach_margin_m(rb: &RigidBody, b: &world::SimBody, sc: &crate::scene::Scene, g: f64) -> f64 {
+    let dt = sc.solver.dt_flight_s;
+    let reach = b.facets.radius_m() + v3(b.local_com_m).length();
+    let vz_low = rb.linvel().z - rb.angvel().length() * reach;
+    let fall = g.abs() * dt * dt;
+    if vz_low > 0.0 {
+        fall
+    } else {
+        sc.solver.flight_margin_m + 2.0 * vz_low.abs() * dt + fall
+    }
+}
+
 /// Below rapier's own clamp of linear speeds (400 m/s), so that the guard fires first.
 const MAX_SPEED_M_PER_S: f64 = 300.0;
 const MAX_DEPTH_M: f64 = 10.0;

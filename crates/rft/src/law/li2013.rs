@@ -28,7 +28,7 @@
 //! An explicit integrator must not rely on the ramp to hold a plate still: the simulation
 //! crate treats the resistance implicitly (stick when the load is below the resistance).
 
-use super::{ElementLaw, ElementStress};
+use super::{BATCH, ElementLaw, ElementStress, LawBatch};
 use crate::Coefficients;
 use crate::N_PER_CM3_TO_N_PER_M3;
 
@@ -72,60 +72,68 @@ impl Li2013 {
     /// The same in any frame, given the unit vector `up` (opposite to gravity) in that frame.
     #[inline(always)]
     pub fn stress_per_depth_up(&self, n: [f64; 3], v: [f64; 3], up: [f64; 3]) -> Option<[f64; 3]> {
+        let (s, loaded) = self.stress_core(n, v, up);
+        loaded.then_some(s)
+    }
+
+    /// The law without branches (selects only), so that a loop over elements runs them side by
+    /// side: the stress per depth and whether the element is loaded (when it is not, the
+    /// stress is zero). The scalar and the batched path both call this, so they agree bit for
+    /// bit.
+    ///
+    /// With `g` the horizontal direction of motion before normalisation (`h`, the horizontal
+    /// part of `v`, or a fallback for vertical motion), `e_r = g/|g|`, and with
+    /// `n_r' = n.g`, `M = n_r'^2 + n_z^2 |g|^2` (that is `(n_r^2 + n_z^2) |g|^2`):
+    /// `sin 2beta = -2 n_z n_r' |g| / M`, `cos 2beta = (n_z^2 |g|^2 - n_r'^2) / M`,
+    /// `cos gamma = v.g / (|g| |v|)`, `sin gamma = -v.up / |v|`. Two square roots and two
+    /// divisions per element, independent of each other.
+    ///
+    /// Below `|v| = 1e-100` m/s (where the regularisation ramp has scaled the stress by
+    /// `1e-94`) the element counts as at rest, which keeps every intermediate in range.
+    #[inline(always)]
+    pub fn stress_core(&self, n: [f64; 3], v: [f64; 3], up: [f64; 3]) -> ([f64; 3], bool) {
         let vn = n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
-        if vn <= 0.0 {
-            return None;
-        }
-        // Leading faces only; an edge-on face (n . v = 0 up to round-off) trails.
         let speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-        if vn * vn <= LEADING_EPS * LEADING_EPS * speed2 {
-            return None;
-        }
-        let speed = speed2.sqrt();
+        // Leading faces only; an edge-on face (n . v = 0 up to round-off) trails.
+        let leading = vn > 0.0 && vn * vn > LEADING_EPS * LEADING_EPS * speed2 && speed2 > 1e-200;
         let vz = v[0] * up[0] + v[1] * up[1] + v[2] * up[2];
+        let nz = n[0] * up[0] + n[1] * up[1] + n[2] * up[2];
         let h = [v[0] - vz * up[0], v[1] - vz * up[1], v[2] - vz * up[2]];
         let vh2 = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
-        // e_r: horizontal direction of motion; fallbacks for vertical motion.
-        let nz = n[0] * up[0] + n[1] * up[1] + n[2] * up[2];
-        let er = if vh2 > VERTICAL_EPS * VERTICAL_EPS * speed2 {
-            let inv = 1.0 / vh2.sqrt();
-            [h[0] * inv, h[1] * inv, h[2] * inv]
+        // e_r: horizontal direction of motion; for vertical motion the horizontal part of the
+        // normal; when both are vertical any horizontal direction (alpha_x vanishes there).
+        let nh = [n[0] - nz * up[0], n[1] - nz * up[1], n[2] - nz * up[2]];
+        let nh2 = nh[0] * nh[0] + nh[1] * nh[1] + nh[2] * nh[2];
+        let any = any_horizontal(up);
+        let fallback = if nh2 > VERTICAL_EPS * VERTICAL_EPS {
+            nh
         } else {
-            let nh = [n[0] - nz * up[0], n[1] - nz * up[1], n[2] - nz * up[2]];
-            let nh2 = nh[0] * nh[0] + nh[1] * nh[1] + nh[2] * nh[2];
-            if nh2 > VERTICAL_EPS * VERTICAL_EPS {
-                let inv = 1.0 / nh2.sqrt();
-                [nh[0] * inv, nh[1] * inv, nh[2] * inv]
-            } else {
-                // Any horizontal direction: alpha_x vanishes for a horizontal plate moving
-                // vertically.
-                let a = if up[0].abs() < 0.9 {
-                    [1.0, 0.0, 0.0]
-                } else {
-                    [0.0, 1.0, 0.0]
-                };
-                let d = a[0] * up[0] + a[1] * up[1] + a[2] * up[2];
-                let t = [a[0] - d * up[0], a[1] - d * up[1], a[2] - d * up[2]];
-                let inv = 1.0 / (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
-                [t[0] * inv, t[1] * inv, t[2] * inv]
-            }
+            any
         };
-        // Intrusion angle: cos(gamma) = v.e_r/|v| >= 0, sin(gamma) = -v.up/|v|.
-        let inv_speed = 1.0 / speed;
-        let vr = v[0] * er[0] + v[1] * er[1] + v[2] * er[2];
-        let cg = vr * inv_speed;
+        let g = if vh2 > VERTICAL_EPS * VERTICAL_EPS * speed2 {
+            h
+        } else {
+            fallback
+        };
+        let g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+        let gl = g2.sqrt();
+        let speed = speed2.sqrt();
+        let nr_u = n[0] * g[0] + n[1] * g[1] + n[2] * g[2];
+        let vr_u = v[0] * g[0] + v[1] * g[1] + v[2] * g[2];
+        let m = nr_u * nr_u + nz * nz * g2;
+        // A normal along e_t (m = 0): the element moves in its own plane.
+        let loaded = leading && m > 0.0;
+        let m_safe = if m > 0.0 { m } else { 1.0 };
+        let inv_m = 1.0 / m_safe;
+        let inv_gs = 1.0 / (gl * speed);
+        let inv_speed = gl * inv_gs;
+        let inv_g = speed * inv_gs;
+        let cg = vr_u * inv_gs;
         let sg = -vz * inv_speed;
-        // Attack angle from the normal's tilt in the (e_r, up) plane:
-        // beta = theta + pi/2 with theta = atan2(n_z, n_r), so
-        // sin(2 beta) = -sin(2 theta), cos(2 beta) = -cos(2 theta).
-        let nr = n[0] * er[0] + n[1] * er[1] + n[2] * er[2];
-        let m2 = nr * nr + nz * nz;
-        if m2 == 0.0 {
-            return None; // normal along e_t: the element moves in its own plane
-        }
-        let inv_m2 = 1.0 / m2;
-        let s2b = -2.0 * nr * nz * inv_m2;
-        let c2b = (nz * nz - nr * nr) * inv_m2;
+        // beta = theta + pi/2 with theta = atan2(n_z, n_r): sin 2b = -sin 2theta,
+        // cos 2b = -cos 2theta.
+        let s2b = -2.0 * nz * nr_u * gl * inv_m;
+        let c2b = (nz * nz * g2 - nr_u * nr_u) * inv_m;
         let c = &self.coefficients;
         let s_p = s2b * cg + c2b * sg; // sin(2b + g)
         let s_m = -s2b * cg + c2b * sg; // sin(-2b + g)
@@ -133,27 +141,42 @@ impl Li2013 {
         let c_m = c2b * cg + s2b * sg; // cos(-2b + g)
         let az = c.a00 + c.a10 * c2b + c.b11 * s_p + c.b01 * sg + c.b_11 * s_m;
         let ax = c.c11 * c_p + c.c01 * cg + c.c_11 * c_m + c.d10 * s2b;
-        let mut scale = self.zeta * N_PER_CM3_TO_N_PER_M3;
-        if speed < self.v_reg_m_per_s {
-            scale *= speed / self.v_reg_m_per_s;
-        }
-        let (kx, kz) = (-ax * scale, az * scale);
-        let mut s = [
-            kx * er[0] + kz * up[0],
-            kx * er[1] + kz * up[1],
-            kx * er[2] + kz * up[2],
+        let ramp = if speed < self.v_reg_m_per_s {
+            speed / self.v_reg_m_per_s
+        } else {
+            1.0
+        };
+        let scale = self.zeta * N_PER_CM3_TO_N_PER_M3 * ramp;
+        let (kx, kz) = (-ax * scale * inv_g, az * scale);
+        let s = [
+            kx * g[0] + kz * up[0],
+            kx * g[1] + kz * up[1],
+            kx * g[2] + kz * up[2],
         ];
         // Dissipation guard: drop any component along +v.
         let sv = s[0] * v[0] + s[1] * v[1] + s[2] * v[2];
-        if sv > 0.0 {
-            let k = sv / speed2;
-            s = [s[0] - k * v[0], s[1] - k * v[1], s[2] - k * v[2]];
-        }
-        Some(s)
+        let k = sv.max(0.0) * inv_speed * inv_speed;
+        let s = [s[0] - k * v[0], s[1] - k * v[1], s[2] - k * v[2]];
+        if loaded { (s, true) } else { ([0.0; 3], false) }
     }
 }
 
+/// A unit horizontal vector for the frame with unit `up`.
+#[inline(always)]
+fn any_horizontal(up: [f64; 3]) -> [f64; 3] {
+    let a = if up[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let d = a[0] * up[0] + a[1] * up[1] + a[2] * up[2];
+    let t = [a[0] - d * up[0], a[1] - d * up[1], a[2] - d * up[2]];
+    let inv = 1.0 / (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+    [t[0] * inv, t[1] * inv, t[2] * inv]
+}
+
 impl ElementLaw for Li2013 {
+    const DEPTH_ONLY: bool = true;
     #[inline(always)]
     fn element(
         &self,
@@ -166,6 +189,22 @@ impl ElementLaw for Li2013 {
                 per_depth,
                 per_area: [0.0; 3],
             })
+    }
+
+    #[inline(always)]
+    fn element_batch(&self, up: [f64; 3], b: &mut LawBatch) {
+        // Whole groups of eight lanes, so that the loop runs vector-wide without a remainder
+        // (the lanes past `len` compute on scratch and are ignored).
+        let lanes = b.len.next_multiple_of(8).min(BATCH);
+        let (n, v) = (&b.n, &b.v);
+        for i in 0..lanes {
+            let (s, ok) =
+                self.stress_core([n[0][i], n[1][i], n[2][i]], [v[0][i], v[1][i], v[2][i]], up);
+            b.per_depth[0][i] = s[0];
+            b.per_depth[1][i] = s[1];
+            b.per_depth[2][i] = s[2];
+            b.loaded[i] = ok;
+        }
     }
 }
 

@@ -30,6 +30,8 @@ pub struct ElementStress {
 /// frame together with the unit vector `up` (against gravity) of that frame; the stress comes
 /// back in the same frame.
 pub trait ElementLaw: Sync {
+    /// `true` when [`ElementStress::per_area`] is always zero (the kernel then skips it).
+    const DEPTH_ONLY: bool = false;
     /// `None` for elements that feel no stress (trailing faces, elements at rest).
     fn element(
         &self,
@@ -37,6 +39,56 @@ pub trait ElementLaw: Sync {
         velocity_m_per_s: [f64; 3],
         up: [f64; 3],
     ) -> Option<ElementStress>;
+
+    /// [`ElementLaw::element`] on the first `batch.len` elements of a batch (the kernel's hot
+    /// loop calls this with up to [`BATCH`] leading candidates at a time). A law may override
+    /// this with a loop the processor runs several elements wide; it must give the same
+    /// result as `element`, bit for bit.
+    #[inline(always)]
+    fn element_batch(&self, up: [f64; 3], batch: &mut LawBatch) {
+        for i in 0..batch.len.min(BATCH) {
+            let n = [batch.n[0][i], batch.n[1][i], batch.n[2][i]];
+            let v = [batch.v[0][i], batch.v[1][i], batch.v[2][i]];
+            let es = self.element(n, v, up);
+            batch.loaded[i] = es.is_some();
+            let es = es.unwrap_or_default();
+            for c in 0..3 {
+                batch.per_depth[c][i] = es.per_depth[c];
+                batch.per_area[c][i] = es.per_area[c];
+            }
+        }
+    }
+}
+
+/// Elements per call of [`ElementLaw::element_batch`].
+pub const BATCH: usize = 64;
+
+/// Elements of one batch as structure of arrays (component, element), in the frame of the
+/// `up` given with it: inputs `n` (outward unit normal) and `v` (velocity, m/s); outputs
+/// `per_depth` (N/m^3), `per_area` (N/m^2, left untouched by a law whose
+/// [`ElementLaw::DEPTH_ONLY`] is `true`) and `loaded` (zero stress when `false`). Entries at
+/// and beyond `len` are scratch.
+#[derive(Debug, Clone)]
+pub struct LawBatch {
+    pub len: usize,
+    pub n: [[f64; BATCH]; 3],
+    pub v: [[f64; BATCH]; 3],
+    pub per_depth: [[f64; BATCH]; 3],
+    pub per_area: [[f64; BATCH]; 3],
+    pub loaded: [bool; BATCH],
+}
+
+impl Default for LawBatch {
+    fn default() -> Self {
+        LawBatch {
+            len: 0,
+            n: [[0.0; BATCH]; 3],
+            v: [[0.0; BATCH]; 3],
+            per_depth: [[0.0; BATCH]; 3],
+            per_area: [[0.0; BATCH]; 3],
+            loaded: [false; BATCH],
+        }
+    }
 }
 
 /// A law that gives the whole wrench of the sand on a body.
