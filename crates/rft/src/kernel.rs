@@ -906,27 +906,23 @@ impl Isa {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw,avx2,fma")]
-fn run_avx512<L: ElementLaw>(
-    job: &ChunkJob<'_, L>,
-    range: std::ops::Range<usize>,
-    acc: Option<&mut Vec<ClassAcc>>,
-    loads: Option<&mut Vec<FacetLoad>>,
-) -> Wrench {
-    job.run_body(range, acc, loads)
+/// One copy of the chunk loop compiled with the given target features.
+macro_rules! chunk_loop_with_features {
+    ($name:ident, $features:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        fn $name<L: ElementLaw>(
+            job: &ChunkJob<'_, L>,
+            range: std::ops::Range<usize>,
+            acc: Option<&mut Vec<ClassAcc>>,
+            loads: Option<&mut Vec<FacetLoad>>,
+        ) -> Wrench {
+            job.run_body(range, acc, loads)
+        }
+    };
 }
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn run_avx2<L: ElementLaw>(
-    job: &ChunkJob<'_, L>,
-    range: std::ops::Range<usize>,
-    acc: Option<&mut Vec<ClassAcc>>,
-    loads: Option<&mut Vec<FacetLoad>>,
-) -> Wrench {
-    job.run_body(range, acc, loads)
-}
+chunk_loop_with_features!(run_avx512, "avx512f,avx512dq,avx512vl,avx512bw,avx2,fma");
+chunk_loop_with_features!(run_avx2, "avx2,fma");
 
 /// Wrench of a per-element law on a body: the shared facet loop of every [`ElementLaw`].
 ///
