@@ -9,7 +9,7 @@
 //! | depth | `surface_z_m - z`, positive below the surface | m |
 //!
 //! A facet crossing the surface is clipped to its submerged part (the small triangle at the
-//! lone corner, or the facet minus it: see [`submerged`]). Depth is linear on a triangle, so
+//! lone corner, or the facet minus it: see `submerged`). Depth is linear on a triangle, so
 //! the integrals the quasi-static law needs are exact:
 //! `D = integral(depth dA) = A (d0+d1+d2)/3` and the depth-weighted first moment
 //! `integral(depth r dA) = A/12 (sum d_i r_i + (sum d_i)(sum r_i))`, which places the force at
@@ -22,13 +22,14 @@
 //! reference point once: `T_ref = T_0 - r_ref x F`) are rotated back to the world at the end.
 //!
 //! **Where the time goes, and what is done about it** (BENCHMARKS.md has the figures):
-//! * Facets are processed in blocks of [`BLOCK`]. A block whose bounding sphere is clear of the
+//! * Facets are processed in blocks of `BLOCK` (64). A block whose bounding sphere is clear of the
 //!   sand is skipped whole; otherwise the corner depths of its facets are computed several
 //!   facets wide from the per-corner coordinate arrays.
-//! * General motion: a conservative vectorised first test of the leading rule drops clearly
-//!   trailing facets; the law then runs on batches of [`BATCH`] leading candidates
-//!   ([`ElementLaw::element_batch`]; the quasi-static law has no branch in it, so the processor
-//!   evaluates several elements side by side).
+//! * General motion (`ChunkJob::general_block`): for every facet of the block at once, the
+//!   velocity at the centroid and the leading test, then the submerged integrals (facets
+//!   crossing the surface clipped one by one), then the law on the whole block
+//!   ([`ElementLaw::element_batch`]; the quasi-static law has no branch in it), then the loads
+//!   summed in `LANES` (8) fixed partial sums, so that every step runs several facets wide.
 //! * Translation (every guided hop): the law is evaluated once per normal class and the
 //!   integrals of fully submerged facets are summed per class.
 //! * The loop is compiled three times, for SSE2, AVX2 and AVX-512, and the widest the
@@ -158,6 +159,7 @@ impl FacetMesh {
             col.resize(padded, 0.0);
         }
         fm.area.resize(padded, 0.0);
+        fm.class.resize(padded, 0);
         fm.radius_m = mesh
             .vertices
             .iter()
@@ -388,7 +390,7 @@ struct ClassAcc {
 
 /// Facets whose corner depths are computed together (one law batch).
 const BLOCK: usize = 64;
-const _: () = assert!(BLOCK == BATCH);
+const _: () = assert!(BLOCK == BATCH && BLOCK == u64::BITS as usize);
 
 /// The running sum over consecutive facets of one class (translation only).
 #[derive(Debug, Clone, Copy, Default)]
@@ -600,18 +602,14 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
     fn translating_facet(
         &self,
         cs: &[Option<ElementStress>],
-        i: usize,
+        (i, c, a, cl): (usize, [f64; 9], f64, usize),
         d: [f64; 3],
         w: &mut Wrench,
         run: &mut ClassRun,
         acc: Option<&mut Vec<ClassAcc>>,
         loads: Option<&mut Vec<FacetLoad>>,
     ) -> f64 {
-        let (facets, fr) = (self.facets, self.fr);
-        let cols = &facets.corners;
-        let c: [f64; 9] = std::array::from_fn(|k| cols[k][i]);
-        let a = facets.area[i];
-        let cl = facets.class[i] as usize;
+        let fr = self.fr;
         if d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0 {
             // Every facet of a class sees the same stress.
             let Some(es) = cs[cl] else {
@@ -913,15 +911,40 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
             }
             match (cs, block.as_deref_mut()) {
                 (Some(cs), _) => {
-                    for i in start..end {
-                        let j = i - start;
+                    // The facets with a corner below the surface, as a bit mask (several
+                    // facets wide), then only those, in facet order.
+                    let mut mask = 0u64;
+                    for (j, ((a, b), c)) in
+                        depth[0].iter().zip(&depth[1]).zip(&depth[2]).enumerate()
+                    {
+                        mask |= u64::from(*a > 0.0 || *b > 0.0 || *c > 0.0) << j;
+                    }
+                    // The block's columns as arrays (padded to whole blocks), so that the
+                    // lanes need no bounds checks.
+                    let lane_cols = (
+                        cols.each_ref()
+                            .map(|col| <&[f64; BLOCK]>::try_from(&col[start..start + BLOCK])),
+                        <&[f64; BLOCK]>::try_from(&facets.area[start..start + BLOCK]),
+                        <&[u32; BLOCK]>::try_from(&facets.class[start..start + BLOCK]),
+                    );
+                    let (cb, Ok(ab), Ok(clb)) = lane_cols else {
+                        start = end;
+                        continue;
+                    };
+                    if cb.iter().any(|r| r.is_err()) {
+                        start = end;
+                        continue;
+                    }
+                    let cb: [&[f64; BLOCK]; 9] = cb.map(|r| r.unwrap_or(&[0.0; BLOCK]));
+                    while mask != 0 {
+                        let j = (mask.trailing_zeros() as usize) & (BLOCK - 1);
+                        mask &= mask - 1;
+                        let i = start + j;
                         let d = [depth[0][j], depth[1][j], depth[2][j]];
-                        if d[0] <= 0.0 && d[1] <= 0.0 && d[2] <= 0.0 {
-                            continue;
-                        }
+                        let c: [f64; 9] = std::array::from_fn(|k| cb[k][j]);
                         submerged_area += self.translating_facet(
                             cs,
-                            i,
+                            (i, c, ab[j], clb[j] as usize),
                             d,
                             &mut w,
                             &mut run,
