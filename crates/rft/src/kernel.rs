@@ -22,14 +22,16 @@
 //! reference point once: `T_ref = T_0 - r_ref x F`) are rotated back to the world at the end.
 //!
 //! **Where the time goes, and what is done about it** (BENCHMARKS.md has the figures):
-//! * Facets are processed in blocks of `BLOCK` (64). A block whose bounding sphere is clear of the
-//!   sand is skipped whole; otherwise the corner depths of its facets are computed several
-//!   facets wide from the per-corner coordinate arrays.
-//! * General motion (`ChunkJob::general_block`): for every facet of the block at once, the
-//!   velocity at the centroid and the leading test, then the submerged integrals (facets
-//!   crossing the surface clipped one by one), then the law on the whole block
-//!   ([`ElementLaw::element_batch`]; the quasi-static law has no branch in it), then the loads
-//!   summed in `LANES` (8) fixed partial sums, so that every step runs several facets wide.
+//! * Facets are processed in blocks of `BLOCK` (64). A block whose bounding sphere is clear of
+//!   the sand is skipped whole; otherwise the corner depths of its facets are computed several
+//!   facets wide from the per-corner coordinate arrays, and only the facets with a corner below
+//!   the surface are visited (a bit mask).
+//! * General motion: a conservative vectorised first test of the leading rule drops clearly
+//!   trailing facets; the law then runs on batches of [`BATCH`] leading candidates
+//!   ([`ElementLaw::element_batch`]; the quasi-static law has no branch in it, so the processor
+//!   evaluates several elements side by side). (Running every step of a block several facets
+//!   wide, clipping aside, was tried and measured slower: it does the integrals and the law
+//!   for facets that the first test drops.)
 //! * Translation (every guided hop): the law is evaluated once per normal class and the
 //!   integrals of fully submerged facets are summed per class.
 //! * The loop is compiled three times, for SSE2, AVX2 and AVX-512, and the widest the
@@ -72,8 +74,11 @@ pub struct FacetMesh {
     block_sphere: Vec<([f64; 3], f64)>,
     /// The shared vertices again, one array per coordinate (for the deepest-vertex pass).
     vertex_cols: [Vec<f64>; 3],
-    /// Per facet, its class normal, one array per coordinate (body frame).
-    normal_cols: [Vec<f64>; 3],
+    /// Per facet, its (class) normal `n` and `c x n` with `c` its centroid, body frame: the
+    /// normal speed at the centroid is `n . v0 + omega . (c x n)` for the velocity field
+    /// `v(p) = v0 + omega x p`, several facets wide (a conservative first test of the leading
+    /// rule).
+    lead_cols: [Vec<f64>; 6],
     /// Area of each facet, m^2.
     area: Vec<f64>,
     /// Index of each facet's normal in `class_normals` (facets whose normals agree to 1e-9).
@@ -117,10 +122,15 @@ impl FacetMesh {
             }
             fm.class.push(id);
         }
-        for &cl in &fm.class {
+        for (i, &cl) in fm.class.iter().enumerate() {
             let n = fm.class_normals[cl as usize];
+            let c = [0, 1, 2].map(|k| {
+                (fm.corners[k][i] + fm.corners[3 + k][i] + fm.corners[6 + k][i]) * (1.0 / 3.0)
+            });
+            let q = cross(c, n);
             for k in 0..3 {
-                fm.normal_cols[k].push(n[k]);
+                fm.lead_cols[k].push(n[k]);
+                fm.lead_cols[3 + k].push(q[k]);
             }
         }
         for b in 0..fm.area.len().div_ceil(BLOCK) {
@@ -152,10 +162,11 @@ impl FacetMesh {
                 fm.vertex_cols[k].push(v[k]);
             }
         }
-        // Pad the per-facet columns to whole blocks (zero facets, never read as facets: their
-        // depths are set to "above" in the loop), so that a block's lanes are all in bounds.
+        // Pad the per-facet columns to whole blocks (zero facets, never visited: the loop only
+        // visits facets below the surface, and lanes past the end count as above), so that a
+        // block's columns can be read as arrays without bounds checks.
         let padded = fm.area.len().next_multiple_of(BLOCK);
-        for col in fm.corners.iter_mut().chain(fm.normal_cols.iter_mut()) {
+        for col in fm.corners.iter_mut() {
             col.resize(padded, 0.0);
         }
         fm.area.resize(padded, 0.0);
@@ -252,8 +263,6 @@ impl BodyMotion {
 /// What the loop needs of a call, in the body frame.
 struct Frame {
     up: [f64; 3],
-    /// `v_ref - omega x ref_point`: the velocity field is `v(p) = v0 + omega x p`.
-    v0: [f64; 3],
     /// Depth at the body origin: `surface - t_z`.
     depth0: f64,
     v_ref: [f64; 3],
@@ -264,11 +273,11 @@ struct Frame {
 impl Frame {
     #[inline(always)]
     fn velocity_at(&self, p: [f64; 3]) -> [f64; 3] {
-        let om = self.omega;
+        let c = cross(self.omega, sub(p, self.ref_point));
         [
-            self.v0[0] + (om[1] * p[2] - om[2] * p[1]),
-            self.v0[1] + (om[2] * p[0] - om[0] * p[2]),
-            self.v0[2] + (om[0] * p[1] - om[1] * p[0]),
+            self.v_ref[0] + c[0],
+            self.v_ref[1] + c[1],
+            self.v_ref[2] + c[2],
         ]
     }
 }
@@ -388,9 +397,9 @@ struct ClassAcc {
     count: u32,
 }
 
-/// Facets whose corner depths are computed together (one law batch).
+/// Facets whose corner depths are computed together (one bit each in the block's mask).
 const BLOCK: usize = 64;
-const _: () = assert!(BLOCK == BATCH && BLOCK == u64::BITS as usize);
+const _: () = assert!(BLOCK == u64::BITS as usize);
 
 /// The running sum over consecutive facets of one class (translation only).
 #[derive(Debug, Clone, Copy, Default)]
@@ -430,7 +439,7 @@ impl Submerged {
     #[inline(always)]
     fn whole(c: &[f64; 9], d: [f64; 3], a: f64) -> Submerged {
         let sd = d[0] + d[1] + d[2];
-        let (a3, a12) = (a * (1.0 / 3.0), a * (1.0 / 12.0));
+        let (a3, a12) = (a / 3.0, a / 12.0);
         let mut s = Submerged {
             area: a,
             m0: [0.0; 3],
@@ -517,38 +526,33 @@ fn submerged(c: &[f64; 9], d: [f64; 3], a: f64) -> Option<Submerged> {
     (s.area > 0.0).then_some(s)
 }
 
-/// Lanes of the explicit partial sums of a block (fixed, so that every instruction set adds
-/// in the same order).
-const LANES: usize = 8;
-
-/// The facets of one block in general motion, as structure of arrays (lane = facet - block
-/// start).
-struct BlockScratch {
-    /// Normals and velocities in, stresses out.
+/// Leading candidates waiting for the law (general motion).
+struct Batch {
+    facet: [u32; BATCH],
+    sub: [Submerged; BATCH],
     law: LawBatch,
-    /// Submerged integrals of each facet: area, integral(depth dA), integral(r dA),
-    /// integral(depth r dA).
-    area: [f64; BLOCK],
-    d: [f64; BLOCK],
-    m0: [[f64; BLOCK]; 3],
-    m1: [[f64; BLOCK]; 3],
-    /// The facet has a submerged part.
-    live: [bool; BLOCK],
-    /// Force on each facet (for the per-facet output).
-    force: [[f64; BLOCK]; 3],
 }
 
-impl BlockScratch {
+impl Batch {
     fn new() -> Self {
-        BlockScratch {
+        Batch {
+            facet: [0; BATCH],
+            sub: [Submerged::default(); BATCH],
             law: LawBatch::default(),
-            area: [0.0; BLOCK],
-            d: [0.0; BLOCK],
-            m0: [[0.0; BLOCK]; 3],
-            m1: [[0.0; BLOCK]; 3],
-            live: [false; BLOCK],
-            force: [[0.0; BLOCK]; 3],
         }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, facet: usize, sub: Submerged, n: [f64; 3], v: [f64; 3]) -> bool {
+        let k = self.law.len;
+        self.facet[k] = facet as u32;
+        self.sub[k] = sub;
+        for c in 0..3 {
+            self.law.n[c][k] = n[c];
+            self.law.v[c][k] = v[c];
+        }
+        self.law.len = k + 1;
+        self.law.len == BATCH
     }
 }
 
@@ -563,6 +567,42 @@ struct ChunkJob<'a, L> {
 }
 
 impl<L: ElementLaw> ChunkJob<'_, L> {
+    /// Evaluate the law on the batch and add its loads in facet order.
+    #[inline(always)]
+    fn flush(&self, b: &mut Batch, w: &mut Wrench, mut loads: Option<&mut Vec<FacetLoad>>) {
+        let k = b.law.len;
+        if k == 0 {
+            return;
+        }
+        self.law.element_batch(self.fr.up, &mut b.law);
+        let lb = &b.law;
+        // Summed here first (few live values: they stay in registers), then added once.
+        let mut sum = Wrench::default();
+        for j in 0..k {
+            if lb.loaded[j] {
+                let es = ElementStress {
+                    per_depth: [lb.per_depth[0][j], lb.per_depth[1][j], lb.per_depth[2][j]],
+                    per_area: if L::DEPTH_ONLY {
+                        [0.0; 3]
+                    } else {
+                        [lb.per_area[0][j], lb.per_area[1][j], lb.per_area[2][j]]
+                    },
+                };
+                let v = [lb.v[0][j], lb.v[1][j], lb.v[2][j]];
+                self.emit(
+                    &mut sum,
+                    loads.as_deref_mut(),
+                    b.facet[j] as usize,
+                    &b.sub[j],
+                    &es,
+                    v,
+                );
+            }
+        }
+        w.add(&sum);
+        b.law.len = 0;
+    }
+
     /// Add one facet's load to the wrench (and to the per-facet output when asked).
     #[inline(always)]
     fn emit(
@@ -595,239 +635,85 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
         }
     }
 
-    /// One facet with at least one corner below the surface, translating body (`cs`: the
-    /// stress per normal class). Returns its submerged area.
+    /// One facet with at least one corner below the surface.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn translating_facet(
+    fn facet(
         &self,
-        cs: &[Option<ElementStress>],
         (i, c, a, cl): (usize, [f64; 9], f64, usize),
         d: [f64; 3],
         w: &mut Wrench,
+        batch: Option<&mut Batch>,
         run: &mut ClassRun,
         acc: Option<&mut Vec<ClassAcc>>,
-        loads: Option<&mut Vec<FacetLoad>>,
+        mut loads: Option<&mut Vec<FacetLoad>>,
     ) -> f64 {
-        let fr = self.fr;
-        if d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0 {
-            // Every facet of a class sees the same stress.
-            let Some(es) = cs[cl] else {
-                return a;
-            };
-            let s = Submerged::whole(&c, d, a);
-            match acc {
-                // No per-facet output: only sum the integrals per class. Runs of facets of
-                // one class are summed in `run` (registers) and moved to the class total when
-                // the class changes.
-                Some(acc) => {
-                    if run.count > 0 && run.class != cl {
-                        run.move_into(acc);
+        let (facets, fr) = (self.facets, self.fr);
+        // The class normal, so that coplanar facets take the same leading-face decision even
+        // when the motion is edge-on (n . v = 0 up to round-off).
+        let n = facets.class_normals[cl];
+        let cs = self.class_stress;
+        let sub = if d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0 {
+            if let Some(cs) = cs {
+                // Translation only: every facet of a class sees the same stress.
+                let Some(es) = cs[cl] else {
+                    return a;
+                };
+                let s = Submerged::whole(&c, d, a);
+                match acc {
+                    // No per-facet output: only sum the integrals per class.
+                    Some(acc) => {
+                        // Runs of facets of one class are summed in `run` (registers) and
+                        // moved to the class total when the class changes.
+                        if run.count > 0 && run.class != cl {
+                            run.move_into(acc);
+                        }
+                        run.class = cl;
+                        run.count += 1;
+                        run.sums.accumulate(&s);
                     }
-                    run.class = cl;
-                    run.count += 1;
-                    run.sums.accumulate(&s);
+                    None => self.emit(w, loads, i, &s, &es, fr.v_ref),
                 }
-                None => self.emit(w, loads, i, &s, &es, fr.v_ref),
+                return a;
             }
-            a
+            // General motion: the velocity at the centroid; trailing facets leave before any
+            // integral.
+            let centroid = [
+                (c[0] + c[3] + c[6]) * (1.0 / 3.0),
+                (c[1] + c[4] + c[7]) * (1.0 / 3.0),
+                (c[2] + c[5] + c[8]) * (1.0 / 3.0),
+            ];
+            let v = fr.velocity_at(centroid);
+            if n[0] * v[0] + n[1] * v[1] + n[2] * v[2] > 0.0
+                && let Some(batch) = batch
+                && batch.push(i, Submerged::whole(&c, d, a), n, v)
+            {
+                self.flush(batch, w, loads.as_deref_mut());
+            }
+            return a;
         } else {
             let Some(sub) = submerged(&c, d, a) else {
                 return 0.0;
             };
-            if let Some(es) = cs[cl] {
-                self.emit(w, loads, i, &sub, &es, fr.v_ref);
-            }
-            sub.area
-        }
-    }
-
-    /// One block in general motion, every step several facets wide but the clipping: the
-    /// submerged integrals and the velocity at the submerged centroid of every facet, the law
-    /// on all of them at once, and the loads summed in [`LANES`] fixed partial sums. Returns
-    /// the block's submerged area.
-    #[inline(always)]
-    fn general_block(
-        &self,
-        start: usize,
-        m: usize,
-        depth: &[[f64; BLOCK]; 3],
-        b: &mut BlockScratch,
-        w: &mut Wrench,
-        loads: Option<&mut Vec<FacetLoad>>,
-    ) -> f64 {
-        let (facets, fr) = (self.facets, self.fr);
-        let lanes = m.next_multiple_of(LANES).min(BLOCK);
-        let cols = &facets.corners;
-        let c: [&[f64]; 9] = std::array::from_fn(|k| &cols[k][start..start + lanes]);
-        let nc: [&[f64]; 3] = std::array::from_fn(|k| &facets.normal_cols[k][start..start + lanes]);
-        let area = &facets.area[start..start + lanes];
-        let (d0, d1, d2) = (&depth[0][..lanes], &depth[1][..lanes], &depth[2][..lanes]);
-        let om = fr.omega;
-        let v0 = fr.v0;
-        // 1. Every lane: the velocity at the centroid, the leading test, the whole facets'
-        // area (several facets wide; lanes past the block's end have their depths "above").
-        let mut whole_area = [0.0f64; LANES];
-        let mut clipped = [false; LANES];
-        let mut leading = [false; LANES];
-        for g in (0..lanes / LANES).map(|g| g * LANES) {
-            for l in 0..LANES {
-                let j = g + l;
-                let all = d0[j] > 0.0 && d1[j] > 0.0 && d2[j] > 0.0;
-                let some = d0[j] > 0.0 || d1[j] > 0.0 || d2[j] > 0.0;
-                clipped[l] |= some && !all;
-                let centroid = [
-                    (c[0][j] + c[3][j] + c[6][j]) * (1.0 / 3.0),
-                    (c[1][j] + c[4][j] + c[7][j]) * (1.0 / 3.0),
-                    (c[2][j] + c[5][j] + c[8][j]) * (1.0 / 3.0),
-                ];
-                let v = [
-                    v0[0] + (om[1] * centroid[2] - om[2] * centroid[1]),
-                    v0[1] + (om[2] * centroid[0] - om[0] * centroid[2]),
-                    v0[2] + (om[0] * centroid[1] - om[1] * centroid[0]),
-                ];
-                let n = [nc[0][j], nc[1][j], nc[2][j]];
-                let lead = n[0] * v[0] + n[1] * v[1] + n[2] * v[2] > 0.0;
-                for k in 0..3 {
-                    b.law.v[k][j] = v[k];
-                    b.law.n[k][j] = n[k];
+            if let Some(cs) = cs {
+                if let Some(es) = cs[cl] {
+                    self.emit(w, loads, i, &sub, &es, fr.v_ref);
                 }
-                b.live[j] = all && lead;
-                leading[l] |= all && lead;
-                whole_area[l] += if all { area[j] } else { 0.0 };
+                return sub.area;
             }
+            sub
+        };
+        // A clipped facet in general motion: the velocity at the centroid of its submerged part.
+        let inv_a = 1.0 / sub.area;
+        let centroid = [sub.m0[0] * inv_a, sub.m0[1] * inv_a, sub.m0[2] * inv_a];
+        let v = fr.velocity_at(centroid);
+        if n[0] * v[0] + n[1] * v[1] + n[2] * v[2] > 0.0
+            && let Some(batch) = batch
+            && batch.push(i, sub, n, v)
+        {
+            self.flush(batch, w, loads);
         }
-        let any_clipped = clipped.iter().any(|x| *x);
-        let mut any_lead = leading.iter().any(|x| *x);
-        let mut block_area = sum_lanes(&whole_area);
-        // 2. Facets crossing the surface: their submerged part, and the velocity at its
-        // centroid.
-        if any_clipped {
-            for j in 0..m {
-                let d = [d0[j], d1[j], d2[j]];
-                let all = d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0;
-                let some = d[0] > 0.0 || d[1] > 0.0 || d[2] > 0.0;
-                if all || !some {
-                    continue;
-                }
-                let cj: [f64; 9] = std::array::from_fn(|k| c[k][j]);
-                let Some(s) = submerged(&cj, d, area[j]) else {
-                    continue;
-                };
-                block_area += s.area;
-                let inv_a = 1.0 / s.area;
-                let v = fr.velocity_at([s.m0[0] * inv_a, s.m0[1] * inv_a, s.m0[2] * inv_a]);
-                let n = [nc[0][j], nc[1][j], nc[2][j]];
-                if n[0] * v[0] + n[1] * v[1] + n[2] * v[2] <= 0.0 {
-                    continue;
-                }
-                any_lead = true;
-                b.area[j] = s.area;
-                b.d[j] = s.d;
-                for k in 0..3 {
-                    b.m0[k][j] = s.m0[k];
-                    b.m1[k][j] = s.m1[k];
-                    b.law.v[k][j] = v[k];
-                }
-                b.live[j] = true;
-            }
-        }
-        if !any_lead {
-            return block_area;
-        }
-        // 3. The integrals of the whole facets (several facets wide).
-        for j in 0..lanes {
-            let all = d0[j] > 0.0 && d1[j] > 0.0 && d2[j] > 0.0;
-            if !all {
-                continue;
-            }
-            let d = [d0[j], d1[j], d2[j]];
-            let a = area[j];
-            let sd = d[0] + d[1] + d[2];
-            let (a3, a12) = (a * (1.0 / 3.0), a * (1.0 / 12.0));
-            b.area[j] = a;
-            b.d[j] = a3 * sd;
-            for k in 0..3 {
-                let sq = c[k][j] + c[3 + k][j] + c[6 + k][j];
-                b.m0[k][j] = a3 * sq;
-                b.m1[k][j] =
-                    a12 * (d[0] * c[k][j] + d[1] * c[3 + k][j] + d[2] * c[6 + k][j] + sd * sq);
-            }
-        }
-        b.law.len = m;
-        self.law.element_batch(fr.up, &mut b.law);
-        // Loads of the loaded facets, in LANES partial sums.
-        let mut acc = [[0.0f64; LANES]; 9];
-        let mut count = [0u32; LANES];
-        for g in (0..lanes / LANES).map(|g| g * LANES) {
-            for l in 0..LANES {
-                let j = g + l;
-                let on = b.live[j] && b.law.loaded[j];
-                let sd = [
-                    b.law.per_depth[0][j],
-                    b.law.per_depth[1][j],
-                    b.law.per_depth[2][j],
-                ];
-                let dd = b.d[j];
-                let m1 = [b.m1[0][j], b.m1[1][j], b.m1[2][j]];
-                let mut f = [sd[0] * dd, sd[1] * dd, sd[2] * dd];
-                let mut t = cross(m1, sd);
-                if !L::DEPTH_ONLY {
-                    let sa = [
-                        b.law.per_area[0][j],
-                        b.law.per_area[1][j],
-                        b.law.per_area[2][j],
-                    ];
-                    let m0 = [b.m0[0][j], b.m0[1][j], b.m0[2][j]];
-                    let t0 = cross(m0, sa);
-                    for k in 0..3 {
-                        f[k] += sa[k] * b.area[j];
-                        t[k] += t0[k];
-                    }
-                }
-                let v = [b.law.v[0][j], b.law.v[1][j], b.law.v[2][j]];
-                let p = f[0] * v[0] + f[1] * v[1] + f[2] * v[2];
-                for k in 0..3 {
-                    acc[k][l] += if on { f[k] } else { 0.0 };
-                    acc[3 + k][l] += if on { t[k] } else { 0.0 };
-                    b.force[k][j] = f[k];
-                }
-                acc[6][l] += if on { p } else { 0.0 };
-                acc[7][l] += if on { b.area[j] } else { 0.0 };
-                count[l] += u32::from(on);
-            }
-        }
-        for k in 0..3 {
-            w.force_n[k] += sum_lanes(&acc[k]);
-            w.torque_n_m[k] += sum_lanes(&acc[3 + k]);
-        }
-        w.power_w += sum_lanes(&acc[6]);
-        w.loaded_area_m2 += sum_lanes(&acc[7]);
-        w.loaded_facets += count.iter().sum::<u32>();
-        if let Some(out) = loads {
-            let mo = self.motion;
-            for j in 0..m {
-                if !(b.live[j] && b.law.loaded[j]) {
-                    continue;
-                }
-                let (a, dd) = (b.area[j], b.d[j]);
-                let cop = if dd > 0.0 {
-                    [b.m1[0][j] / dd, b.m1[1][j] / dd, b.m1[2][j] / dd]
-                } else {
-                    [b.m0[0][j] / a, b.m0[1][j] / a, b.m0[2][j] / a]
-                };
-                let cw = mo.rotate_to_world(cop);
-                let tr = mo.translation_m;
-                out.push(FacetLoad {
-                    facet: (start + j) as u32,
-                    point_m: [cw[0] + tr[0], cw[1] + tr[1], cw[2] + tr[2]],
-                    force_n: mo.rotate_to_world([b.force[0][j], b.force[1][j], b.force[2][j]]),
-                    area_m2: a,
-                    mean_depth_m: dd / a,
-                });
-            }
-        }
-        block_area
+        sub.area
     }
 
     /// One chunk, with the widest instruction set allowed.
@@ -872,18 +758,33 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
         }
         let cs = self.class_stress;
         let u = fr.up;
-        // The block's arrays, for general motion only (a translating body needs none, and
-        // their 12 kB are not worth clearing then).
+        // The law's batch, for general motion only (a translating body needs none, and its
+        // 20 kB are not worth clearing then).
         let mut store;
-        let mut block = if cs.is_none() {
-            store = BlockScratch::new();
+        let mut batch = if cs.is_none() {
+            store = Batch::new();
             Some(&mut store)
         } else {
             None
         };
         let cols = &facets.corners;
         let mut depth = [[0.0f64; BLOCK]; 3];
+        let mut trailing = [false; BLOCK];
         let mut run = ClassRun::default();
+        // General motion: v(p) = v0 + omega x p with v0 = v_ref - omega x r_ref, and a
+        // tolerance far above the round-off of either form of the normal speed.
+        let lead_test = cs.is_none().then(|| {
+            let wr = cross(fr.omega, fr.ref_point);
+            let v0 = [
+                fr.v_ref[0] - wr[0],
+                fr.v_ref[1] - wr[1],
+                fr.v_ref[2] - wr[2],
+            ];
+            let om = norm3(fr.omega);
+            let scale =
+                norm3(v0) + norm3(fr.v_ref) + om * (norm3(fr.ref_point) + 2.0 * facets.radius_m);
+            (v0, 1e-9 * scale)
+        });
         let mut submerged_area = 0.0;
         let mut start = range.start;
         while start < range.end {
@@ -909,63 +810,70 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
                     *d = -1.0;
                 }
             }
-            match (cs, block.as_deref_mut()) {
-                (Some(cs), _) => {
-                    // The facets with a corner below the surface, as a bit mask (several
-                    // facets wide), then only those, in facet order.
-                    let mut mask = 0u64;
-                    for (j, ((a, b), c)) in
-                        depth[0].iter().zip(&depth[1]).zip(&depth[2]).enumerate()
-                    {
-                        mask |= u64::from(*a > 0.0 || *b > 0.0 || *c > 0.0) << j;
-                    }
-                    // The block's columns as arrays (padded to whole blocks), so that the
-                    // lanes need no bounds checks.
-                    let lane_cols = (
-                        cols.each_ref()
-                            .map(|col| <&[f64; BLOCK]>::try_from(&col[start..start + BLOCK])),
-                        <&[f64; BLOCK]>::try_from(&facets.area[start..start + BLOCK]),
-                        <&[u32; BLOCK]>::try_from(&facets.class[start..start + BLOCK]),
-                    );
-                    let (cb, Ok(ab), Ok(clb)) = lane_cols else {
-                        start = end;
-                        continue;
-                    };
-                    if cb.iter().any(|r| r.is_err()) {
-                        start = end;
-                        continue;
-                    }
-                    let cb: [&[f64; BLOCK]; 9] = cb.map(|r| r.unwrap_or(&[0.0; BLOCK]));
-                    while mask != 0 {
-                        let j = (mask.trailing_zeros() as usize) & (BLOCK - 1);
-                        mask &= mask - 1;
-                        let i = start + j;
-                        let d = [depth[0][j], depth[1][j], depth[2][j]];
-                        let c: [f64; 9] = std::array::from_fn(|k| cb[k][j]);
-                        submerged_area += self.translating_facet(
-                            cs,
-                            (i, c, ab[j], clb[j] as usize),
-                            d,
-                            &mut w,
-                            &mut run,
-                            acc.as_deref_mut(),
-                            loads.as_deref_mut(),
-                        );
-                    }
+            // The facets with a corner below the surface, as a bit mask (several facets
+            // wide; the lanes past the block's end are "above"), then only those, in order.
+            let mut mask = 0u64;
+            for (j, ((a, b), c)) in depth[0].iter().zip(&depth[1]).zip(&depth[2]).enumerate() {
+                mask |= u64::from(*a > 0.0 || *b > 0.0 || *c > 0.0) << j;
+            }
+            if let Some((v0, tol)) = lead_test {
+                // Normal speed at each centroid, several facets wide; a whole facet clearly
+                // trailing (beyond any round-off between this form and the exact test in
+                // `facet`) is skipped here.
+                let lc = &facets.lead_cols;
+                let om = fr.omega;
+                let cols6: [&[f64]; 6] = std::array::from_fn(|k| &lc[k][start..end]);
+                for (j, t) in trailing.iter_mut().enumerate().take(end - start) {
+                    let vn = cols6[0][j] * v0[0]
+                        + cols6[1][j] * v0[1]
+                        + cols6[2][j] * v0[2]
+                        + om[0] * cols6[3][j]
+                        + om[1] * cols6[4][j]
+                        + om[2] * cols6[5][j];
+                    *t = vn < -tol;
                 }
-                (None, Some(b)) => {
-                    submerged_area += self.general_block(
-                        start,
-                        end - start,
-                        &depth,
-                        b,
-                        &mut w,
-                        loads.as_deref_mut(),
-                    );
+            }
+            // The block's columns as arrays (padded to whole blocks): the lanes need no
+            // bounds checks.
+            let lane_cols = (
+                cols.each_ref()
+                    .map(|col| <&[f64; BLOCK]>::try_from(&col[start..start + BLOCK])),
+                <&[f64; BLOCK]>::try_from(&facets.area[start..start + BLOCK]),
+                <&[u32; BLOCK]>::try_from(&facets.class[start..start + BLOCK]),
+            );
+            let (cb, Ok(ab), Ok(clb)) = lane_cols else {
+                start = end;
+                continue;
+            };
+            if cb.iter().any(|r| r.is_err()) {
+                start = end;
+                continue;
+            }
+            let cb: [&[f64; BLOCK]; 9] = cb.map(|r| r.unwrap_or(&[0.0; BLOCK]));
+            while mask != 0 {
+                let j = (mask.trailing_zeros() as usize) & (BLOCK - 1);
+                mask &= mask - 1;
+                let i = start + j;
+                let d = [depth[0][j], depth[1][j], depth[2][j]];
+                let c: [f64; 9] = std::array::from_fn(|k| cb[k][j]);
+                if trailing[j] && d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0 {
+                    submerged_area += ab[j];
+                    continue;
                 }
-                (None, None) => {}
+                submerged_area += self.facet(
+                    (i, c, ab[j], clb[j] as usize),
+                    d,
+                    &mut w,
+                    batch.as_deref_mut(),
+                    &mut run,
+                    acc.as_deref_mut(),
+                    loads.as_deref_mut(),
+                );
             }
             start = end;
+        }
+        if let Some(batch) = batch {
+            self.flush(batch, &mut w, loads);
         }
         w.submerged_area_m2 += submerged_area;
         if let Some(acc) = acc.as_deref_mut()
@@ -986,12 +894,6 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
         }
         w
     }
-}
-
-/// The partial sums added in a fixed order.
-#[inline(always)]
-fn sum_lanes(x: &[f64; LANES]) -> f64 {
-    ((x[0] + x[1]) + (x[2] + x[3])) + ((x[4] + x[5]) + (x[6] + x[7]))
 }
 
 /// The instruction set the facet loop runs with. The arithmetic is the same IEEE operations
@@ -1076,17 +978,12 @@ pub fn integrate<L: ElementLaw>(
     let r = &motion.rotation;
     let up = [r[2][0], r[2][1], r[2][2]];
     let tr = motion.translation_m;
-    let omega = motion.rotate_to_body(motion.angular_velocity_rad_per_s);
-    let v_ref = motion.rotate_to_body(motion.linear_velocity_m_per_s);
-    let ref_point = motion.rotate_to_body(sub(motion.reference_point_m, tr));
-    let wr = cross(omega, ref_point);
     let fr = Frame {
         up,
-        v0: [v_ref[0] - wr[0], v_ref[1] - wr[1], v_ref[2] - wr[2]],
         depth0: surface_z_m - tr[2],
-        v_ref,
-        omega,
-        ref_point,
+        v_ref: motion.rotate_to_body(motion.linear_velocity_m_per_s),
+        omega: motion.rotate_to_body(motion.angular_velocity_rad_per_s),
+        ref_point: motion.rotate_to_body(sub(motion.reference_point_m, tr)),
     };
     let translating = fr.omega == [0.0; 3];
     if translating {
@@ -1226,6 +1123,11 @@ fn lowest_along(cols: &[Vec<f64>; 3], up: [f64; 3]) -> f64 {
     let a = if m[0] < m[1] { m[0] } else { m[1] };
     let b = if m[2] < m[3] { m[2] } else { m[3] };
     if a < b { a } else { b }
+}
+
+#[inline]
+fn norm3(a: [f64; 3]) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
 #[inline]
