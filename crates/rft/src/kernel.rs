@@ -78,7 +78,7 @@ pub struct FacetMesh {
     /// normal speed at the centroid is `n . v0 + omega . (c x n)` for the velocity field
     /// `v(p) = v0 + omega x p`, several facets wide (a conservative first test of the leading
     /// rule).
-    lead_cols: [Vec<f64>; 6],
+    lead_cols: [Vec<f32>; 6],
     /// Area of each facet, m^2.
     area: Vec<f64>,
     /// Index of each facet's normal in `class_normals` (facets whose normals agree to 1e-9).
@@ -129,8 +129,8 @@ impl FacetMesh {
             });
             let q = cross(c, n);
             for k in 0..3 {
-                fm.lead_cols[k].push(n[k]);
-                fm.lead_cols[3 + k].push(q[k]);
+                fm.lead_cols[k].push(n[k] as f32);
+                fm.lead_cols[3 + k].push(q[k] as f32);
             }
         }
         for b in 0..fm.area.len().div_ceil(BLOCK) {
@@ -783,7 +783,9 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
             let om = norm3(fr.omega);
             let scale =
                 norm3(v0) + norm3(fr.v_ref) + om * (norm3(fr.ref_point) + 2.0 * facets.radius_m);
-            (v0, 1e-9 * scale)
+            // The columns are stored in f32 (half the memory traffic): their rounding moves the
+            // normal speed by at most ~1e-7 of `scale`, far below the tolerance.
+            (v0, 1e-5 * scale)
         });
         let mut submerged_area = 0.0;
         let mut start = range.start;
@@ -822,14 +824,15 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
                 // `facet`) is skipped here.
                 let lc = &facets.lead_cols;
                 let om = fr.omega;
-                let cols6: [&[f64]; 6] = std::array::from_fn(|k| &lc[k][start..end]);
+                let cols6: [&[f32]; 6] = std::array::from_fn(|k| &lc[k][start..end]);
                 for (j, t) in trailing.iter_mut().enumerate().take(end - start) {
-                    let vn = cols6[0][j] * v0[0]
-                        + cols6[1][j] * v0[1]
-                        + cols6[2][j] * v0[2]
-                        + om[0] * cols6[3][j]
-                        + om[1] * cols6[4][j]
-                        + om[2] * cols6[5][j];
+                    let x: [f64; 6] = std::array::from_fn(|k| f64::from(cols6[k][j]));
+                    let vn = x[0] * v0[0]
+                        + x[1] * v0[1]
+                        + x[2] * v0[2]
+                        + om[0] * x[3]
+                        + om[1] * x[4]
+                        + om[2] * x[5];
                     *t = vn < -tol;
                 }
             }
@@ -1022,6 +1025,11 @@ pub fn integrate<L: ElementLaw>(
                loads: Option<&mut Vec<FacetLoad>>,
                acc: Option<&mut Vec<ClassAcc>>| {
         *w = job.run(c * CHUNK..((c + 1) * CHUNK).min(n), acc, loads, isa);
+        // This chunk's share of the vertices, for the deepest one (a minimum: the same
+        // whatever the split).
+        let nv = facets.vertex_cols[0].len();
+        let share = c * nv / chunks..(c + 1) * nv / chunks;
+        w.max_depth_m = fr.depth0 - lowest_along(&facets.vertex_cols, share, up);
     };
     let parallel = n >= PARALLEL_THRESHOLD;
     // Pass 1: the wrench (with the per-facet loads in the same pass unless per-class sums
@@ -1078,7 +1086,15 @@ pub fn integrate<L: ElementLaw>(
     for w in &scratch.partial {
         total.add(w);
     }
-    total.max_depth_m = fr.depth0 - lowest_along(&facets.vertex_cols, up);
+    total.max_depth_m = if chunks == 0 {
+        fr.depth0 - lowest_along(&facets.vertex_cols, 0..facets.vertex_cols[0].len(), up)
+    } else {
+        scratch
+            .partial
+            .iter()
+            .map(|w| w.max_depth_m)
+            .fold(f64::NEG_INFINITY, |a, b| if b > a { b } else { a })
+    };
     // Torque about the reference point: T_ref = T_origin - r_ref x F (body frame).
     let shift = cross(fr.ref_point, total.force_n);
     for c in 0..3 {
@@ -1100,11 +1116,15 @@ pub fn integrate<L: ElementLaw>(
 /// with four independent running minima so that the loop is not one long dependency chain and
 /// runs several vertices wide. The minimum does not depend on the order, so this is exact and
 /// deterministic.
-fn lowest_along(cols: &[Vec<f64>; 3], up: [f64; 3]) -> f64 {
+fn lowest_along(cols: &[Vec<f64>; 3], range: std::ops::Range<usize>, up: [f64; 3]) -> f64 {
     const W: usize = 4;
     let mut m = [f64::INFINITY; W];
-    let n = cols[0].len().min(cols[1].len()).min(cols[2].len());
-    let (x, y, z) = (&cols[0][..n], &cols[1][..n], &cols[2][..n]);
+    let (x, y, z) = (
+        &cols[0][range.clone()],
+        &cols[1][range.clone()],
+        &cols[2][range],
+    );
+    let n = x.len();
     let full = n / W * W;
     for ((xs, ys), zs) in x[..full]
         .chunks_exact(W)

@@ -460,3 +460,33 @@ fn instruction_sets_agree_bit_for_bit() {
         }
     }
 }
+
+/// The deepest vertex, found in shares by the chunks (in parallel above the threshold), is the
+/// deepest corner of the tilted box: `d = -z0 + (a/2) sin(t) + (c/2) cos(t)`, whatever the
+/// number of threads and whether or not any facet is submerged.
+#[test]
+fn deepest_vertex_is_the_box_corner() {
+    let (a, b, c) = (0.1, 0.08, 0.02);
+    for (cells, z0) in [
+        ([120, 100, 20], 0.01),
+        ([120, 100, 20], 0.2),
+        ([3, 2, 1], -0.01),
+    ] {
+        let mesh = FacetMesh::from_trimesh(&TriMesh::subdivided_box([a, b, c], cells).unwrap());
+        let t: f64 = 0.6;
+        let m = motion(rot_y(t), [0.0, 0.0, z0], [0.1, 0.0, -0.3], [0.5, 1.0, 0.0]);
+        let exact = -z0 + 0.5 * a * t.sin() + 0.5 * c * t.cos();
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let w = pool.install(|| wrench(&mesh, &m));
+            assert!(
+                (w.max_depth_m - exact).abs() < 1e-12,
+                "{cells:?} z0 {z0}: {} vs {exact}",
+                w.max_depth_m
+            );
+        }
+    }
+}
