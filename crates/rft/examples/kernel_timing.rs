@@ -50,7 +50,10 @@ fn main() {
         _ => sandhopper_rft::kernel::Isa::Avx512,
     };
     let mut sc = KernelScratch::with_isa(isa);
-    let iters = (1e8 / mesh.len() as f64).max(3.0) as usize;
+    let iters = std::env::var("ITERS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or((1e8 / mesh.len() as f64).max(3.0) as usize);
     // Inside a pool of THREADS workers (default 1), as the criterion bench runs it: a call from
     // outside a pool would also time the wake-up of the workers.
     let threads: usize = std::env::var("THREADS")
