@@ -42,10 +42,13 @@ EOF
 cat >"$WORK/peer-force/src/main.rs" <<'EOF'
 //! Writes the benchmark plate's facets (JSON) and prints the Rust kernel's wrench (JSON).
 use sandhopper_rft::Coefficients;
-use sandhopper_rft::kernel::{BodyMotion, FacetMesh, KernelScratch, integrate};
+use sandhopper_rft::kernel::{FacetMesh, KernelScratch, integrate};
 use sandhopper_rft::law::li2013::Li2013;
 use sandhopper_rft::mesh::TriMesh;
 use std::fmt::Write as _;
+
+#[allow(dead_code)]
+mod common;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -54,27 +57,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some(s) => s.parse()?,
         None => 100_000,
     };
-    // As crates/rft/benches/facets.rs.
+    // The plate of crates/rft/benches/common (its TriMesh is written out for numpy).
     let n = ((target as f64 / 4.0).sqrt()).round().max(1.0) as usize;
     let tm = TriMesh::subdivided_box([0.1, 0.1, 0.002], [n, n, 1])?;
     let fm = FacetMesh::from_trimesh(&tm);
-    let (s, c) = 0.5f64.sin_cos();
-    let (sy, cy) = 0.3f64.sin_cos();
-    let ry = [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]];
-    let rz = [[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]];
-    let mut r = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            r[i][j] = (0..3).map(|k| rz[i][k] * ry[k][j]).sum();
-        }
-    }
-    let motion = BodyMotion {
-        rotation: r,
-        translation_m: [0.0; 3],
-        reference_point_m: [0.0; 3],
-        linear_velocity_m_per_s: [0.3, 0.1, -0.8],
-        angular_velocity_rad_per_s: [0.5, -1.0, 2.0],
-    };
+    // The bench's motion, from the module the bench itself uses.
+    let motion = common::motion(0.3, 0.0, true);
     let mut out = String::from("{\"vertices\": [");
     for (i, v) in tm.vertices.iter().enumerate() {
         write!(out, "{}[{},{},{}]", if i > 0 { "," } else { "" }, v[0], v[1], v[2])?;
@@ -99,6 +87,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 EOF
+cp "$ROOT/crates/rft/benches/common/mod.rs" "$WORK/peer-force/src/common.rs"
 cp "$ROOT/Cargo.lock" "$WORK/peer-force/Cargo.lock"
 echo "building the Rust force helper against crates/rft ..." >&2
 (cd "$WORK/peer-force" && { cargo build --release --quiet --offline 2>/dev/null || cargo build --release --quiet; })

@@ -8,43 +8,16 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use sandhopper_rft::Coefficients;
-use sandhopper_rft::kernel::{BodyMotion, FacetMesh, KernelScratch, integrate};
+use sandhopper_rft::kernel::{KernelScratch, integrate};
 use sandhopper_rft::law::li2013::Li2013;
-use sandhopper_rft::mesh::TriMesh;
 use std::hint::black_box;
 
-fn plate_with_facets(target: usize) -> FacetMesh {
-    // Top and bottom faces carry almost all facets: 4 n^2 ~ target.
-    let n = ((target as f64 / 4.0).sqrt()).round().max(1.0) as usize;
-    let tm =
-        TriMesh::subdivided_box([0.1, 0.1, 0.002], [n, n, 1]).unwrap_or_else(|e| panic!("{e}"));
-    FacetMesh::from_trimesh(&tm)
-}
-
-fn motion() -> BodyMotion {
-    let (s, c) = 0.5f64.sin_cos();
-    let (sy, cy) = 0.3f64.sin_cos();
-    // world_from_body = Rz(0.3) * Ry(0.5)
-    let ry = [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]];
-    let rz = [[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]];
-    let mut r = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            r[i][j] = (0..3).map(|k| rz[i][k] * ry[k][j]).sum();
-        }
-    }
-    BodyMotion {
-        rotation: r,
-        translation_m: [0.0, 0.0, 0.0],
-        reference_point_m: [0.0, 0.0, 0.0],
-        linear_velocity_m_per_s: [0.3, 0.1, -0.8],
-        angular_velocity_rad_per_s: [0.5, -1.0, 2.0],
-    }
-}
+mod common;
+use common::{motion, plate_with_facets};
 
 fn bench(c: &mut Criterion) {
     let law = Li2013::new(Coefficients::GENERIC, 2.0);
-    let m = motion();
+    let m = motion(0.3, 0.0, true);
     let mut group = c.benchmark_group("facet_kernel");
     for &target in &[1_000usize, 10_000, 100_000, 1_000_000] {
         let mesh = plate_with_facets(target);

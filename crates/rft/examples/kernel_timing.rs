@@ -2,47 +2,23 @@
 //! `THREADS=1 ISA=portable|avx2|avx512 LIFT=0 cargo run --release -p sandhopper-rft --example kernel_timing -- FACETS SPIN(0|1)`.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 use sandhopper_rft::Coefficients;
-use sandhopper_rft::kernel::{BodyMotion, FacetMesh, KernelScratch, integrate};
+use sandhopper_rft::kernel::{KernelScratch, integrate};
 use sandhopper_rft::law::li2013::Li2013;
-use sandhopper_rft::mesh::TriMesh;
+#[path = "../benches/common/mod.rs"]
+mod common;
+use common::{motion, plate_with_facets};
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let target: usize = a.get(1).and_then(|s| s.parse().ok()).unwrap_or(100_000);
     let spin = a.get(2).map(|s| s == "1").unwrap_or(true);
-    let n = ((target as f64 / 4.0).sqrt()).round().max(1.0) as usize;
-    let mesh =
-        FacetMesh::from_trimesh(&TriMesh::subdivided_box([0.1, 0.1, 0.002], [n, n, 1]).unwrap());
-    let (s, c) = 0.5f64.sin_cos();
-    let m = BodyMotion {
-        // world_from_body = Rz(0.3) Ry(0.5), as in the criterion bench.
-        rotation: {
-            let (sy, cy) = std::env::var("YAW")
-                .ok()
-                .and_then(|s| s.parse::<f64>().ok())
-                .unwrap_or(0.3)
-                .sin_cos();
-            let ry = [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]];
-            let rz = [[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]];
-            let mut r = [[0.0; 3]; 3];
-            for i in 0..3 {
-                for j in 0..3 {
-                    r[i][j] = (0..3).map(|k| rz[i][k] * ry[k][j]).sum();
-                }
-            }
-            r
-        },
-        translation_m: [
-            0.0,
-            0.0,
-            std::env::var("LIFT")
-                .ok()
-                .and_then(|s| s.parse().ok())
-                .unwrap_or(0.0),
-        ],
-        reference_point_m: [0.0; 3],
-        linear_velocity_m_per_s: [0.3, 0.1, -0.8],
-        angular_velocity_rad_per_s: if spin { [0.5, -1.0, 2.0] } else { [0.0; 3] },
+    let env = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse::<f64>().ok())
+            .unwrap_or(d)
     };
+    let mesh = plate_with_facets(target);
+    let m = motion(env("YAW", 0.3), env("LIFT", 0.0), spin);
     let law = Li2013::new(Coefficients::GENERIC, 2.0);
     let isa = match std::env::var("ISA").as_deref() {
         Ok("portable") => sandhopper_rft::kernel::Isa::Portable,
