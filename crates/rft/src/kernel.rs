@@ -564,6 +564,9 @@ struct ChunkJob<'a, L> {
     motion: &'a BodyMotion,
     /// Per normal class, the stress when the body only translates.
     class_stress: Option<&'a [Option<ElementStress>]>,
+    /// General motion: `v0 = v_ref - omega x r_ref` (so `v(p) = v0 + omega x p`) and the
+    /// tolerance of the first leading test.
+    lead_test: Option<([f64; 3], f64)>,
 }
 
 impl<L: ElementLaw> ChunkJob<'_, L> {
@@ -771,22 +774,7 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
         let mut depth = [[0.0f64; BLOCK]; 3];
         let mut trailing = [false; BLOCK];
         let mut run = ClassRun::default();
-        // General motion: v(p) = v0 + omega x p with v0 = v_ref - omega x r_ref, and a
-        // tolerance far above the round-off of either form of the normal speed.
-        let lead_test = cs.is_none().then(|| {
-            let wr = cross(fr.omega, fr.ref_point);
-            let v0 = [
-                fr.v_ref[0] - wr[0],
-                fr.v_ref[1] - wr[1],
-                fr.v_ref[2] - wr[2],
-            ];
-            let om = norm3(fr.omega);
-            let scale =
-                norm3(v0) + norm3(fr.v_ref) + om * (norm3(fr.ref_point) + 2.0 * facets.radius_m);
-            // The columns are stored in f32 (half the memory traffic): their rounding moves the
-            // normal speed by at most ~1e-7 of `scale`, far below the tolerance.
-            (v0, 1e-5 * scale)
-        });
+        let lead_test = self.lead_test;
         let mut submerged_area = 0.0;
         let mut start = range.start;
         while start < range.end {
@@ -998,12 +986,29 @@ pub fn integrate<L: ElementLaw>(
                 .map(|n| law.element(*n, fr.v_ref, fr.up)),
         );
     }
+    // General motion: v(p) = v0 + omega x p with v0 = v_ref - omega x r_ref, and a tolerance
+    // far above the round-off of either form of the normal speed (once per call).
+    let lead_test = (!translating).then(|| {
+        let wr = cross(fr.omega, fr.ref_point);
+        let v0 = [
+            fr.v_ref[0] - wr[0],
+            fr.v_ref[1] - wr[1],
+            fr.v_ref[2] - wr[2],
+        ];
+        let om = norm3(fr.omega);
+        let scale =
+            norm3(v0) + norm3(fr.v_ref) + om * (norm3(fr.ref_point) + 2.0 * facets.radius_m);
+        // The columns are stored in f32 (half the memory traffic): their rounding moves the
+        // normal speed by at most ~1e-7 of `scale`, far below the tolerance.
+        (v0, 1e-5 * scale)
+    });
     let job = ChunkJob {
         law,
         facets,
         fr: &fr,
         motion,
         class_stress: translating.then_some(scratch.class_stress.as_slice()),
+        lead_test,
     };
     // With per-class sums the wrench is summed in another order than facet by facet, so when
     // per-facet loads are asked for they come from a second pass and the wrench stays the same
