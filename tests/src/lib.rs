@@ -2,9 +2,14 @@
 
 use std::path::PathBuf;
 
-/// The repository root (where `scenes/` is).
+/// The repository root (where `scenes/` is): the parent of this package's folder, as cargo
+/// tells the running test (so that a build cache shared between clones at other paths cannot
+/// point the tests at another clone), else as it was at compile time.
 pub fn repo_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    std::env::var_os("CARGO_MANIFEST_DIR")
+        .map(PathBuf::from)
+        .filter(|p| p.join("../scenes").is_dir())
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")))
         .parent()
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("."))

@@ -27,11 +27,15 @@
 //!   facets wide from the per-corner coordinate arrays, and only the facets with a corner below
 //!   the surface are visited (a bit mask).
 //! * General motion: a conservative vectorised first test of the leading rule drops clearly
-//!   trailing facets; the law then runs on batches of [`BATCH`] leading candidates
-//!   ([`ElementLaw::element_batch`]; the quasi-static law has no branch in it, so the processor
-//!   evaluates several elements side by side). (Running every step of a block several facets
-//!   wide, clipping aside, was tried and measured slower: it does the integrals and the law
-//!   for facets that the first test drops.)
+//!   trailing facets (only their area is summed). A block with at least `DENSE_MIN` fully
+//!   submerged facets left goes the dense way (`ChunkJob::dense_block`): the velocity at the
+//!   centroid, the exact leading test, the whole-facet integrals, the law and the load of all
+//!   its 64 lanes, several facets wide, the other lanes masked out of the sums. The rest (the
+//!   clipped facets, and sparse blocks) go one by one, and the law runs on batches of
+//!   [`BATCH`] of them ([`ElementLaw::element_batch`]; the quasi-static law has no branch in
+//!   it, so the processor evaluates several elements side by side either way). (Running every
+//!   block the dense way was measured slower: it does the integrals and the law for facets
+//!   that the first test drops.)
 //! * Translation (every guided hop): the law is evaluated once per normal class and the
 //!   integrals of fully submerged facets are summed per class.
 //! * The loop is compiled three times, for SSE2, AVX2 and AVX-512, and the widest the
@@ -79,6 +83,9 @@ pub struct FacetMesh {
     /// `v(p) = v0 + omega x p`, several facets wide (a conservative first test of the leading
     /// rule).
     lead_cols: [Vec<f32>; 6],
+    /// Per facet, its class normal, one array per coordinate (read by the dense path, several
+    /// facets wide: see `ChunkJob::dense_block`).
+    normal_cols: [Vec<f64>; 3],
     /// Area of each facet, m^2.
     area: Vec<f64>,
     /// Index of each facet's normal in `class_normals` (facets whose normals agree to 1e-9).
@@ -129,6 +136,7 @@ impl FacetMesh {
             });
             let q = cross(c, n);
             for k in 0..3 {
+                fm.normal_cols[k].push(n[k]);
                 fm.lead_cols[k].push(n[k] as f32);
                 fm.lead_cols[3 + k].push(q[k] as f32);
             }
@@ -166,7 +174,10 @@ impl FacetMesh {
         // visits facets below the surface, and lanes past the end count as above), so that a
         // block's columns can be read as arrays without bounds checks.
         let padded = fm.area.len().next_multiple_of(BLOCK);
-        for col in fm.corners.iter_mut() {
+        for col in fm.corners.iter_mut().chain(fm.normal_cols.iter_mut()) {
+            col.resize(padded, 0.0);
+        }
+        for col in fm.lead_cols.iter_mut() {
             col.resize(padded, 0.0);
         }
         fm.area.resize(padded, 0.0);
@@ -316,18 +327,7 @@ impl Wrench {
         facets: u32,
         depth_only: bool,
     ) -> [f64; 3] {
-        let sd = es.per_depth;
-        let mut f = [sd[0] * s.d, sd[1] * s.d, sd[2] * s.d];
-        // Torque: depth-weighted moment for the per-depth part, area moment for the rest.
-        let mut t = cross(s.m1, sd);
-        if !depth_only {
-            let sa = es.per_area;
-            let t0 = cross(s.m0, sa);
-            for c in 0..3 {
-                f[c] += sa[c] * s.area;
-                t[c] += t0[c];
-            }
-        }
+        let (f, t) = load_of(s, es, depth_only);
         for c in 0..3 {
             self.force_n[c] += f[c];
             self.torque_n_m[c] += t[c];
@@ -350,6 +350,25 @@ impl Wrench {
     }
 }
 
+/// Force and torque (about the body origin) of a stress on submerged integrals; `depth_only`
+/// skips the depth-independent part.
+#[inline(always)]
+fn load_of(s: &Submerged, es: &ElementStress, depth_only: bool) -> ([f64; 3], [f64; 3]) {
+    let sd = es.per_depth;
+    let mut f = [sd[0] * s.d, sd[1] * s.d, sd[2] * s.d];
+    // Torque: depth-weighted moment for the per-depth part, area moment for the rest.
+    let mut t = cross(s.m1, sd);
+    if !depth_only {
+        let sa = es.per_area;
+        let t0 = cross(s.m0, sa);
+        for c in 0..3 {
+            f[c] += sa[c] * s.area;
+            t[c] += t0[c];
+        }
+    }
+    (f, t)
+}
+
 /// The load on one facet (for visualisation and tests).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FacetLoad {
@@ -366,7 +385,7 @@ pub struct FacetLoad {
 }
 
 /// Reusable buffers of the kernel (chunk sums and per-facet output per chunk).
-#[derive(Debug, Default)]
+#[derive(Default)]
 pub struct KernelScratch {
     partial: Vec<Wrench>,
     loads: Vec<Vec<FacetLoad>>,
@@ -376,8 +395,20 @@ pub struct KernelScratch {
     class_acc: Vec<Vec<ClassAcc>>,
     /// Chunk sums of the loads-only pass (discarded).
     partial_loads_pass: Vec<Wrench>,
+    /// Per chunk, the law's batches (general motion), kept between calls so that their
+    /// 17 kB are neither cleared nor moved per call (each chunk locks its own: uncontended).
+    batches: Vec<std::sync::Mutex<Batch>>,
     /// The widest instruction set the loop may use (`None`: the widest there is).
     isa: Option<Isa>,
+}
+
+impl std::fmt::Debug for KernelScratch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("KernelScratch")
+            .field("chunks", &self.partial.len())
+            .field("isa", &self.isa)
+            .finish_non_exhaustive()
+    }
 }
 
 impl KernelScratch {
@@ -419,6 +450,10 @@ impl ClassRun {
     }
 }
 
+/// A general-motion block with at least this many fully submerged facets not clearly trailing
+/// goes the dense way (`ChunkJob::dense_block`).
+const DENSE_MIN: u32 = 16;
+
 /// At most this many normal classes use the per-class sums (a plate has six).
 const MAX_CLASSES: usize = 256;
 
@@ -439,7 +474,8 @@ impl Submerged {
     #[inline(always)]
     fn whole(c: &[f64; 9], d: [f64; 3], a: f64) -> Submerged {
         let sd = d[0] + d[1] + d[2];
-        let (a3, a12) = (a / 3.0, a / 12.0);
+        // Multiplications, not divisions: a divider cycle per facet saved twice.
+        let (a3, a12) = (a * (1.0 / 3.0), a * (1.0 / 12.0));
         let mut s = Submerged {
             area: a,
             m0: [0.0; 3],
@@ -531,6 +567,8 @@ struct Batch {
     facet: [u32; BATCH],
     sub: [Submerged; BATCH],
     law: LawBatch,
+    /// The law's inputs and outputs of a dense block (`ChunkJob::dense_block`).
+    dense: LawBatch,
 }
 
 impl Batch {
@@ -539,6 +577,7 @@ impl Batch {
             facet: [0; BATCH],
             sub: [Submerged::default(); BATCH],
             law: LawBatch::default(),
+            dense: LawBatch::default(),
         }
     }
 
@@ -638,6 +677,109 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
         }
     }
 
+    /// A block (general motion) with many fully submerged facets that may lead: every lane
+    /// is evaluated several facets wide (the velocity at the centroid, the exact leading test,
+    /// the whole-facet integrals, the law, the load), and lanes that are not fully submerged
+    /// leading facets are masked out of the sums. The per-facet arithmetic is that of the
+    /// per-facet path (`facet`, `Submerged::whole`, `load_of`), so each facet's load is the
+    /// same to the bit; the block's sums are kept in `G` fixed partial sums per quantity and
+    /// added in a fixed order, so they depend on the facets and the motion only. The returned
+    /// sums include the area of every fully submerged facet not clearly trailing (the caller adds
+    /// the others).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn dense_block(
+        &self,
+        start: usize,
+        cb: &[&[f64; BLOCK]; 9],
+        ab: &[f64; BLOCK],
+        nb: &[&[f64; BLOCK]; 3],
+        depth: &[[f64; BLOCK]; 3],
+        trailing: &[bool; BLOCK],
+        lb: &mut LawBatch,
+        loads: Option<&mut Vec<FacetLoad>>,
+    ) -> Wrench {
+        let fr = self.fr;
+        let mut take = [false; BLOCK];
+        for l in 0..BLOCK {
+            let centroid = [
+                (cb[0][l] + cb[3][l] + cb[6][l]) * (1.0 / 3.0),
+                (cb[1][l] + cb[4][l] + cb[7][l]) * (1.0 / 3.0),
+                (cb[2][l] + cb[5][l] + cb[8][l]) * (1.0 / 3.0),
+            ];
+            let v = fr.velocity_at(centroid);
+            let n = [nb[0][l], nb[1][l], nb[2][l]];
+            for c in 0..3 {
+                lb.n[c][l] = n[c];
+                lb.v[c][l] = v[c];
+            }
+            let full = depth[0][l] > 0.0 && depth[1][l] > 0.0 && depth[2][l] > 0.0;
+            take[l] = full && !trailing[l] && n[0] * v[0] + n[1] * v[1] + n[2] * v[2] > 0.0;
+        }
+        lb.len = BLOCK;
+        self.law.element_batch(fr.up, lb);
+        let lb = &*lb;
+        // Partial sums: force (3), torque (3), power, loaded area, submerged area, count.
+        const G: usize = 8;
+        let mut acc = [[0.0f64; G]; 10];
+        for g in 0..BLOCK / G {
+            for q in 0..G {
+                let l = g * G + q;
+                let d = [depth[0][l], depth[1][l], depth[2][l]];
+                let cand = d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0 && !trailing[l];
+                let on = take[l] && lb.loaded[l];
+                let c: [f64; 9] = std::array::from_fn(|k| cb[k][l]);
+                let a = ab[l];
+                let s = Submerged::whole(&c, d, a);
+                let es = ElementStress {
+                    per_depth: [lb.per_depth[0][l], lb.per_depth[1][l], lb.per_depth[2][l]],
+                    per_area: if L::DEPTH_ONLY {
+                        [0.0; 3]
+                    } else {
+                        [lb.per_area[0][l], lb.per_area[1][l], lb.per_area[2][l]]
+                    },
+                };
+                let v = [lb.v[0][l], lb.v[1][l], lb.v[2][l]];
+                let (f, t) = load_of(&s, &es, L::DEPTH_ONLY);
+                let p = f[0] * v[0] + f[1] * v[1] + f[2] * v[2];
+                let vals = [f[0], f[1], f[2], t[0], t[1], t[2], p, a];
+                for (k, x) in vals.into_iter().enumerate() {
+                    acc[k][q] += if on { x } else { 0.0 };
+                }
+                acc[8][q] += if cand { a } else { 0.0 };
+                acc[9][q] += if on { 1.0 } else { 0.0 };
+            }
+        }
+        let total = acc.map(sum8);
+        if let Some(out) = loads {
+            let mut sink = Wrench::default();
+            for l in (0..BLOCK).filter(|&l| take[l] && lb.loaded[l]) {
+                let d = [depth[0][l], depth[1][l], depth[2][l]];
+                let c: [f64; 9] = std::array::from_fn(|k| cb[k][l]);
+                let s = Submerged::whole(&c, d, ab[l]);
+                let es = ElementStress {
+                    per_depth: [lb.per_depth[0][l], lb.per_depth[1][l], lb.per_depth[2][l]],
+                    per_area: if L::DEPTH_ONLY {
+                        [0.0; 3]
+                    } else {
+                        [lb.per_area[0][l], lb.per_area[1][l], lb.per_area[2][l]]
+                    },
+                };
+                let v = [lb.v[0][l], lb.v[1][l], lb.v[2][l]];
+                self.emit(&mut sink, Some(&mut *out), start + l, &s, &es, v);
+            }
+        }
+        Wrench {
+            force_n: [total[0], total[1], total[2]],
+            torque_n_m: [total[3], total[4], total[5]],
+            power_w: total[6],
+            loaded_area_m2: total[7],
+            submerged_area_m2: total[8],
+            loaded_facets: total[9] as u32,
+            max_depth_m: 0.0,
+        }
+    }
+
     /// One facet with at least one corner below the surface.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
@@ -725,6 +867,7 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
         range: std::ops::Range<usize>,
         acc: Option<&mut Vec<ClassAcc>>,
         loads: Option<&mut Vec<FacetLoad>>,
+        batch: Option<&mut Batch>,
         isa: Isa,
     ) -> Wrench {
         #[cfg(target_arch = "x86_64")]
@@ -734,15 +877,15 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
                 // SAFETY: an `Isa` above `Portable` only comes out of `Isa::detect` (or is
                 // capped by it in `Isa::at_most`), which checked with
                 // `is_x86_feature_detected!` every feature the called function enables.
-                Isa::Avx512 => return unsafe { run_avx512(self, range, acc, loads) },
+                Isa::Avx512 => return unsafe { run_avx512(self, range, acc, loads, batch) },
                 // SAFETY: as above.
-                Isa::Avx2 => return unsafe { run_avx2(self, range, acc, loads) },
+                Isa::Avx2 => return unsafe { run_avx2(self, range, acc, loads, batch) },
                 Isa::Portable => {}
             }
         }
         #[cfg(not(target_arch = "x86_64"))]
         let _ = isa;
-        self.run_body(range, acc, loads)
+        self.run_body(range, acc, loads, batch)
     }
 
     /// The chunk loop itself, inlined into one copy per instruction set.
@@ -752,6 +895,7 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
         range: std::ops::Range<usize>,
         mut acc: Option<&mut Vec<ClassAcc>>,
         mut loads: Option<&mut Vec<FacetLoad>>,
+        batch: Option<&mut Batch>,
     ) -> Wrench {
         let (facets, fr) = (self.facets, self.fr);
         let mut w = Wrench::default();
@@ -761,21 +905,18 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
         }
         let cs = self.class_stress;
         let u = fr.up;
-        // The law's batch, for general motion only (a translating body needs none, and its
-        // 20 kB are not worth clearing then).
-        let mut store;
-        let mut batch = if cs.is_none() {
-            store = Batch::new();
-            Some(&mut store)
-        } else {
-            None
-        };
+        // The law's batches (general motion only: a translating body needs none).
+        let mut batch = if cs.is_none() { batch } else { None };
+        if let Some(b) = batch.as_deref_mut() {
+            b.law.len = 0;
+        }
         let cols = &facets.corners;
         let mut depth = [[0.0f64; BLOCK]; 3];
         let mut trailing = [false; BLOCK];
         let mut run = ClassRun::default();
         let lead_test = self.lead_test;
         let mut submerged_area = 0.0;
+        let mut dense_loads = false;
         let mut start = range.start;
         while start < range.end {
             let end = (start + BLOCK).min(range.end);
@@ -806,24 +947,6 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
             for (j, ((a, b), c)) in depth[0].iter().zip(&depth[1]).zip(&depth[2]).enumerate() {
                 mask |= u64::from(*a > 0.0 || *b > 0.0 || *c > 0.0) << j;
             }
-            if let Some((v0, tol)) = lead_test {
-                // Normal speed at each centroid, several facets wide; a whole facet clearly
-                // trailing (beyond any round-off between this form and the exact test in
-                // `facet`) is skipped here.
-                let lc = &facets.lead_cols;
-                let om = fr.omega;
-                let cols6: [&[f32]; 6] = std::array::from_fn(|k| &lc[k][start..end]);
-                for (j, t) in trailing.iter_mut().enumerate().take(end - start) {
-                    let x: [f64; 6] = std::array::from_fn(|k| f64::from(cols6[k][j]));
-                    let vn = x[0] * v0[0]
-                        + x[1] * v0[1]
-                        + x[2] * v0[2]
-                        + om[0] * x[3]
-                        + om[1] * x[4]
-                        + om[2] * x[5];
-                    *t = vn < -tol;
-                }
-            }
             // The block's columns as arrays (padded to whole blocks): the lanes need no
             // bounds checks.
             let lane_cols = (
@@ -841,16 +964,63 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
                 continue;
             }
             let cb: [&[f64; BLOCK]; 9] = cb.map(|r| r.unwrap_or(&[0.0; BLOCK]));
+            if let Some((v0, tol)) = lead_test
+                && let Some(lb) = block_cols(&facets.lead_cols, start)
+            {
+                // Normal speed at each centroid, several facets wide; a whole facet clearly
+                // trailing (beyond any round-off between this form and the exact test in
+                // `facet`) is dropped here: only its area counts.
+                let om = fr.omega;
+                let mut full = 0u64;
+                let mut cand = 0u64;
+                let mut trailing_area = [0.0f64; 8];
+                for g in 0..BLOCK / 8 {
+                    for q in 0..8 {
+                        let j = 8 * g + q;
+                        let x: [f64; 6] = std::array::from_fn(|k| f64::from(lb[k][j]));
+                        let vn = x[0] * v0[0]
+                            + x[1] * v0[1]
+                            + x[2] * v0[2]
+                            + om[0] * x[3]
+                            + om[1] * x[4]
+                            + om[2] * x[5];
+                        let t = vn < -tol;
+                        trailing[j] = t;
+                        let f = depth[0][j] > 0.0 && depth[1][j] > 0.0 && depth[2][j] > 0.0;
+                        full |= u64::from(f) << j;
+                        cand |= u64::from(f && !t) << j;
+                        trailing_area[q] += if f && t { ab[j] } else { 0.0 };
+                    }
+                }
+                submerged_area += sum8(trailing_area);
+                mask &= !(full & !cand);
+                // A block with many fully submerged facets that may lead goes the dense way;
+                // its clipped facets are left to the per-facet loop.
+                if cand.count_ones() >= DENSE_MIN
+                    && let Some(b) = batch.as_deref_mut()
+                    && let Some(nb) = block_cols(&facets.normal_cols, start)
+                {
+                    let s = self.dense_block(
+                        start,
+                        &cb,
+                        ab,
+                        &nb,
+                        &depth,
+                        &trailing,
+                        &mut b.dense,
+                        loads.as_deref_mut(),
+                    );
+                    w.add(&s);
+                    dense_loads |= loads.is_some();
+                    mask &= !full;
+                }
+            }
             while mask != 0 {
                 let j = (mask.trailing_zeros() as usize) & (BLOCK - 1);
                 mask &= mask - 1;
                 let i = start + j;
                 let d = [depth[0][j], depth[1][j], depth[2][j]];
                 let c: [f64; 9] = std::array::from_fn(|k| cb[k][j]);
-                if trailing[j] && d[0] > 0.0 && d[1] > 0.0 && d[2] > 0.0 {
-                    submerged_area += ab[j];
-                    continue;
-                }
                 submerged_area += self.facet(
                     (i, c, ab[j], clb[j] as usize),
                     d,
@@ -864,7 +1034,12 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
             start = end;
         }
         if let Some(batch) = batch {
-            self.flush(batch, &mut w, loads);
+            self.flush(batch, &mut w, loads.as_deref_mut());
+        }
+        // Dense blocks emit their loads at once, ahead of clipped facets still in the batch:
+        // back into facet order (each facet appears once).
+        if dense_loads && let Some(out) = loads {
+            out.sort_by_key(|l| l.facet);
         }
         w.submerged_area_m2 += submerged_area;
         if let Some(acc) = acc.as_deref_mut()
@@ -942,8 +1117,9 @@ macro_rules! chunk_loop_with_features {
             range: std::ops::Range<usize>,
             acc: Option<&mut Vec<ClassAcc>>,
             loads: Option<&mut Vec<FacetLoad>>,
+            batch: Option<&mut Batch>,
         ) -> Wrench {
-            job.run_body(range, acc, loads)
+            job.run_body(range, acc, loads, batch)
         }
     };
 }
@@ -1025,11 +1201,27 @@ pub fn integrate<L: ElementLaw>(
             l.clear();
         }
     }
+    if !translating && scratch.batches.len() < chunks {
+        scratch
+            .batches
+            .resize_with(chunks, || std::sync::Mutex::new(Batch::new()));
+    }
+    let batches = &scratch.batches;
     let run = |c: usize,
                w: &mut Wrench,
                loads: Option<&mut Vec<FacetLoad>>,
                acc: Option<&mut Vec<ClassAcc>>| {
-        *w = job.run(c * CHUNK..((c + 1) * CHUNK).min(n), acc, loads, isa);
+        // Each chunk locks its own batch: never contended (a poisoned lock only means that
+        // an earlier call panicked; `run_body` resets the batch).
+        let mut guard = (!translating)
+            .then(|| {
+                batches
+                    .get(c)
+                    .map(|m| m.lock().unwrap_or_else(|e| e.into_inner()))
+            })
+            .flatten();
+        let batch = guard.as_deref_mut();
+        *w = job.run(c * CHUNK..((c + 1) * CHUNK).min(n), acc, loads, batch, isa);
         // This chunk's share of the vertices, for the deepest one (a minimum: the same
         // whatever the split).
         let nv = facets.vertex_cols[0].len();
@@ -1148,6 +1340,29 @@ fn lowest_along(cols: &[Vec<f64>; 3], range: std::ops::Range<usize>, up: [f64; 3
     let a = if m[0] < m[1] { m[0] } else { m[1] };
     let b = if m[2] < m[3] { m[2] } else { m[3] };
     if a < b { a } else { b }
+}
+
+/// The block of facets at `start` of each column, as arrays (the columns are padded to whole
+/// blocks, so this is `None` only for a block out of range).
+#[inline(always)]
+fn block_cols<T, const K: usize>(cols: &[Vec<T>; K], start: usize) -> Option<[&[T; BLOCK]; K]> {
+    let mut out = [None; K];
+    for (o, col) in out.iter_mut().zip(cols) {
+        *o = col
+            .get(start..start + BLOCK)
+            .and_then(|s| <&[T; BLOCK]>::try_from(s).ok());
+    }
+    if out.iter().any(|o| o.is_none()) {
+        return None;
+    }
+    Some(out.map(|o| o.unwrap_or_else(|| unreachable!())))
+}
+
+/// `((p0 + p1) + (p2 + p3)) + ((p4 + p5) + (p6 + p7))`: eight partial sums added in a fixed
+/// order.
+#[inline(always)]
+fn sum8(p: [f64; 8]) -> f64 {
+    ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]))
 }
 
 #[inline]

@@ -490,3 +490,84 @@ fn deepest_vertex_is_the_box_corner() {
         }
     }
 }
+
+/// Each facet of a large spinning, sliding, partly buried mesh (its blocks take the kernel's
+/// several-facets-wide path as well as the per-facet one) carries the load it carries alone,
+/// as a one-facet mesh in the same pose and motion: the wrench is the sum of independent
+/// facets, whatever path a facet goes. (The two normals may differ in the last bits: the large
+/// mesh uses one normal per class of coplanar facets.)
+#[test]
+fn each_facet_loads_as_if_alone() {
+    let tm = TriMesh::subdivided_box([0.1, 0.08, 0.02], [40, 30, 6]).unwrap();
+    let mesh = FacetMesh::from_trimesh(&tm);
+    let m = motion(
+        matmul(rot_z(0.4), rot_y(0.7)),
+        [0.0, 0.0, 0.005],
+        [0.2, -0.1, -0.5],
+        [1.0, 2.0, -3.0],
+    );
+    let mut loads = Vec::new();
+    let w = integrate(
+        &law(),
+        &mesh,
+        &m,
+        0.0,
+        &mut KernelScratch::default(),
+        Some(&mut loads),
+    );
+    let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
+    let mut next = loads.iter().peekable();
+    let (mut clipped, mut fz) = (0, 0.0);
+    for (i, t) in tm.triangles.iter().enumerate() {
+        let one = TriMesh::new(t.map(|j| tm.vertices[j as usize]).to_vec(), vec![[0, 1, 2]]);
+        let one = FacetMesh::from_trimesh(&one.unwrap());
+        let mut alone = Vec::new();
+        let wa = integrate(
+            &law(),
+            &one,
+            &m,
+            0.0,
+            &mut KernelScratch::default(),
+            Some(&mut alone),
+        );
+        let Some(a) = alone.first() else {
+            assert!(next.peek().is_none_or(|l| l.facet != i as u32), "facet {i}");
+            continue;
+        };
+        let b = next.next().unwrap();
+        assert_eq!(b.facet, i as u32);
+        let s = a.force_n.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        for c in 0..3 {
+            assert!(
+                close(a.force_n[c], b.force_n[c], s),
+                "facet {i}: {a:?} {b:?}"
+            );
+            assert!(
+                close(a.point_m[c], b.point_m[c], 0.1),
+                "facet {i}: {a:?} {b:?}"
+            );
+        }
+        assert!(close(a.area_m2, b.area_m2, a.area_m2), "facet {i}");
+        assert!(close(a.mean_depth_m, b.mean_depth_m, 0.1), "facet {i}");
+        let [p, q, r] = one.facet_vertices(0);
+        let (u, v) = (
+            [0, 1, 2].map(|k| q[k] - p[k]),
+            [0, 1, 2].map(|k| r[k] - p[k]),
+        );
+        let n = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        let area = 0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        clipped += usize::from(wa.max_depth_m > 0.0 && a.area_m2 < 0.999 * area);
+        fz += a.force_n[2];
+    }
+    assert!(next.next().is_none());
+    assert!(
+        loads.len() > 1000 && clipped > 50,
+        "{} {clipped}",
+        loads.len()
+    );
+    assert!((fz - w.force_n[2]).abs() < 1e-9 * w.force_n[2].abs());
+}

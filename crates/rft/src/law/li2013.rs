@@ -141,8 +141,10 @@ impl Li2013 {
         let c_m = c2b * cg + s2b * sg; // cos(-2b + g)
         let az = c.a00 + c.a10 * c2b + c.b11 * s_p + c.b01 * sg + c.b_11 * s_m;
         let ax = c.c11 * c_p + c.c01 * cg + c.c_11 * c_m + c.d10 * s2b;
+        // `1 / v_reg` is the same for every element (hoisted out of a batch's loop): no
+        // division per element for a ramp that is almost never taken.
         let ramp = if speed < self.v_reg_m_per_s {
-            speed / self.v_reg_m_per_s
+            speed * (1.0 / self.v_reg_m_per_s)
         } else {
             1.0
         };
