@@ -15,7 +15,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use proptest::prelude::*;
-use sandhopper_rft::kernel::{BodyMotion, FacetMesh, KernelScratch, integrate};
+use sandhopper_rft::kernel::{BodyMotion, FacetLoad, FacetMesh, KernelScratch, integrate};
 use sandhopper_rft::law::li2013::Li2013;
 use sandhopper_rft::mesh::TriMesh;
 use sandhopper_rft::{Coefficients, N_PER_CM3_TO_N_PER_M3};
@@ -60,6 +60,23 @@ fn motion(rotation: [[f64; 3]; 3], centre: [f64; 3], v: [f64; 3], w: [f64; 3]) -
 
 fn wrench(mesh: &FacetMesh, m: &BodyMotion) -> sandhopper_rft::kernel::Wrench {
     integrate(&law(), mesh, m, 0.0, &mut KernelScratch::default(), None)
+}
+
+/// The wrench and the per-facet loads.
+fn wrench_and_loads(
+    mesh: &FacetMesh,
+    m: &BodyMotion,
+) -> (sandhopper_rft::kernel::Wrench, Vec<FacetLoad>) {
+    let mut loads = Vec::new();
+    let w = integrate(
+        &law(),
+        mesh,
+        m,
+        0.0,
+        &mut KernelScratch::default(),
+        Some(&mut loads),
+    );
+    (w, loads)
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -248,15 +265,7 @@ fn same_sum_whatever_the_thread_count() {
     let w1 = one.install(|| wrench(&mesh, &m));
     let w2 = two.install(|| wrench(&mesh, &m));
     assert_eq!(w1, w2);
-    let mut loads = Vec::new();
-    let w3 = integrate(
-        &law(),
-        &mesh,
-        &m,
-        0.0,
-        &mut KernelScratch::default(),
-        Some(&mut loads),
-    );
+    let (w3, loads) = wrench_and_loads(&mesh, &m);
     assert_eq!(w1, w3);
     let sum: f64 = loads.iter().map(|l| l.force_n[2]).sum();
     assert!(rel(sum, w1.force_n[2]) < 1e-9);
@@ -384,16 +393,8 @@ fn watching_does_not_change_the_wrench() {
             [0.2, -0.1, -0.5],
             w,
         );
-        let mut loads = Vec::new();
-        let a = integrate(&law(), &mesh, &m, 0.0, &mut KernelScratch::default(), None);
-        let b = integrate(
-            &law(),
-            &mesh,
-            &m,
-            0.0,
-            &mut KernelScratch::default(),
-            Some(&mut loads),
-        );
+        let a = wrench(&mesh, &m);
+        let (b, loads) = wrench_and_loads(&mesh, &m);
         assert_eq!(a, b);
         let fz: f64 = loads.iter().map(|l| l.force_n[2]).sum();
         assert!((fz - a.force_n[2]).abs() < 1e-9 * a.force_n[2].abs());
@@ -506,30 +507,14 @@ fn each_facet_loads_as_if_alone() {
         [0.2, -0.1, -0.5],
         [1.0, 2.0, -3.0],
     );
-    let mut loads = Vec::new();
-    let w = integrate(
-        &law(),
-        &mesh,
-        &m,
-        0.0,
-        &mut KernelScratch::default(),
-        Some(&mut loads),
-    );
+    let (w, loads) = wrench_and_loads(&mesh, &m);
     let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
     let mut next = loads.iter().peekable();
     let (mut clipped, mut fz) = (0, 0.0);
     for (i, t) in tm.triangles.iter().enumerate() {
         let one = TriMesh::new(t.map(|j| tm.vertices[j as usize]).to_vec(), vec![[0, 1, 2]]);
         let one = FacetMesh::from_trimesh(&one.unwrap());
-        let mut alone = Vec::new();
-        let wa = integrate(
-            &law(),
-            &one,
-            &m,
-            0.0,
-            &mut KernelScratch::default(),
-            Some(&mut alone),
-        );
+        let (wa, alone) = wrench_and_loads(&one, &m);
         let Some(a) = alone.first() else {
             assert!(next.peek().is_none_or(|l| l.facet != i as u32), "facet {i}");
             continue;
