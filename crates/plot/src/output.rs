@@ -1,8 +1,7 @@
 //! Output format selection, font registration and atomic file writing.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::OnceLock;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use plotters::coord::Shift;
 use plotters::drawing::{DrawingArea, DrawingAreaErrorKind, IntoDrawingArea};
@@ -86,8 +85,10 @@ pub(crate) trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
 }
 
-/// Draws `figure` into a temporary file next to `path` and renames it over
-/// `path` on success. On failure the temporary file is removed.
+/// Draws `figure` into a temporary file next to `path` (`tempfile`, a hidden
+/// `.STEM.tmp-XXXXXX.EXT`, the same naming as the simulation's outputs) and renames it over
+/// `path` on success (`NamedTempFile::persist`). On failure the temporary file is dropped,
+/// which removes it.
 pub(crate) fn write_atomically<F: Figure>(
     path: &Path,
     format: Format,
@@ -97,21 +98,16 @@ pub(crate) fn write_atomically<F: Figure>(
         path: path.to_path_buf(),
         reason,
     };
+    let io_error = |source: std::io::Error| PlotError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
     ensure_font().map_err(draw_error)?;
-    let tmp = temp_path(path, format);
-    let drawn = draw_to(&tmp, format, figure);
-    // The backend has been dropped here, so nothing writes to `tmp` any more.
-    let result = drawn.map_err(draw_error).and_then(|()| {
-        std::fs::rename(&tmp, path).map_err(|source| PlotError::Io {
-            path: path.to_path_buf(),
-            source,
-        })
-    });
-    if result.is_err() {
-        // Best effort: the file may not exist if drawing failed early.
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    let tmp = temp_file(path, format).map_err(io_error)?;
+    // The backend is dropped inside `draw_to`, so nothing writes to `tmp` after it returns.
+    draw_to(tmp.path(), format, figure).map_err(draw_error)?;
+    tmp.persist(path).map_err(|e| io_error(e.error))?;
+    Ok(())
 }
 
 fn draw_to<F: Figure>(tmp: &Path, format: Format, figure: &F) -> Result<(), String> {
@@ -130,23 +126,26 @@ fn draw_to<F: Figure>(tmp: &Path, format: Format, figure: &F) -> Result<(), Stri
     }
 }
 
-/// `DIR/.STEM.tmp-PID-N.EXT` for target `DIR/STEM.EXT`.
-fn temp_path(path: &Path, format: Format) -> PathBuf {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+/// A new empty `DIR/.STEM.tmp-XXXXXX.EXT` for target `DIR/STEM.EXT`.
+fn temp_file(path: &Path, format: Format) -> std::io::Result<tempfile::NamedTempFile> {
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let name = format!(
-        ".{stem}.tmp-{}-{n}.{}",
-        std::process::id(),
-        format.extension()
-    );
-    match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => dir.join(name),
-        _ => PathBuf::from(name),
+    let dir = match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    let prefix = format!(".{stem}.tmp-");
+    let suffix = format!(".{}", format.extension());
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(&suffix).rand_bytes(6);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
     }
+    builder.tempfile_in(dir)
 }
 
 /// Checks that a range is finite and increasing.
@@ -195,14 +194,13 @@ mod tests {
     }
 
     #[test]
-    fn temp_path_is_hidden_sibling() {
-        let t = temp_path(Path::new("out/fig.png"), Format::Png);
-        assert_eq!(t.parent(), Some(Path::new("out")));
-        let name = t.file_name().map(|n| n.to_string_lossy().into_owned());
-        let name = name.unwrap_or_default();
+    fn temp_file_is_hidden_sibling() {
+        #![allow(clippy::unwrap_used)]
+        let d = tempfile::tempdir().unwrap();
+        let t = temp_file(&d.path().join("fig.png"), Format::Png).unwrap();
+        assert_eq!(t.path().parent(), Some(d.path()));
+        let name = t.path().file_name().unwrap().to_string_lossy().into_owned();
         assert!(name.starts_with(".fig.tmp-"), "{name}");
         assert!(name.ends_with(".png"), "{name}");
-        let bare = temp_path(Path::new("fig.svg"), Format::Svg);
-        assert_eq!(bare.parent(), Some(Path::new("")));
     }
 }

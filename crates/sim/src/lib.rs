@@ -19,6 +19,7 @@
 //!
 //! World frame: `+z` up, sand below `medium.surface_z_m`; SI units throughout.
 
+pub mod cells;
 pub mod coupling;
 pub mod elastoplastic;
 pub mod energy;

@@ -13,8 +13,10 @@
 //! exists, the `history.csv` beside it is the one of the same run.
 
 use crate::SimError;
+use crate::cells::{Cell, fields_of};
 use crate::history::HistoryRow;
 use crate::run::Summary;
+use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
 
@@ -61,86 +63,154 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SimError> {
     Ok(())
 }
 
-/// The CSV header of the time series.
-pub const HISTORY_COLUMNS: &[&str] = &[
-    "t_s",
-    "dt_s",
-    "body_x_m",
-    "body_y_m",
-    "body_z_m",
-    "body_qx",
-    "body_qy",
-    "body_qz",
-    "body_qw",
-    "body_vx_m_per_s",
-    "body_vy_m_per_s",
-    "body_vz_m_per_s",
-    "body_wx_rad_per_s",
-    "body_wy_rad_per_s",
-    "body_wz_rad_per_s",
-    "stepper_x_m",
-    "stepper_y_m",
-    "stepper_z_m",
-    "stepper_qx",
-    "stepper_qy",
-    "stepper_qz",
-    "stepper_qw",
-    "stepper_vx_m_per_s",
-    "stepper_vy_m_per_s",
-    "stepper_vz_m_per_s",
-    "stepper_wx_rad_per_s",
-    "stepper_wy_rad_per_s",
-    "stepper_wz_rad_per_s",
-    "stepper_depth_m",
-    "sand_fx_n",
-    "sand_fy_n",
-    "sand_fz_n",
-    "sand_tx_n_m",
-    "sand_ty_n_m",
-    "sand_tz_n_m",
-    "body_sand_fz_n",
-    "spring_deflection_m",
-    "spring_j",
-    "kinetic_j",
-    "potential_j",
-    "spring_now_j",
-    "damper_j",
-    "sand_work_j",
-    "lock_loss_j",
-    "residual_j",
-];
+/// One line of `history.csv`: [`HistoryRow`] flattened into scalar columns. The field names are
+/// the CSV header (taken from the derived `Serialize` by [`crate::cells::fields_of`]), so the
+/// columns are listed once, here. Signs and units as on [`HistoryRow`].
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct HistoryCsvRow {
+    pub t_s: f64,
+    pub dt_s: f64,
+    pub body_x_m: f64,
+    pub body_y_m: f64,
+    pub body_z_m: f64,
+    pub body_qx: f64,
+    pub body_qy: f64,
+    pub body_qz: f64,
+    pub body_qw: f64,
+    pub body_vx_m_per_s: f64,
+    pub body_vy_m_per_s: f64,
+    pub body_vz_m_per_s: f64,
+    pub body_wx_rad_per_s: f64,
+    pub body_wy_rad_per_s: f64,
+    pub body_wz_rad_per_s: f64,
+    pub stepper_x_m: f64,
+    pub stepper_y_m: f64,
+    pub stepper_z_m: f64,
+    pub stepper_qx: f64,
+    pub stepper_qy: f64,
+    pub stepper_qz: f64,
+    pub stepper_qw: f64,
+    pub stepper_vx_m_per_s: f64,
+    pub stepper_vy_m_per_s: f64,
+    pub stepper_vz_m_per_s: f64,
+    pub stepper_wx_rad_per_s: f64,
+    pub stepper_wy_rad_per_s: f64,
+    pub stepper_wz_rad_per_s: f64,
+    pub stepper_depth_m: f64,
+    pub sand_fx_n: f64,
+    pub sand_fy_n: f64,
+    pub sand_fz_n: f64,
+    pub sand_tx_n_m: f64,
+    pub sand_ty_n_m: f64,
+    pub sand_tz_n_m: f64,
+    pub body_sand_fz_n: f64,
+    pub spring_deflection_m: f64,
+    pub spring_j: f64,
+    pub kinetic_j: f64,
+    pub potential_j: f64,
+    pub spring_now_j: f64,
+    pub damper_j: f64,
+    pub sand_work_j: f64,
+    pub lock_loss_j: f64,
+    pub residual_j: f64,
+}
+
+impl From<&HistoryRow> for HistoryCsvRow {
+    fn from(r: &HistoryRow) -> Self {
+        let [body_x_m, body_y_m, body_z_m] = r.body_com_m;
+        let [body_qx, body_qy, body_qz, body_qw] = r.body_rotation_xyzw;
+        let [body_vx_m_per_s, body_vy_m_per_s, body_vz_m_per_s] = r.body_velocity_m_per_s;
+        let [body_wx_rad_per_s, body_wy_rad_per_s, body_wz_rad_per_s] =
+            r.body_angular_velocity_rad_per_s;
+        let [stepper_x_m, stepper_y_m, stepper_z_m] = r.stepper_com_m;
+        let [stepper_qx, stepper_qy, stepper_qz, stepper_qw] = r.stepper_rotation_xyzw;
+        let [stepper_vx_m_per_s, stepper_vy_m_per_s, stepper_vz_m_per_s] =
+            r.stepper_velocity_m_per_s;
+        let [
+            stepper_wx_rad_per_s,
+            stepper_wy_rad_per_s,
+            stepper_wz_rad_per_s,
+        ] = r.stepper_angular_velocity_rad_per_s;
+        let [sand_fx_n, sand_fy_n, sand_fz_n] = r.sand_force_n;
+        let [sand_tx_n_m, sand_ty_n_m, sand_tz_n_m] = r.sand_torque_n_m;
+        let e = &r.energy;
+        Self {
+            t_s: r.t_s,
+            dt_s: r.dt_s,
+            body_x_m,
+            body_y_m,
+            body_z_m,
+            body_qx,
+            body_qy,
+            body_qz,
+            body_qw,
+            body_vx_m_per_s,
+            body_vy_m_per_s,
+            body_vz_m_per_s,
+            body_wx_rad_per_s,
+            body_wy_rad_per_s,
+            body_wz_rad_per_s,
+            stepper_x_m,
+            stepper_y_m,
+            stepper_z_m,
+            stepper_qx,
+            stepper_qy,
+            stepper_qz,
+            stepper_qw,
+            stepper_vx_m_per_s,
+            stepper_vy_m_per_s,
+            stepper_vz_m_per_s,
+            stepper_wx_rad_per_s,
+            stepper_wy_rad_per_s,
+            stepper_wz_rad_per_s,
+            stepper_depth_m: r.stepper_depth_m,
+            sand_fx_n,
+            sand_fy_n,
+            sand_fz_n,
+            sand_tx_n_m,
+            sand_ty_n_m,
+            sand_tz_n_m,
+            body_sand_fz_n: r.body_sand_force_n[2],
+            spring_deflection_m: r.spring_deflection_m,
+            spring_j: e.spring_j,
+            kinetic_j: e.kinetic_j,
+            potential_j: e.potential_j,
+            spring_now_j: e.spring_now_j,
+            damper_j: e.damper_j,
+            sand_work_j: e.sand_work_j,
+            lock_loss_j: e.lock_loss_j,
+            residual_j: e.residual_j,
+        }
+    }
+}
+
+/// The CSV header of the time series: the fields of [`HistoryCsvRow`], in order.
+pub fn history_columns() -> Vec<&'static str> {
+    csv_fields(&HistoryCsvRow::default())
+        .into_iter()
+        .map(|(name, _)| name)
+        .collect()
+}
+
+fn csv_fields(row: &HistoryCsvRow) -> Vec<(&'static str, Cell)> {
+    // A struct of plain `f64` fields always serializes into cells.
+    fields_of(row).unwrap_or_default()
+}
 
 /// The time series as CSV (shortest round-trip representation of every number).
 pub fn history_csv(rows: &[HistoryRow]) -> String {
-    let mut s = HISTORY_COLUMNS.join(",");
+    let mut s = history_columns().join(",");
     s.push('\n');
     for r in rows {
-        let e = &r.energy;
-        let mut vals: Vec<f64> = vec![r.t_s, r.dt_s];
-        vals.extend(r.body_com_m);
-        vals.extend(r.body_rotation_xyzw);
-        vals.extend(r.body_velocity_m_per_s);
-        vals.extend(r.body_angular_velocity_rad_per_s);
-        vals.extend(r.stepper_com_m);
-        vals.extend(r.stepper_rotation_xyzw);
-        vals.extend(r.stepper_velocity_m_per_s);
-        vals.extend(r.stepper_angular_velocity_rad_per_s);
-        vals.push(r.stepper_depth_m);
-        vals.extend(r.sand_force_n);
-        vals.extend(r.sand_torque_n_m);
-        vals.push(r.body_sand_force_n[2]);
-        vals.push(r.spring_deflection_m);
-        vals.extend([
-            e.spring_j,
-            e.kinetic_j,
-            e.potential_j,
-            e.spring_now_j,
-            e.damper_j,
-            e.sand_work_j,
-            e.lock_loss_j,
-            e.residual_j,
-        ]);
-        let line: Vec<String> = vals.iter().map(|v| format!("{v}")).collect();
+        let line: Vec<String> = csv_fields(&HistoryCsvRow::from(r))
+            .into_iter()
+            .map(|(_, cell)| match cell {
+                Cell::Number(v) => format!("{v}"),
+                Cell::Missing => String::new(),
+                Cell::Bool(b) => b.to_string(),
+                Cell::Text(t) => t,
+            })
+            .collect();
         s.push_str(&line.join(","));
         s.push('\n');
     }
@@ -187,6 +257,45 @@ pub fn prepare_dir(dir: &Path) -> Result<(), SimError> {
 mod tests {
     #![allow(clippy::unwrap_used, clippy::expect_used)]
     use super::*;
+
+    #[test]
+    fn history_header_is_the_row_fields_and_rows_line_up() {
+        let cols = history_columns();
+        assert_eq!(cols.len(), 45);
+        assert_eq!(cols.first(), Some(&"t_s"));
+        assert_eq!(cols.last(), Some(&"residual_j"));
+        let mut row = HistoryRow {
+            t_s: 1.5,
+            dt_s: 1e-5,
+            body_com_m: [1.0, 2.0, 3.0],
+            body_rotation_xyzw: [0.0, 0.0, 0.0, 1.0],
+            body_velocity_m_per_s: [0.0; 3],
+            body_angular_velocity_rad_per_s: [0.0; 3],
+            stepper_com_m: [4.0, 5.0, 6.0],
+            stepper_rotation_xyzw: [0.0, 0.0, 0.0, 1.0],
+            stepper_velocity_m_per_s: [0.0; 3],
+            stepper_angular_velocity_rad_per_s: [0.0; 3],
+            stepper_depth_m: -0.25,
+            sand_force_n: [0.0; 3],
+            sand_torque_n_m: [0.0; 3],
+            body_sand_force_n: [7.0, 8.0, 9.0],
+            spring_deflection_m: 0.0,
+            energy: Default::default(),
+        };
+        row.energy.residual_j = 0.125;
+        let csv = history_csv(&[row]);
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let values: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(header, cols);
+        let at = |name: &str| values[header.iter().position(|c| *c == name).unwrap()];
+        assert_eq!(at("t_s"), "1.5");
+        assert_eq!(at("body_z_m"), "3");
+        assert_eq!(at("stepper_x_m"), "4");
+        assert_eq!(at("stepper_depth_m"), "-0.25");
+        assert_eq!(at("body_sand_fz_n"), "9");
+        assert_eq!(at("residual_j"), "0.125");
+    }
 
     #[test]
     fn atomic_write_replaces_and_leaves_no_temporary() {

@@ -39,7 +39,7 @@
 //! **Shards** ([`Shard`] `I/N`) run the cases `i` with `i % N == I`; [`merge()`] joins the shard
 //! directories of one sweep into the files the unsharded sweep would have written.
 
-mod cells;
+use sandhopper_sim::cells;
 pub mod engine;
 pub mod engine_kind;
 pub mod error;

@@ -1,5 +1,6 @@
-//! The fields of a flat serde struct as named cells, in declaration order: how the result files
-//! get their columns from [`crate::Metrics`] without a second list of names.
+//! The fields of a flat serde struct as named cells, in declaration order: how the output files
+//! get their columns from a row type without a second list of names: the sweep's result rows
+//! (`sandhopper_sweep::Metrics`) and the time series (`crate::output::HistoryCsvRow`).
 //!
 //! [`fields_of`] runs the struct's derived `Serialize` into a serializer that records each
 //! field's name and scalar value exactly (an `f64` stays the same bits, NaN included), which
