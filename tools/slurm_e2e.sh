@@ -59,6 +59,11 @@ if [[ ${1:-} == --stop ]]; then
     exit 0
 fi
 [[ $# == 0 ]] || fail "unknown argument $1 (only --stop)"
+tasks=${E2E_TASKS:-4}
+cpus=${E2E_CPUS:-1}
+[[ $tasks =~ ^[0-9]+$ ]] || fail "E2E_TASKS must be a whole number >= 2, got '$tasks'"
+((tasks >= 2)) || fail "E2E_TASKS must be >= 2 (task 1 is the one cancelled), got $tasks"
+[[ $cpus =~ ^[1-9][0-9]*$ ]] || fail "E2E_CPUS must be a whole number >= 1, got '$cpus'"
 
 # --- 1. a one-node Slurm --------------------------------------------------------------------
 t_setup=$(now)
@@ -164,8 +169,6 @@ sweep=(scenes/paper_vertical.toml
     --vary medium.zeta=1,1.5,2,3,4
     --vary hopper.spring_stiffness_n_per_m=800:1400:100
     --set stop.at=apex)
-tasks=${E2E_TASKS:-4}
-cpus=${E2E_CPUS:-1}
 work=$(realpath -m "${E2E_DIR:-sweeps/e2e}")
 rm -rf "$work/unsharded" "$work/slurm" "$work/merged"
 mkdir -p "$work"
