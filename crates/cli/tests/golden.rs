@@ -109,6 +109,16 @@ fn cases() -> Vec<Case> {
             args,
         });
     }
+    // A flight of minutes: Phobos with the sand as strong as on Earth (the flight step grows
+    // as `sqrt(9.81 / g)`).
+    v.push(Case {
+        name: "phobos_hop_unscaled".into(),
+        scene: "scenes/phobos_hop.toml".into(),
+        args: ["--set", "medium.scale_with_gravity=false"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+    });
     // More than 8192 facets: the kernel sums in parallel, which must not change a bit.
     v.push(Case {
         name: "paper_vertical_fine".into(),

@@ -754,6 +754,53 @@ fn cases() -> Vec<Case> {
             &["--set stepper.mass_kg=-1", "`stepper.mass_kg` = -1", "> 0"],
         ),
         case(
+            "--set gravity below 0",
+            Inline(BASE),
+            &["--set", "world.gravity_m_per_s2=-9.81"],
+            2,
+            &[
+                "--set world.gravity_m_per_s2=-9.81",
+                "`world.gravity_m_per_s2` = -9.81",
+                "[0, 1000]",
+            ],
+        ),
+        case(
+            "--set gravity nan",
+            Inline(BASE),
+            &["--set", "world.gravity_m_per_s2=nan"],
+            2,
+            &["`world.gravity_m_per_s2` = NaN", "[0, 1000]"],
+        ),
+        case(
+            "--set gravity inf",
+            Inline(BASE),
+            &["--set", "world.gravity_m_per_s2=inf"],
+            2,
+            &["`world.gravity_m_per_s2` = inf", "[0, 1000]"],
+        ),
+        case(
+            "--set gravity absurd",
+            Inline(BASE),
+            &["--set", "world.gravity_m_per_s2=1e300"],
+            2,
+            &["`world.gravity_m_per_s2` = 1e300", "[0, 1000]"],
+        ),
+        case(
+            "gravity -inf in the scene",
+            Edit("zeta = 2.0", "zeta = 2.0\n[world]\ngravity_m_per_s2 = -inf"),
+            &[],
+            2,
+            &["@", "`world.gravity_m_per_s2` = -inf", "[0, 1000]"],
+        )
+        .at("gravity_m_per_s2 = -inf"),
+        case(
+            "--set reference gravity 0",
+            Inline(BASE),
+            &["--set", "medium.reference_gravity_m_per_s2=0"],
+            2,
+            &["`medium.reference_gravity_m_per_s2` = 0", "(0, 1000]"],
+        ),
+        case(
             "--set new section missing a key",
             Shipped("resting_stepper.toml"),
             &["--set", "hopper.guide=free"],
@@ -1022,6 +1069,26 @@ fn cases() -> Vec<Case> {
                 "sensible range",
                 "solver.dt_contact_s",
             ],
+        )
+        .only(Cmds::Run),
+        case(
+            "blow-up: the sand's wrench turns infinite (zeta 1e308, allowed)",
+            Shipped("paper_vertical.toml"),
+            &["--set", "medium.law=\"paper\"", "--set", "medium.zeta=1e308"],
+            3,
+            &[
+                "the run went wrong at t = 0.000010 s",
+                "stepper",
+                "the sand's wrench is not a finite number",
+            ],
+        )
+        .only(Cmds::Run),
+        case(
+            "blow-up: a NaN in the resistive law's wrench (zeta 1e308)",
+            Shipped("paper_vertical.toml"),
+            &["--set", "medium.law=\"rft\"", "--set", "medium.zeta=1e308"],
+            3,
+            &["the sand's wrench is not a finite number", "NaN"],
         )
         .only(Cmds::Run),
         case(

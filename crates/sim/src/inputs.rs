@@ -11,6 +11,8 @@
 //! | plate attack angle from horizontal, `pi/2 - phi` | `beta` | rad | `stepper.slope_deg` |
 //! | rotation `world_from_H` of the hopper frame | | unit quaternion | `stepper.yaw_deg`, `hopper.launch_tilt_deg`, `hopper.launch_azimuth_deg` |
 //! | gravity (magnitude, along `-z`) | `g` | m/s^2 | `world.gravity_m_per_s2` |
+//! | the medium's stress scale at gravity `g` | `zeta g / g_ref` | - | `medium.zeta`, `medium.reference_gravity_m_per_s2`, `medium.scale_with_gravity` ([`MediumGravity`]) |
+//! | flight step at gravity `g` | `dt_flight sqrt(9.81 / g)` | s | `solver.dt_flight_s` ([`flight_step_s`]) |
 //! | sand surface height | | m | `medium.surface_z_m` |
 //! | the stress law (one object per run) | | | `medium.*`, built by the law registry (`sandhopper_rft::law::LawKind::build`) |
 //! | elasto-plastic recoverable fraction | `r` | - | `medium.recoverable_fraction` |
@@ -19,7 +21,7 @@ use crate::SimError;
 use rapier3d_f64::glamx::DQuat;
 use sandhopper_rft::law::{LawInputs, PlateInputs, StressLaw};
 use sandhopper_scene::SceneError;
-use sandhopper_scene::scene::{LoadedScene, Motion, Shape, StopAt};
+use sandhopper_scene::scene::{LoadedScene, Motion, Scene, Shape, StopAt};
 use std::sync::Arc;
 
 /// The stepper's tilt, in the seed paper's measure and as an attack angle.
@@ -34,12 +36,74 @@ pub struct StepperSlope {
     pub attack_rad: f64,
 }
 
+/// Gravity the solver's step sizes are given for (`solver.dt_flight_s`), m/s^2.
+pub const STEP_REFERENCE_GRAVITY_M_PER_S2: f64 = 9.81;
+
+/// Largest factor by which low gravity lengthens the flight step ([`flight_step_s`]).
+pub const MAX_FLIGHT_STEP_FACTOR: f64 = 100.0;
+
+/// How gravity enters the medium (docs/physics/gravity-scaling.md).
+///
+/// RFT's stresses are frictional, hence proportional to the lithostatic pressure `rho g z`
+/// (3D-RFT: `xi_n = rho_c g f(mu_int)`, Agarwal, Goldman & Kamrin 2023; Slonaker et al. 2017,
+/// "General scaling relations for locomotion in granular media", PRE 95, 052901). `zeta` is
+/// measured at a reference gravity `g_ref`; at gravity `g` the medium's stress scale is
+/// `zeta g / g_ref`. The factor is computed as `g / g_ref`, so at `g = g_ref` it is exactly 1
+/// and `zeta` is used bit for bit. `dynamic-rft`'s inertial term `lambda rho (v.n)^2` does not
+/// carry `g` and is not scaled: under the scaling law speeds go as `sqrt(g)`, so it scales with
+/// `g` by itself.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MediumGravity {
+    /// `g / g_ref` (scaling on) or 1 (off).
+    pub zeta_factor: f64,
+    /// The gravity `rft3d` with `internal_friction` puts in `xi_n = rho_c g f(mu)`: the world's
+    /// (scaling on) or `g_ref` (off), m/s^2.
+    pub law_gravity_m_per_s2: f64,
+}
+
+impl MediumGravity {
+    /// The medium's gravity of a scene.
+    pub fn of(sc: &Scene) -> Self {
+        let g = sc.world.gravity_m_per_s2;
+        let g_ref = sc.medium.reference_gravity_m_per_s2;
+        if sc.medium.scale_with_gravity {
+            MediumGravity {
+                zeta_factor: g / g_ref,
+                law_gravity_m_per_s2: g,
+            }
+        } else {
+            MediumGravity {
+                zeta_factor: 1.0,
+                law_gravity_m_per_s2: g_ref,
+            }
+        }
+    }
+
+    /// `zeta` at the scene's gravity: `zeta * (g / g_ref)` (exactly `zeta` at `g = g_ref` or
+    /// with the scaling off). The reduced model takes it from here too.
+    pub fn zeta(sc: &Scene) -> f64 {
+        sc.medium.zeta * Self::of(sc).zeta_factor
+    }
+}
+
+/// The flight step under gravity `g`: `dt_flight * sqrt(9.81 / g)`, at most
+/// [`MAX_FLIGHT_STEP_FACTOR`] times `dt_flight` (and so for `g = 0`).
+///
+/// The gravity scaling law (docs/physics/gravity-scaling.md) runs a hop at `g'` as the hop at
+/// `g` slowed by `sqrt(g / g')`; the same number of flight steps per hop keeps the flight's
+/// relative error (symplectic Euler's position lag `g t dt / 2` over the rise) where it is on
+/// Earth. Exactly `dt_flight` at 9.81 m/s^2 (`sqrt(1.0) = 1.0`).
+pub fn flight_step_s(dt_flight_s: f64, g_m_per_s2: f64) -> f64 {
+    let factor = (STEP_REFERENCE_GRAVITY_M_PER_S2 / g_m_per_s2).sqrt();
+    dt_flight_s * factor.min(MAX_FLIGHT_STEP_FACTOR)
+}
+
 /// Step sizes (see [`crate::run`] for how one is chosen).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepSizes {
     /// Near the sand, with the spring free or with a prescribed motion, s.
     pub contact_s: f64,
-    /// In free flight, s.
+    /// In free flight, s: `solver.dt_flight_s` at the world's gravity ([`flight_step_s`]).
     pub flight_s: f64,
     /// Distance above the surface within which an approaching body counts as near, m.
     pub flight_margin_m: f64,
@@ -75,6 +139,9 @@ pub struct PhysicsInputs {
     pub surface_z_m: f64,
     /// The stress law, built once and shared by the coupling.
     pub law: Arc<dyn StressLaw>,
+    /// The law's limit at rest when it differs from `law` (`dynamic-rft`: `rft`), which holds
+    /// axes at rest (`sandhopper_rft::law::LawKind::at_rest`).
+    pub holding_law: Option<Arc<dyn StressLaw>>,
     pub steps: StepSizes,
     pub sampling: Sampling,
     pub stop: StopRule,
@@ -98,33 +165,44 @@ impl PhysicsInputs {
             slope_rad: slope.slope_rad,
             area_m2: sc.stepper.height_m * sc.stepper.width_m,
         });
+        let medium_g = MediumGravity::of(sc);
         let law_inputs = LawInputs {
             coefficients: c,
-            zeta: sc.medium.zeta,
+            zeta: sc.medium.zeta * medium_g.zeta_factor,
             density_kg_per_m3: sc.medium.density_kg_per_m3,
             lambda: sc.medium.lambda,
-            gravity_m_per_s2: sc.world.gravity_m_per_s2,
+            gravity_m_per_s2: medium_g.law_gravity_m_per_s2,
             internal_friction: sc.medium.internal_friction,
             surface_friction: sc.medium.surface_friction,
             plate,
         };
-        let law: Arc<dyn StressLaw> = Arc::from(sc.medium.law.build(&law_inputs).map_err(|e| {
-            SimError::from(SceneError::SceneValue {
-                path: ls.path.clone(),
-                key: "medium.law".into(),
-                value: format!("\"{}\"", sc.medium.law.name()),
-                allowed: format!("a law its medium keys can build: {e}"),
-            })
-        })?);
+        let build = |kind: sandhopper_rft::law::LawKind| -> Result<Arc<dyn StressLaw>, SimError> {
+            Ok(Arc::from(kind.build(&law_inputs).map_err(|e| {
+                SimError::from(SceneError::SceneValue {
+                    path: ls.path.clone(),
+                    key: "medium.law".into(),
+                    value: format!("\"{}\"", sc.medium.law.name()),
+                    allowed: format!("a law its medium keys can build: {e}"),
+                })
+            })?))
+        };
+        let law = build(sc.medium.law)?;
+        let at_rest = sc.medium.law.at_rest();
+        let holding_law = if at_rest == sc.medium.law {
+            None
+        } else {
+            Some(build(at_rest)?)
+        };
         Ok(PhysicsInputs {
             slope,
             world_from_hopper: hopper_rotation(ls),
             gravity_m_per_s2: sc.world.gravity_m_per_s2,
             surface_z_m: sc.medium.surface_z_m,
             law,
+            holding_law,
             steps: StepSizes {
                 contact_s: sc.solver.dt_contact_s,
-                flight_s: sc.solver.dt_flight_s,
+                flight_s: flight_step_s(sc.solver.dt_flight_s, sc.world.gravity_m_per_s2),
                 flight_margin_m: sc.solver.flight_margin_m,
             },
             sampling: Sampling {
@@ -160,4 +238,45 @@ pub fn hopper_rotation(ls: &LoadedScene) -> DQuat {
         * DQuat::from_rotation_z(az)
         * DQuat::from_rotation_y(tilt)
         * DQuat::from_rotation_z(-az)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::run::test_support::world_of;
+
+    /// At 9.81 m/s^2 the flight step and `zeta` are the scene's bit for bit; at the Moon's
+    /// gravity the step is `sqrt(9.81 / 1.62)` = 2.461 times longer and `zeta` 1.62 / 9.81 of
+    /// Earth's; without gravity the step is capped at 100 times and the sand has no strength.
+    #[test]
+    fn gravity_scales_the_flight_step_and_zeta() {
+        let earth = world_of("", &[]).inputs;
+        assert_eq!(earth.steps.flight_s, 2e-4);
+        assert_eq!(earth.gravity_m_per_s2, STEP_REFERENCE_GRAVITY_M_PER_S2);
+        let moon = world_of("", &["world.gravity_m_per_s2=1.62"]).inputs;
+        let want = 2e-4 * (9.81f64 / 1.62).sqrt();
+        assert!((moon.steps.flight_s - want).abs() < 1e-15 * want);
+        assert!((want / 2e-4 - 2.461).abs() < 1e-3);
+        assert_eq!(flight_step_s(2e-4, 0.0), 2e-4 * MAX_FLIGHT_STEP_FACTOR);
+        let sc = |sets: &[&str]| {
+            let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+            sandhopper_scene::scene::parse(
+                crate::run::test_support::PAPER_VERTICAL,
+                std::path::Path::new("t.toml"),
+                &sets,
+            )
+            .expect("scene")
+            .scene
+        };
+        assert_eq!(MediumGravity::zeta(&sc(&[])), 2.0);
+        let z = MediumGravity::zeta(&sc(&["world.gravity_m_per_s2=1.62"]));
+        assert!((z - 2.0 * 1.62 / 9.81).abs() < 1e-15);
+        let off = sc(&[
+            "world.gravity_m_per_s2=1.62",
+            "medium.scale_with_gravity=false",
+        ]);
+        assert_eq!(MediumGravity::zeta(&off), 2.0);
+        assert_eq!(MediumGravity::of(&off).law_gravity_m_per_s2, 9.81);
+        assert_eq!(MediumGravity::zeta(&sc(&["world.gravity_m_per_s2=0"])), 0.0);
+    }
 }

@@ -17,6 +17,7 @@ use crate::plan::SweepPlan;
 use sandhopper_paper::{EndReason, HopResult, HopperParams, ParamKey, SandLaw, SolverOptions};
 use sandhopper_scene::scene::{LawName, LoadedScene, Shape};
 use sandhopper_sim::SimError;
+use sandhopper_sim::inputs::MediumGravity;
 use sandhopper_sim::recorder::Recorder;
 use sandhopper_sim::run::{self, RunOptions};
 
@@ -33,7 +34,8 @@ pub fn reduced_law(law: LawName) -> SandLaw {
 }
 
 /// The reduced model's parameters read from a hopper scene: masses, spring, damping,
-/// precompression, plate, sinkage, zeta and coefficients (the slope is left at Table 1's; see
+/// precompression, plate, sinkage, zeta at the scene's gravity ([`MediumGravity::zeta`]) and
+/// coefficients (the slope is left at Table 1's; see
 /// [`HopperParams::with_slope_deg`]).
 pub fn params_of_scene(ls: &LoadedScene) -> Result<HopperParams, SweepError> {
     let sc = &ls.scene;
@@ -63,7 +65,7 @@ pub fn params_of_scene(ls: &LoadedScene) -> Result<HopperParams, SweepError> {
     p.stepper_width_m = sc.stepper.width_m;
     p.stepper_height_m = sc.stepper.height_m;
     p.stepper_thickness_m = sc.stepper.thickness_m;
-    p.zeta = sc.medium.zeta;
+    p.zeta = MediumGravity::zeta(sc);
     p.coefficients = sc.coefficients(&ls.path).map_err(|e| bad(e.to_string()))?;
     p.validate()
         .map_err(|e| bad(format!("reduced-model parameters: {e}")))?;

@@ -123,6 +123,16 @@ impl LawKind {
         self == LawKind::Paper
     }
 
+    /// The law's limit as the speed goes to 0, which holds a body at rest: `rft` for
+    /// `dynamic-rft` (its inertial term `lambda rho (v.n)^2` vanishes at rest), the law itself
+    /// for the others (rate-independent: they depend on the direction of motion only).
+    pub fn at_rest(self) -> LawKind {
+        match self {
+            LawKind::DynamicRft => LawKind::Rft,
+            k => k,
+        }
+    }
+
     /// Whether the law only resists motion (the simulation makes such laws implicit).
     pub fn is_resistive(self) -> bool {
         self != LawKind::Paper

@@ -37,7 +37,7 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 use declare::section;
-use schema::{Allowed, Bounds};
+use schema::{Allowed, Bound, Bounds};
 
 /// A whole scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -108,7 +108,7 @@ section! {
         pub gravity_m_per_s2: f64 = 9.81 {
             unit: "m/s^2",
             allowed: Allowed::Number(Bounds::within(0.0, 1000.0)),
-            meaning: "gravity along `-z`; at most 1000 (about 100 g, beyond any planet's surface gravity; the step sizes are chosen for Earth's)",
+            meaning: "gravity along `-z`; at most 1000 (about 100 g, beyond any planet's surface gravity); the medium's stress follows it (`medium.scale_with_gravity`) and so does the flight step (`solver.dt_flight_s`)",
         }
     }
 }
@@ -142,7 +142,19 @@ section! {
         pub zeta: f64 = 2.0 {
             unit: "-",
             allowed: Allowed::Number(Bounds::NON_NEGATIVE),
-            meaning: "scaling factor of the medium (stress per depth of a horizontal plate pushed down, N/cm^3, with the generic set)",
+            meaning: "scaling factor of the medium (stress per depth of a horizontal plate pushed down, N/cm^3, with the generic set), at `reference_gravity_m_per_s2`",
+        }
+        /// Gravity at which `zeta` is given, m/s^2.
+        pub reference_gravity_m_per_s2: f64 = 9.81 {
+            unit: "m/s^2",
+            allowed: Allowed::Number(Bounds { lo: Bound::Excl(0.0), hi: Bound::Incl(1000.0) }),
+            meaning: "the gravity at which `zeta` holds (where the sand was measured)",
+        }
+        /// Whether the medium's stress scale follows gravity (`zeta g / g_ref`).
+        pub scale_with_gravity: bool = true {
+            unit: "-",
+            allowed: Allowed::Bool,
+            meaning: "RFT stress is proportional to `rho g` (3D-RFT's `xi_n = rho_c g f(mu)`, Agarwal et al. 2023; Slonaker et al. 2017): `true` uses `zeta * world.gravity_m_per_s2 / reference_gravity_m_per_s2` and, for `rft3d` with `internal_friction`, the world's gravity; `false` uses `zeta` and `reference_gravity_m_per_s2` whatever the world's gravity (docs/physics/gravity-scaling.md)",
         }
         /// Height of the free surface, m.
         pub surface_z_m: f64 = 0.0 {
@@ -399,7 +411,7 @@ section! {
         pub dt_flight_s: f64 = 2e-4 {
             unit: "s",
             allowed: Allowed::Number(Bounds::within(1e-8, 1e-1)),
-            meaning: "step in free flight",
+            meaning: "step in free flight under Earth's 9.81 m/s^2; under gravity `g` the flight step is `dt_flight_s * sqrt(9.81 / g)` (at most 100 times `dt_flight_s`), the step of the gravity scaling law (docs/physics/gravity-scaling.md)",
         }
         /// Distance above the surface within which a body counts as near the sand, m.
         pub flight_margin_m: f64 = 0.005 {

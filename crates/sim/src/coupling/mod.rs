@@ -22,7 +22,7 @@
 //! |---|---|---|
 //! | moving along `i` (`|u_i| > eps`), `W_i` opposes `u_i` | `|W_i|` | 0 |
 //! | moving along `i`, `W_i` does not oppose `u_i` (lift, thrust from motion on other axes) | 0 | `W_i` |
-//! | at rest along `i`, the motor held it last step | resistance to motion along `-sign(P_i)` (a probe of RFT for a unit motion along that axis) | 0 |
+//! | at rest along `i`, the motor held it last step | resistance to motion along `-sign(P_i)` (a probe of RFT for a unit motion along that axis; for `dynamic-rft` of its quasi-static part, the limit at rest) | 0 |
 //! | at rest along `i`, nothing held | 0 | `W_i` |
 //!
 //! `P_i` is the motor's impulse of the previous step: it tells which way the load pushes, so
@@ -113,6 +113,9 @@ struct BodyState {
 #[derive(Debug)]
 pub struct Coupling {
     law: Arc<dyn StressLaw>,
+    /// The law's limit at rest, for the holding probes when it differs from `law`
+    /// (`dynamic-rft`: its quasi-static part; see [`Coupling::with_holding_law`]).
+    holding: Option<Arc<dyn StressLaw>>,
     resistive: bool,
     scratch: KernelScratch,
     state: Vec<BodyState>,
@@ -133,11 +136,22 @@ impl Coupling {
         let resistive = law.is_resistive();
         Coupling {
             law,
+            holding: None,
             resistive,
             scratch: KernelScratch::default(),
             state: vec![BodyState::default(); n_bodies],
             ep: None,
         }
+    }
+
+    /// The law that holds an axis at rest (its probes), when it is not the law itself: the
+    /// law's limit as the speed goes to 0. For `dynamic-rft` that is its quasi-static part,
+    /// since the inertial stress `lambda rho (v.n)^2` vanishes at rest; a probe at the unit
+    /// speed of [`Coupling`]'s table would hold with `lambda rho A (1 m/s)^2` more than the
+    /// sand has. `None`: the law itself (rate-independent laws).
+    pub fn with_holding_law(mut self, holding: Option<Arc<dyn StressLaw>>) -> Self {
+        self.holding = holding;
+        self
     }
 
     /// Elasto-plastic RFT with the recoverable fraction `r` (no effect for `r = 0` or an
@@ -170,6 +184,7 @@ impl Coupling {
         let surface = w.inputs.surface_z_m;
         let Coupling {
             law,
+            holding,
             resistive,
             scratch,
             state,
@@ -183,6 +198,7 @@ impl Coupling {
             let loads = per_facet.as_deref_mut().and_then(|v| v.get_mut(k));
             let sense = Sense {
                 law: law.as_ref(),
+                holding: holding.as_deref().unwrap_or(law.as_ref()),
                 scratch,
                 surface_z_m: surface,
             };
@@ -265,6 +281,8 @@ impl Coupling {
 /// What the planning of one body needs besides its own state.
 struct Sense<'a> {
     law: &'a dyn StressLaw,
+    /// The law of the holding probes (the law's limit at rest).
+    holding: &'a dyn StressLaw,
     scratch: &'a mut KernelScratch,
     surface_z_m: f64,
 }
@@ -430,7 +448,7 @@ impl Sense<'_> {
         } else {
             ang[i - 3] = dir / radius;
         }
-        let pw = self.law.wrench(
+        let pw = self.holding.wrench(
             &b.facets,
             &motion.with_twist(lin, ang),
             self.surface_z_m,

@@ -98,6 +98,7 @@ pub fn run_built(
     mut opts: RunOptions<'_>,
 ) -> Result<RunResult, SimError> {
     let coupling = Coupling::new(w.inputs.law.clone(), w.bodies.len())
+        .with_holding_law(w.inputs.holding_law.clone())
         .with_recoverable_fraction(w.inputs.recoverable_fraction);
     let label = RunLabel {
         scene: &ls.scene.scene.name,

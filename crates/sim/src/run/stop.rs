@@ -2,7 +2,8 @@
 //!
 //! A run stops at `stop.t_max_s`, or at the event `stop.at` names (the apex; the first landing
 //! after it; 0.05 s at rest after landing), or when the guard found the state outside what a
-//! sensible run reaches: a number that is not finite, a body beyond [`MAX_DISTANCE_M`], faster
+//! sensible run reaches: a number that is not finite (the pose or velocity of any rapier body,
+//! or the sand's wrench on a body), a body beyond [`MAX_DISTANCE_M`], faster
 //! than [`MAX_SPEED_M_PER_S`] or deeper than [`MAX_DEPTH_M`], energy beyond its books by more
 //! than a quarter of the run's energy scale, or a spring-damper that returned more than that.
 
@@ -13,6 +14,7 @@ use crate::coupling::{SandLoad, body_motion};
 use crate::energy::EnergyBooks;
 use crate::inputs::StopRule;
 use crate::world::{SimWorld, v3};
+use rapier3d_f64::prelude::RigidBody;
 use sandhopper_scene::scene::StopAt;
 
 /// Limits of a sensible run.
@@ -57,18 +59,33 @@ pub fn guard(
         quantity,
         hint: hint.into(),
     };
+    // Every rapier body (the ground and any other body included): pose and velocities.
+    for (handle, rb) in w.phys.bodies.iter() {
+        if !rigid_body_is_finite(rb) {
+            let name = w.bodies.iter().find(|b| b.handle == handle).map_or_else(
+                || "a rapier body".to_string(),
+                |b| b.role.name().to_string(),
+            );
+            return Some(numerical(
+                name,
+                "position, rotation or velocity is not a finite number".into(),
+            ));
+        }
+    }
     for (k, b) in w.bodies.iter().enumerate() {
         let rb = w.phys.bodies.get(b.handle)?;
         let m = body_motion(rb, b.local_com_m);
-        let finite = m.translation_m.iter().all(|x| x.is_finite())
-            && m.linear_velocity_m_per_s.iter().all(|x| x.is_finite())
-            && m.angular_velocity_rad_per_s.iter().all(|x| x.is_finite())
-            && rb.rotation().is_finite();
         let name = b.role.name().to_string();
-        if !finite {
+        // The sand's wrench and work of the last step.
+        if let Some(l) = loads.get(k)
+            && !sand_load_is_finite(l)
+        {
             return Some(numerical(
                 name,
-                "position or velocity is not a finite number".into(),
+                format!(
+                    "the sand's wrench is not a finite number (force {:?} N, torque {:?} N m, work {:e} J, depth {:e} m)",
+                    l.force_n, l.torque_n_m, l.work_j, l.depth_m
+                ),
             ));
         }
         let dist = v3(m.translation_m).length();
@@ -109,6 +126,23 @@ pub fn guard(
         ));
     }
     None
+}
+
+/// Whether a rapier body's position, rotation and velocities are all finite.
+pub fn rigid_body_is_finite(rb: &RigidBody) -> bool {
+    rb.translation().is_finite()
+        && rb.rotation().is_finite()
+        && rb.linvel().is_finite()
+        && rb.angvel().is_finite()
+}
+
+/// Whether a step's sand load (force, torque, work, depth, elasto-plastic energies) is finite.
+pub fn sand_load_is_finite(l: &SandLoad) -> bool {
+    l.force_n.iter().chain(&l.torque_n_m).all(|x| x.is_finite())
+        && l.work_j.is_finite()
+        && l.depth_m.is_finite()
+        && l.recoverable_j.is_finite()
+        && l.elastic_work_j.is_finite()
 }
 
 #[cfg(test)]
@@ -155,5 +189,85 @@ mod tests {
         b.damper_j = -0.3;
         let e = guard(&w, 0.0, &b, 1.0, &loads).expect("damper returned energy");
         assert!(e.to_string().contains("grew"), "{e}");
+    }
+
+    /// A non-finite number anywhere in a rapier body is refused: the stepper's velocity, the
+    /// body's spin, and the ground (a body the stages never read) alike.
+    #[test]
+    fn guard_refuses_a_non_finite_rapier_body() {
+        let loads = vec![SandLoad::default(); 2];
+        let b = EnergyBooks::default();
+        let poison: [fn(&mut RigidBody); 3] = [
+            |rb| rb.set_linvel(DVec3::new(0.0, f64::NAN, 0.0), false),
+            |rb| rb.set_angvel(DVec3::new(f64::INFINITY, 0.0, 0.0), false),
+            |rb| rb.set_translation(DVec3::new(0.0, 0.0, f64::NEG_INFINITY), false),
+        ];
+        for (k, f) in poison.into_iter().enumerate() {
+            let mut w = world_of("", &[]);
+            let handle = [w.bodies[0].handle, w.bodies[1].handle, w.ground][k];
+            assert!(guard(&w, 0.0, &b, 1.0, &loads).is_none());
+            if let Some(rb) = w.phys.bodies.get_mut(handle) {
+                f(rb);
+            }
+            let e = guard(&w, 0.0, &b, 1.0, &loads).expect("non-finite body");
+            assert!(e.is_numerical(), "{e}");
+            assert!(e.to_string().contains("not a finite number"), "{e}");
+        }
+    }
+
+    /// A sand wrench that is not finite is refused, whatever the bodies do.
+    #[test]
+    fn guard_refuses_a_non_finite_sand_wrench() {
+        let w = world_of("", &[]);
+        let b = EnergyBooks::default();
+        for k in 0..4 {
+            let mut loads = vec![SandLoad::default(); 2];
+            match k {
+                0 => loads[0].force_n[2] = f64::NAN,
+                1 => loads[1].torque_n_m[0] = f64::INFINITY,
+                2 => loads[0].work_j = f64::NAN,
+                _ => loads[1].depth_m = f64::NAN,
+            }
+            let e = guard(&w, 0.0, &b, 1.0, &loads).expect("non-finite sand load");
+            assert!(e.to_string().contains("sand's wrench"), "{e}");
+        }
+    }
+
+    /// A state turned non-finite in the middle of a run ends it at the next step with the
+    /// numerical error, and the result says it is not complete.
+    #[test]
+    fn a_non_finite_state_ends_the_run_incomplete() {
+        use crate::coupling::Coupling;
+        use crate::run::{Run, RunOptions, summary::RunLabel};
+        use std::ops::ControlFlow;
+        let w = world_of("", &[]);
+        let c = Coupling::new(w.inputs.law.clone(), w.bodies.len());
+        let mut run = Run::start(w, c, &mut RunOptions::default()).expect("run");
+        for _ in 0..100 {
+            assert_eq!(run.advance(None), ControlFlow::Continue(()));
+        }
+        let h = run.w.bodies[1].handle;
+        if let Some(rb) = run.w.phys.bodies.get_mut(h) {
+            rb.set_linvel(DVec3::new(0.0, 0.0, f64::NAN), false);
+        }
+        // Rapier carries the NaN on; the guard after the step sees it, the next pass stops.
+        assert_eq!(run.advance(None), ControlFlow::Continue(()));
+        assert_eq!(
+            run.advance(None),
+            ControlFlow::Break(StopReason::NumericalError)
+        );
+        let label = RunLabel {
+            scene: "t",
+            law: "rft",
+            notes: &[],
+        };
+        let r = run.finish(&label, StopReason::NumericalError);
+        assert!(!r.summary.complete);
+        assert_eq!(r.summary.stop_reason, StopReason::NumericalError);
+        let e = r.error.expect("the numerical error");
+        assert!(
+            e.is_numerical() && e.to_string().contains("not a finite number"),
+            "{e}"
+        );
     }
 }
