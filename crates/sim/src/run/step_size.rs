@@ -13,7 +13,7 @@
 //! | quantity | symbol | unit |
 //! |---|---|---|
 //! | contact step (`solver.dt_contact_s`) | `dt_contact` | s |
-//! | flight step (`solver.dt_flight_s`) | `dt_flight` | s |
+//! | flight step (`solver.dt_flight_s` times `sqrt(9.81 / g)`, [`crate::inputs::flight_step_s`]) | `dt_flight` | s |
 //! | approach margin (`solver.flight_margin_m`) | `flight_margin` | m |
 //! | gravity | `g` | m/s^2 |
 
