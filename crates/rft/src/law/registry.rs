@@ -9,10 +9,10 @@
 //! | input | unit | used by |
 //! |---|---|---|
 //! | `coefficients` | N/cm^3 | `rft`, `dynamic-rft`, `paper` (Li et al. 2013, Eq. 3) |
-//! | `zeta` | - | `rft`, `dynamic-rft`, `paper`; `rft3d` when `internal_friction` is `None` (see below) |
+//! | `zeta` | - | `rft`, `dynamic-rft`, `paper`; `rft3d` when `internal_friction` is `None` (see below); already scaled to the world's gravity by the caller (`zeta g / g_ref`) |
 //! | `density_kg_per_m3` | kg/m^3 | `dynamic-rft` (Agarwal et al. 2021); `rft3d`'s `rho_c` |
 //! | `lambda` | - | `dynamic-rft` |
-//! | `gravity_m_per_s2` | m/s^2 | `rft3d`'s `xi_n = rho_c g f(mu)` (Agarwal et al. 2023, SI S4) |
+//! | `gravity_m_per_s2` | m/s^2 | `rft3d`'s `xi_n = rho_c g f(mu)` (Agarwal et al. 2023, SI S4): the world's gravity (the simulation passes its reference gravity when the medium does not scale with gravity) |
 //! | `internal_friction` | - | `rft3d`: `mu_int`; `None` calibrates `xi_n` to `zeta` instead |
 //! | `surface_friction` | - | `rft3d`: the intruder-surface friction cap `mu_surf` |
 //! | `plate` | rad, m^2 | `paper`: the plate's slope `phi` and area (the seed paper's Eq. 5) |
