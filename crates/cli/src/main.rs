@@ -2,7 +2,9 @@
 
 mod cmd_alpha;
 mod cmd_check;
+mod cmd_compare;
 mod cmd_fit;
+mod cmd_optimize;
 mod cmd_paper;
 mod cmd_run;
 mod cmd_sweep;
@@ -36,6 +38,11 @@ enum Command {
     SweepMerge(cmd_sweep::SweepMergeArgs),
     /// Fit scene keys to measurements (default: the seed paper's Table 2 hop heights).
     Fit(cmd_fit::FitArgs),
+    /// Search scene keys for the best value of one or two metrics (particle swarm, then
+    /// Nelder-Mead; constraints; Pareto front; resumable).
+    Optimize(cmd_optimize::OptimizeArgs),
+    /// Run several steppers on the same hopper and sand at the Table 2 angles.
+    Compare(cmd_compare::CompareArgs),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +55,8 @@ fn main() -> ExitCode {
         Command::Sweep(a) => cmd_sweep::run(&a),
         Command::SweepMerge(a) => cmd_sweep::merge(&a),
         Command::Fit(a) => cmd_fit::run(&a),
+        Command::Optimize(a) => cmd_optimize::run(&a),
+        Command::Compare(a) => cmd_compare::run(&a),
     };
     exit::finish(result)
 }

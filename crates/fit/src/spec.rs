@@ -62,65 +62,23 @@ impl FitParam {
     }
 }
 
-/// Parse `KEY=LO:HI`. The key must be a scene key that `--set` accepts; that it is a number in
-/// the scene is checked by [`numeric_value`].
+/// Parse `KEY=LO:HI` (through the sweep crate's [`sandhopper_sweep::parse_param_range`]). The key
+/// must be a scene key that `--set` accepts; that it is a number in the scene is checked by
+/// [`numeric_value`].
 pub fn parse_fit(spec: &str) -> Result<FitParam, FitError> {
-    let bad = |reason: String| FitError::flag("--fit", spec, reason);
-    let (key, range) = spec
-        .split_once('=')
-        .ok_or_else(|| bad("expected KEY=LO:HI, e.g. medium.zeta=0.5:600".into()))?;
-    let key = key.trim();
-    sandhopper_sweep::check_key("--fit", key)?;
-    let (lo, hi) = range
-        .split_once(':')
-        .ok_or_else(|| bad("expected KEY=LO:HI (two numbers), e.g. medium.zeta=0.5:600".into()))?;
-    let num = |t: &str, what: &str| {
-        t.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| bad(format!("{what} `{}` is not a finite number", t.trim())))
-    };
-    let (lo, hi) = (num(lo, "LO")?, num(hi, "HI")?);
-    if lo >= hi {
-        return Err(bad(format!(
-            "the range is inverted or empty (LO {lo} >= HI {hi}); write LO:HI with LO < HI"
-        )));
-    }
+    let r = sandhopper_sweep::parse_param_range("--fit", spec)?;
     Ok(FitParam {
-        key: key.to_string(),
-        lo,
-        hi,
+        key: r.key,
+        lo: r.lo,
+        hi: r.hi,
     })
 }
 
-/// The value of a numeric (floating-point) key in a scene; an error naming the key when the
-/// key is text, a flag, a whole number, a list or not set in this scene.
+/// The value of a numeric (floating-point) key in a scene (the sweep crate's
+/// [`sandhopper_sweep::numeric_value`]); an error naming the key when the key is text, a flag,
+/// a whole number, a list or not set in this scene.
 pub fn numeric_value(scene: &Scene, flag: &'static str, key: &str) -> Result<f64, FitError> {
-    let bad = |reason: String| FitError::flag(flag, key, reason);
-    let tree = serde_json::to_value(scene).map_err(|e| bad(e.to_string()))?;
-    let (section, name) = key
-        .split_once('.')
-        .ok_or_else(|| bad("the key must be section.name".into()))?;
-    let v = tree.get(section).and_then(|s| s.get(name));
-    match v {
-        Some(serde_json::Value::Number(n)) if n.is_f64() => {
-            n.as_f64().ok_or_else(|| bad("not a finite number".into()))
-        }
-        Some(serde_json::Value::Null) | None => Err(bad(format!(
-            "`{key}` is not set in this scene (its section [{section}] is absent)"
-        ))),
-        Some(other) => Err(bad(format!(
-            "`{key}` is not a real number (it is {}); only numeric keys can be fitted",
-            match other {
-                serde_json::Value::String(s) => format!("the text \"{s}\""),
-                serde_json::Value::Bool(b) => format!("the flag {b}"),
-                serde_json::Value::Number(n) => format!("the whole number {n}"),
-                serde_json::Value::Array(_) => "a list".into(),
-                _ => "a table".into(),
-            }
-        ))),
-    }
+    Ok(sandhopper_sweep::numeric_value(scene, flag, key)?)
 }
 
 /// Split `A=B` (for `--match COLUMN=KEY`, `--measure COLUMN=METRIC`).

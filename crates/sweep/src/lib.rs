@@ -19,6 +19,7 @@
 //! | [`merge`] | joining shard directories |
 //! | [`plot`] | the series of a sweep plot |
 //! | [`paper`] | the paper's Table 2 angles through both engines |
+//! | [`param`] | `KEY=LO:HI` (a searched key and its bounds) and a numeric key's value in a scene |
 //!
 //! **Outputs**, in the output directory:
 //!
@@ -49,6 +50,7 @@ mod json_layout;
 pub mod merge;
 pub mod metrics;
 pub mod paper;
+pub mod param;
 pub mod plan;
 pub mod plot;
 pub mod results;
@@ -65,6 +67,7 @@ pub use journal::{CASES_FILE, CasesFile, MANIFEST_FILE, read_cases};
 pub use merge::merge;
 pub use metrics::{CaseRow, Failure, FailureKind, Metrics, Value};
 pub use paper::{Table2, Table2Case, table2};
+pub use param::{ParamRange, numeric_value, parse_param_range};
 pub use plan::{
     MANIFEST_FORMAT, MAX_CASES, Manifest, PreparedCase, SweepPlan, Vary, check_key, parse_vary,
 };
