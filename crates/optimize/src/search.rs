@@ -8,9 +8,10 @@
 //! SPSO 2011 (Zambrano-Bigiarini et al. 2013: inertia `1/(2 ln 2)`, both accelerations
 //! `0.5 + ln 2`, positions clamped to the box); its generation loop calls the cost function's
 //! `bulk_cost` with all particles at once, which [`Ledger`] answers with one parallel batch
-//! of cases (the sweep crate's `evaluate`). A CMA-ES crate would also batch generations, but
-//! none in the registry is both maintained and free of a linear-algebra stack of its own;
-//! for the few (1-6) keys of a foot, a swarm of 4-20 particles is as good a global stage.
+//! of cases (the sweep crate's `evaluate`). A CMA-ES crate would batch generations too, and
+//! adapts its sampling better on long narrow valleys; it would be a new solver dependency
+//! (not evaluated here), while for the few (1-6) keys of a foot a swarm of 4-20 particles is
+//! a sound global stage and argmin is already kept and reviewed in the workspace.
 //! Nelder-Mead then polishes the best point: its steps depend on each other (reflect, then
 //! expand or contract), so it evaluates one point at a time (the first simplex is one batch);
 //! it gets the last ~30 % of the budget.
