@@ -89,6 +89,18 @@ pub fn run(a: &CheckArgs) -> Result<()> {
             shown("stepper", "mesh_scale")
         );
     }
+    if sc.stepper.shape != Shape::Mesh
+        && let Ok((mesh, _, None)) = world::stepper_own_mesh(&ls)
+        && let Ok(mp) =
+            sandhopper_scene::mesh_io::mass_properties_for_mass(&mesh, sc.stepper.mass_kg)
+    {
+        println!(
+            "stepper shape {}: generated, closed, volume {:.6e} m^3, uniform density {:.6e} kg/m^3",
+            shown("stepper", "shape"),
+            mp.volume_m3,
+            sc.stepper.mass_kg / mp.volume_m3
+        );
+    }
     // The first line names the scene; its description is not a setting.
     let set: Vec<(String, String)> = values_not_default(sc)
         .into_iter()

@@ -116,6 +116,16 @@ fn report(a: &RunArgs, r: &RunResult) -> Result<()> {
             dir.join("history.csv").display(),
             dir.join("summary.json").display()
         );
+        if let Some(f) = &r.foot_loads {
+            sandhopper_sim::foot_loads_files::write_foot_loads(dir, f)
+                .with_context(|| format!("--out {}", dir.display()))?;
+            eprintln!(
+                "wrote {}, {} and {}",
+                dir.join("foot_loads.ply").display(),
+                dir.join("foot_loads.csv").display(),
+                dir.join("mount.csv").display()
+            );
+        }
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&r.summary)?);
@@ -152,6 +162,15 @@ pub fn print_summary(s: &Summary) {
     );
     if let Some(d) = s.mean_drag_force_n {
         println!("mean drag force            {d:.6} N");
+    }
+    if let (Some(p), Some(f), Some(m)) = (
+        s.peak_pressure_pa,
+        s.peak_mount_force_n,
+        s.peak_mount_moment_n_m,
+    ) {
+        println!("peak pressure on the foot  {p:.6e} Pa");
+        println!("peak mount force           {f:.6} N");
+        println!("peak mount moment          {m:.6} N m");
     }
     let e = &s.energy;
     println!(

@@ -3,6 +3,7 @@
 mod cmd_alpha;
 mod cmd_check;
 mod cmd_fit;
+mod cmd_mesh;
 mod cmd_paper;
 mod cmd_run;
 mod cmd_sweep;
@@ -30,6 +31,8 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Validate a scene and its meshes without running it.
     Check(cmd_check::CheckArgs),
+    /// Write a scene's stepper as a closed mesh file (.obj or .stl, full precision).
+    Mesh(cmd_mesh::MeshArgs),
     /// Run a scene over a grid of parameter values (in parallel, resumable, shardable).
     Sweep(cmd_sweep::SweepArgs),
     /// Join the shard directories of one sweep into one results.csv/json.
@@ -45,6 +48,7 @@ fn main() -> ExitCode {
         Command::Paper(a) => cmd_paper::run(&a),
         Command::Run(a) => cmd_run::run(&a),
         Command::Check(a) => cmd_check::run(&a),
+        Command::Mesh(a) => cmd_mesh::run(&a),
         Command::Sweep(a) => cmd_sweep::run(&a),
         Command::SweepMerge(a) => cmd_sweep::merge(&a),
         Command::Fit(a) => cmd_fit::run(&a),

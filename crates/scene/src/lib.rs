@@ -6,13 +6,15 @@
 //! | module | what |
 //! |---|---|
 //! | [`scene`] | TOML scenes: every key declared once ([`scene::schema`]), `--set` overrides, validation with file, key and allowed range |
-//! | [`mesh_io`] | STL/OBJ import with topology checks, mass properties |
+//! | [`mesh_io`] | STL/OBJ import with topology checks, mass properties, thin shells of open surfaces, writers |
+//! | [`shapes`] | the stepper's shape library: closed meshes from the scene's keys |
 //!
 //! World frame: `+z` up, sand below `medium.surface_z_m`; SI units throughout; degrees only
 //! in the keys people type (`*_deg`).
 
 pub mod mesh_io;
 pub mod scene;
+pub mod shapes;
 
 use std::path::PathBuf;
 use thiserror::Error;

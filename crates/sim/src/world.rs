@@ -24,7 +24,10 @@ use sandhopper_rft::kernel::FacetMesh;
 use sandhopper_rft::mesh::TriMesh;
 use sandhopper_scene::SceneError;
 use sandhopper_scene::mesh_io::{self, MeshImportOptions};
-use sandhopper_scene::scene::{Guide, LawName, LoadedScene, Shape, stepper_mass_from_scene};
+use sandhopper_scene::scene::{
+    Guide, LawName, LoadedScene, OpenSurface, Shape, stepper_mass_from_scene,
+};
+use sandhopper_scene::shapes::stepper_shape_mesh;
 
 use crate::inputs::PhysicsInputs;
 pub use crate::inputs::hopper_rotation;
@@ -132,67 +135,106 @@ fn stepper_mesh(
     ls: &LoadedScene,
     attack_rad: f64,
 ) -> Result<(TriMesh, Vec<String>, Option<mesh_io::MassProperties>), SimError> {
+    let (mut mesh, notes, given) = stepper_own_mesh(ls)?;
+    // Tilt the stepper: a slope below 90 deg turns it about y.
+    let r = DQuat::from_rotation_y(attack_rad);
+    for p in &mut mesh.vertices {
+        *p = a3(r * v3(*p));
+    }
+    Ok((mesh, notes, given.map(|g| g.rotated(rows(r)))))
+}
+
+/// The stepper mesh in its own frame (a generated shape, or the mesh file scaled, oriented
+/// and, with `stepper.open_surface = "thin-shell"`, thickened), before `slope_deg` turns it;
+/// its import notes; and the mass properties the scene gives, in that frame. `sandhopper mesh`
+/// writes this mesh.
+#[allow(clippy::type_complexity)]
+pub fn stepper_own_mesh(
+    ls: &LoadedScene,
+) -> Result<(TriMesh, Vec<String>, Option<mesh_io::MassProperties>), SimError> {
     let s = &ls.scene.stepper;
-    match s.shape {
-        Shape::Plate => {
-            let [nw, nh] = s.subdivisions;
-            let plate = TriMesh::subdivided_box(
-                [s.height_m, s.width_m, s.thickness_m],
-                [nh, nw, 1],
-            )
+    if s.shape != Shape::Mesh {
+        let mesh = stepper_shape_mesh(s)
             .map_err(|e| SceneError::SceneValue {
                 path: ls.path.clone(),
-                key: "stepper".into(),
-                value: plate_value(ls),
-                allowed: format!(
-                    "a plate (width_m, height_m, thickness_m) whose vertices are finite: {e}"
-                ),
+                key: e.key,
+                value: e.value,
+                allowed: e.allowed,
+            })?
+            .ok_or_else(|| SceneError::SceneValue {
+                path: ls.path.clone(),
+                key: "stepper.shape".into(),
+                value: format!("{:?}", s.shape),
+                allowed: "a generated shape".into(),
             })?;
-            let r = DQuat::from_rotation_y(attack_rad);
-            let vertices = plate.vertices.iter().map(|p| a3(r * v3(*p))).collect();
-            let (given, note) = stepper_mass_from_scene(ls, None)?;
-            Ok((
-                TriMesh {
-                    vertices,
-                    triangles: plate.triangles,
-                },
-                note.into_iter().collect(),
-                given.map(|g| g.rotated(rows(r))),
-            ))
-        }
-        Shape::Mesh => {
-            let rel = s.mesh_file.clone().unwrap_or_default();
-            let path = ls.base_dir().join(&rel);
-            let imported = mesh_io::load_mesh(
-                &path,
-                &MeshImportOptions {
-                    scale: s.mesh_scale,
-                    fix_winding: true,
-                    require_closed: false,
-                },
-            )
-            .map_err(|source| SceneError::Mesh {
-                scene: ls.path.clone(),
-                source: Box::new(source),
-            })?;
-            let (given, note) = stepper_mass_from_scene(ls, Some((&path, &imported)))?;
-            let mut notes = imported.notes.clone();
-            notes.extend(imported.warnings.iter().map(|w| format!("warning: {w}")));
-            notes.extend(note);
-            // Tilt the mesh like a plate: a slope below 90 deg turns it about y.
-            let r = DQuat::from_rotation_y(attack_rad);
-            let mut mesh = imported.mesh;
-            for p in &mut mesh.vertices {
-                *p = a3(r * v3(*p));
+        let (given, note) = stepper_mass_from_scene(ls, None)?;
+        return Ok((mesh, note.into_iter().collect(), given));
+    }
+    let rel = s.mesh_file.clone().unwrap_or_default();
+    let path = ls.base_dir().join(&rel);
+    let mesh_err = |source: mesh_io::MeshError| SceneError::Mesh {
+        scene: ls.path.clone(),
+        source: Box::new(source),
+    };
+    let mut imported = mesh_io::load_mesh(
+        &path,
+        &MeshImportOptions {
+            scale: s.mesh_scale,
+            fix_winding: true,
+            require_closed: false,
+        },
+    )
+    .map_err(mesh_err)?;
+    let mut shell_note = None;
+    if s.open_surface == OpenSurface::ThinShell {
+        match &imported.enclosure {
+            mesh_io::Enclosure::NoSolid { reason } => {
+                let t = s.shell_thickness_m;
+                let shell = mesh_io::thin_shell(&imported.mesh, t).map_err(|why| {
+                    SceneError::SceneValue {
+                        path: ls.path.clone(),
+                        key: "stepper.open_surface".into(),
+                        value: format!("\"thin-shell\" (mesh {rel:?}: {reason})"),
+                        allowed: format!("\"as-is\" for this mesh: a thin shell needs {why}"),
+                    }
+                })?;
+                let volume_m3 = mesh_io::mass_properties_for_mass(&shell, 1.0)
+                    .map_err(mesh_err)?
+                    .volume_m3;
+                shell_note = Some(format!(
+                    "the open surface ({reason}) is thickened into a closed two-sided shell {t:?} m thick: {} facets, volume {volume_m3:e} m^3 (stepper.open_surface = \"thin-shell\")",
+                    shell.triangles.len()
+                ));
+                imported.facet_count = shell.triangles.len();
+                imported.vertex_count = shell.vertices.len();
+                imported.bounding_box_m = shell.bounding_box();
+                imported.mesh = shell;
+                imported.enclosure = mesh_io::Enclosure::Solid { volume_m3 };
             }
-            Ok((mesh, notes, given.map(|g| g.rotated(rows(r)))))
+            mesh_io::Enclosure::Solid { .. } => {
+                shell_note = Some(
+                    "the mesh bounds a solid: stepper.open_surface = \"thin-shell\" leaves it as it is".into(),
+                );
+            }
         }
     }
+    let (given, note) = stepper_mass_from_scene(ls, Some((&path, &imported)))?;
+    let mut notes = imported.notes.clone();
+    notes.extend(imported.warnings.iter().map(|w| format!("warning: {w}")));
+    notes.extend(shell_note);
+    notes.extend(note);
+    Ok((imported.mesh, notes, given))
 }
 
 /// The plate's sizes and mass, for messages.
 fn plate_value(ls: &LoadedScene) -> String {
     let s = &ls.scene.stepper;
+    if s.shape != Shape::Plate {
+        return format!(
+            "a generated {:?} (stepper.shape) from the stepper's keys, stepper.mass_kg = {:?} kg",
+            s.shape, s.mass_kg
+        );
+    }
     format!(
         "a plate {:?} x {:?} x {:?} m (width x height x thickness), stepper.mass_kg = {:?} kg",
         s.width_m, s.height_m, s.thickness_m, s.mass_kg
@@ -274,7 +316,6 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
     // Sizes and masses that are each valid can still overflow together (a volume of 1e400
     // m^3, an inertia of inf): refuse them here, on the keys that set them.
     let step_keys = match sc.stepper.shape {
-        Shape::Plate => ("stepper", plate_value(ls)),
         Shape::Mesh => (
             "stepper.mesh_scale",
             format!(
@@ -284,6 +325,7 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
                 sc.stepper.mass_kg
             ),
         ),
+        _ => ("stepper", plate_value(ls)),
     };
     let from_volume = match given_mp {
         Some(mp) => Ok(mp),
@@ -292,7 +334,7 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
     let step_mp = match from_volume {
         Ok(mp) if given_mp.is_some() => mp,
         Ok(mp) => finite_mass_properties(ls, mp, step_keys.0, &step_keys.1)?,
-        Err(source) if sc.stepper.shape == Shape::Plate => {
+        Err(source) if sc.stepper.shape != Shape::Mesh => {
             return Err(bad(
                 step_keys.0,
                 step_keys.1,

@@ -150,7 +150,7 @@ pub enum MeshError {
         source: RftError,
     },
     /// The mesh bounds no solid and the scene gives no centre of mass and inertia.
-    #[error("`{}` bounds no solid ({reason}), so the stepper's centre of mass and inertia cannot come from its volume: set stepper.center_of_mass_m ([x, y, z], m, in the mesh's frame) and stepper.inertia_kg_m2 ([Ixx, Iyy, Izz], or 6 or 9 tensor entries, kg m^2 about the centre of mass) in the scene", .path.display())]
+    #[error("`{}` bounds no solid ({reason}), so the stepper's centre of mass and inertia cannot come from its volume: set stepper.center_of_mass_m ([x, y, z], m, in the mesh's frame) and stepper.inertia_kg_m2 ([Ixx, Iyy, Izz], or 6 or 9 tensor entries, kg m^2 about the centre of mass) in the scene, or set stepper.open_surface = \"thin-shell\" with stepper.shell_thickness_m (m) to thicken it into a closed two-sided shell whose volume gives them", .path.display())]
     NoSolid { path: PathBuf, reason: String },
     /// Mass properties need positive enclosed volume.
     #[error("mass properties need a closed, outward-oriented mesh with positive volume, got {} m^3", fmt_num(*.volume_m3))]

@@ -48,6 +48,7 @@
 //! | `stl.rs`, `obj.rs` | the parsers (line numbers in every syntax message) |
 //! | `topology.rs` | welding, degenerate facets, edge use, winding and orientation, balance |
 //! | `mass.rs` | [`mass_properties`]: volume, centre of mass, inertia of a solid; given ones turned with the body |
+//! | `shell.rs` | [`thin_shell`]: a closed two-sided shell of an open surface |
 //! | `write.rs` | STL and OBJ writers |
 //! | `foot.rs` | the shipped wedge foot |
 //!
@@ -61,6 +62,7 @@ mod error;
 mod foot;
 mod mass;
 mod obj;
+mod shell;
 mod stl;
 mod topology;
 mod vec;
@@ -71,6 +73,7 @@ pub use foot::{
     WEDGE_FOOT_HEEL_M, WEDGE_FOOT_LENGTH_M, WEDGE_FOOT_TOE_M, WEDGE_FOOT_WIDTH_M, wedge_foot_mesh,
 };
 pub use mass::{MassProperties, mass_properties, mass_properties_for_mass};
+pub use shell::thin_shell;
 pub use write::{write_ascii_stl, write_binary_stl, write_obj};
 
 use std::fs;

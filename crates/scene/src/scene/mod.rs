@@ -200,7 +200,7 @@ section! {
     }
 }
 
-/// Stepper geometry.
+/// Stepper geometry: a generated shape ([`crate::shapes`]) or a mesh file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Shape {
@@ -208,6 +208,59 @@ pub enum Shape {
     Plate,
     /// A mesh file (STL or OBJ).
     Mesh,
+    /// A disk meeting the sand end-on: radius `radius_m`, length `thickness_m` along `z`.
+    Disk,
+    /// A cylinder lying sideways: radius `radius_m`, length `width_m` along `y`.
+    Cylinder,
+    /// A cone (spike), apex down: base radius `radius_m`, height `length_m`.
+    Cone,
+    /// A wedge, edge down along `y`: top `height_m` (x) by `width_m` (y), depth `length_m`.
+    Wedge,
+    /// A curved shell (C-leg): an arc of a tube, axis along `y`.
+    Shell,
+    /// A spherical cup.
+    Cup,
+    /// A plate with grousers (ribs) along `y` under it.
+    RibbedPlate,
+    /// A plate with a grid of square prongs under it.
+    Prongs,
+}
+
+impl Shape {
+    /// The scene's names, in declaration order.
+    pub const NAMES: [&'static str; 10] = [
+        "plate",
+        "mesh",
+        "disk",
+        "cylinder",
+        "cone",
+        "wedge",
+        "shell",
+        "cup",
+        "ribbed-plate",
+        "prongs",
+    ];
+}
+
+/// Which way the hollow side of a shell or cup faces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Opening {
+    /// Hollow side up: the convex side meets the sand.
+    Up,
+    /// Hollow side down: the concave side meets the sand.
+    Down,
+}
+
+/// What to do with a mesh file that bounds no solid (open, single-sided).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OpenSurface {
+    /// Use its facets as they are (one-sided); needs the given mass properties.
+    AsIs,
+    /// Thicken it into a closed two-sided shell of `shell_thickness_m`
+    /// ([`crate::mesh_io::thin_shell`]).
+    ThinShell,
 }
 
 section! {
@@ -220,8 +273,8 @@ section! {
         }
         pub shape: Shape = (Shape::Plate) {
             unit: "-",
-            allowed: Allowed::Choice(&["plate", "mesh"]),
-            meaning: "a generated flat plate, or a mesh file",
+            allowed: Allowed::Choice(&Shape::NAMES),
+            meaning: "a generated shape (`plate`, `disk`: end-on, `cylinder`: sideways, `cone`, `wedge`, `shell`: C-leg arc, `cup`, `ribbed-plate`, `prongs`; each closed and outward, its centre of mass and inertia from its volume at uniform density, its origin (the mount) at the centre of its bounding box; README \"Stepper shapes\"), or a mesh file",
         }
         /// Plate width `w` (along world y), m.
         pub width_m: f64 = 0.08 {
@@ -300,6 +353,82 @@ section! {
             unit: "m/s",
             allowed: Allowed::Velocity,
             meaning: "initial velocity of the stepper and body",
+        }
+        /// Radius of a disk, cylinder or cone; outer radius of a shell or cup, m.
+        pub radius_m: f64 = 0.03 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`disk`, `cylinder`, `cone`: radius; `shell`, `cup`: outer radius (the wall is `thickness_m`, less than it)",
+        }
+        /// Height of a cone or wedge; length of a prong below the plate, m.
+        pub length_m: f64 = 0.03 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`cone`: apex to base; `wedge`: edge to top face; `prongs`: a prong's square part below the plate",
+        }
+        /// Facets around a full circle (an arc gets its share).
+        pub segments: usize = 32 {
+            unit: "-",
+            allowed: Allowed::Whole { min: 3, max: 4096 },
+            meaning: "`disk`, `cylinder`, `cone`, `cup`: sides of the polygon standing for a circle; `shell`, `cup`: an arc of `a` deg gets `ceil(segments a / 360)`",
+        }
+        /// Angle the arc of a shell (or the opening of a cup) subtends, deg.
+        pub arc_deg: f64 = 120.0 {
+            unit: "deg",
+            allowed: Allowed::Number(Bounds::within(1.0, 350.0)),
+            meaning: "`shell`: angle of the tube's arc (Li et al. 2013's C-legs: about 180); `cup`: full opening angle of the spherical cap (180: a hemisphere)",
+        }
+        pub opening: Opening = (Opening::Up) {
+            unit: "-",
+            allowed: Allowed::Choice(&["up", "down"]),
+            meaning: "`shell`, `cup`: `up`: hollow side up, the convex side meets the sand; `down`: the concave side meets it",
+        }
+        /// Grousers of a ribbed plate.
+        pub rib_count: usize = 4 {
+            unit: "-",
+            allowed: Allowed::Whole { min: 1, max: 1000 },
+            meaning: "`ribbed-plate`: ribs along `y` under the plate, centred in `rib_count` equal strips of `height_m`",
+        }
+        /// Depth of a rib below the plate, m.
+        pub rib_height_m: f64 = 0.005 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`ribbed-plate`: how far a rib reaches below the plate",
+        }
+        /// Thickness of a rib along `x`, m.
+        pub rib_thickness_m: f64 = 0.003 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`ribbed-plate`: a rib's thickness along `x`, less than `height_m / rib_count`",
+        }
+        /// Prongs along `x` and `y`.
+        pub prong_count: [usize; 2] = [2, 2] {
+            unit: "-",
+            allowed: Allowed::Wholes { len: 2, min: 1, max: 100 },
+            meaning: "`prongs`: prongs along `x` (`height_m`) and `y` (`width_m`), each centred in its cell of the plate",
+        }
+        /// Side of a prong's square section, m.
+        pub prong_width_m: f64 = 0.006 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`prongs`: side of a prong's square section, less than its cell",
+        }
+        /// Height of the pyramid at a prong's end, m (0: flat).
+        pub prong_tip_m: f64 = 0.0 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::NON_NEGATIVE),
+            meaning: "`prongs`: height of the square pyramid that ends each prong (0: a flat end)",
+        }
+        pub open_surface: OpenSurface = (OpenSurface::AsIs) {
+            unit: "-",
+            allowed: Allowed::Choice(&["as-is", "thin-shell"]),
+            meaning: "a mesh file that bounds no solid (an open, single-sided CAD surface): `as-is` uses its facets one-sided and needs `center_of_mass_m` and `inertia_kg_m2`; `thin-shell` thickens it into a closed two-sided shell of `shell_thickness_m` (both sides feel the sand; mass properties from its volume)",
+        }
+        /// Thickness of the shell made of an open surface, m.
+        pub shell_thickness_m: f64 = 0.002 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "with `open_surface = \"thin-shell\"`: the shell's thickness, half on each side of the surface",
         }
     }
 }
@@ -468,10 +597,16 @@ section! {
             allowed: Allowed::Number(Bounds::POSITIVE),
             meaning: "time-series sampling in flight",
         }
+        /// Loads on the foot: per-facet pressure and impulses, the mount's force and moment.
+        pub foot_loads: bool = false {
+            unit: "-",
+            allowed: Allowed::Bool,
+            meaning: "compute the loads on the foot: per facet the peak pressure and the normal and shear impulse, at the mount (the stepper's origin, where the spring attaches) the force and moment at every step; `run --out DIR` writes `foot_loads.ply`, `foot_loads.csv` and `mount.csv`, and the summary gains `peak_pressure_pa`, `peak_mount_force_n`, `peak_mount_moment_n_m` (off: the run computes none of it)",
+        }
     }
 }
 
-schema::view_other!(LawName, Shape, Guide, StopAt);
+schema::view_other!(LawName, Shape, Opening, OpenSurface, Guide, StopAt);
 
 /// A scene with the file it came from (for messages and relative mesh paths).
 #[derive(Debug, Clone)]

@@ -33,14 +33,22 @@ impl Scene {
                     "a path to an .stl or .obj file, relative to the scene, when shape = \"mesh\"",
                 ));
             }
-            (Shape::Plate, Some(f)) => {
+            (shape, Some(f)) if shape != Shape::Mesh => {
                 return Err(err(
                     "stepper.mesh_file",
                     format!("{f:?}"),
-                    "no mesh_file when shape = \"plate\" (set shape = \"mesh\" to use it)",
+                    "no mesh_file with a generated shape (set shape = \"mesh\" to use it)",
                 ));
             }
             _ => {}
+        }
+        if s.shape != Shape::Mesh && s.shape != Shape::Plate {
+            crate::shapes::stepper_shape_mesh(s).map_err(|e| SceneError::SceneValue {
+                path: path.to_path_buf(),
+                key: e.key,
+                value: e.value,
+                allowed: e.allowed,
+            })?;
         }
         match (&self.hopper, &self.body) {
             (Some(_), None) => {

@@ -37,6 +37,7 @@ pub use summary::{StopReason, Summary};
 
 use crate::SimError;
 use crate::coupling::{Coupling, SandLoad, lowest_z};
+use crate::foot_loads::{FootLoads, FootLoadsResult};
 use crate::recorder::{BodyInfo, Recorder};
 use crate::world::{self, SimWorld};
 use books::Books;
@@ -52,6 +53,8 @@ pub struct RunResult {
     pub summary: Summary,
     pub history: Vec<HistoryRow>,
     pub error: Option<SimError>,
+    /// With `output.foot_loads = true`: the loads on the foot.
+    pub foot_loads: Option<FootLoadsResult>,
 }
 
 /// Options of a run.
@@ -109,6 +112,7 @@ pub fn run_built(
         return Ok(RunResult {
             summary: Summary::failed(label.scene, label.law, notes, why),
             history: Vec::new(),
+            foot_loads: None,
             error: Some(SimError::Numerical {
                 t_s: 0.0,
                 body: "world".into(),
@@ -117,6 +121,9 @@ pub fn run_built(
             }),
         });
     };
+    if ls.scene.output.foot_loads {
+        run.foot = FootLoads::new(&run.w);
+    }
     let reason = loop {
         if let ControlFlow::Break(reason) = run.advance(opts.recorder.as_deref_mut()) {
             break reason;
@@ -150,6 +157,8 @@ pub struct Run {
     error: Option<SimError>,
     /// Watches the spring for its lock.
     lock: lock::LockWatch,
+    /// Loads on the foot, when asked for (`output.foot_loads`).
+    pub foot: Option<FootLoads>,
 }
 
 impl Run {
@@ -202,6 +211,7 @@ impl Run {
             loads,
             error: None,
             lock,
+            foot: None,
         })
     }
 
@@ -231,6 +241,9 @@ impl Run {
         }
         // 4.-6. Apply the sand, step rapier, read the sand.
         let dt = choice.dt_s;
+        if let Some(f) = self.foot.as_mut() {
+            f.before(&self.w);
+        }
         sand::apply(
             &mut self.coupling,
             &mut self.w,
@@ -240,6 +253,9 @@ impl Run {
         self.clock.t_s += dt;
         self.clock.step += 1;
         self.loads = sand::read(&mut self.coupling, &self.w, dt);
+        if let (Some(f), Some(l)) = (self.foot.as_mut(), self.loads.first()) {
+            f.after(&self.w, l, self.clock.t_s, dt);
+        }
         // 7. Book the flows.
         self.books.book_flows(&self.w, &self.loads);
         // 8. Decide the lock.
@@ -267,7 +283,7 @@ impl Run {
     /// The result of a run that stopped for `reason`.
     pub fn finish(self, label: &RunLabel<'_>, reason: StopReason) -> RunResult {
         let complete = self.error.is_none() && reason != StopReason::BodiesMissing;
-        let summary = summary::summarize(
+        let mut summary = summary::summarize(
             label,
             &self.w,
             &self.tracker,
@@ -275,10 +291,17 @@ impl Run {
             (reason, complete),
             (self.clock.t_s, self.clock.step),
         );
+        let foot_loads = self.foot.map(FootLoads::finish);
+        if let Some(f) = &foot_loads {
+            summary.peak_pressure_pa = Some(f.peak_pressure_pa);
+            summary.peak_mount_force_n = Some(f.peak_mount_force_n);
+            summary.peak_mount_moment_n_m = Some(f.peak_mount_moment_n_m);
+        }
         RunResult {
             summary,
             history: self.sampler.history,
             error: self.error,
+            foot_loads,
         }
     }
 }

@@ -78,6 +78,15 @@ pub struct Summary {
     pub end_time_s: f64,
     pub steps: u64,
     pub notes: Vec<String>,
+    /// With `output.foot_loads`: highest compressive pressure on a facet, Pa.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_pressure_pa: Option<f64>,
+    /// With `output.foot_loads`: largest mount force magnitude, N.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_mount_force_n: Option<f64>,
+    /// With `output.foot_loads`: largest mount moment magnitude (about the mount), N m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_mount_moment_n_m: Option<f64>,
 }
 
 impl Summary {
@@ -102,6 +111,9 @@ impl Summary {
             end_time_s: 0.0,
             steps: 0,
             notes: notes.to_vec(),
+            peak_pressure_pa: None,
+            peak_mount_force_n: None,
+            peak_mount_moment_n_m: None,
         }
     }
 }
@@ -169,6 +181,9 @@ pub fn summarize(
         end_time_s: end.0,
         steps: end.1,
         notes: label.notes.to_vec(),
+        peak_pressure_pa: None,
+        peak_mount_force_n: None,
+        peak_mount_moment_n_m: None,
     }
 }
 
