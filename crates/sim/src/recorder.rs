@@ -1,6 +1,7 @@
 //! The interface a viewer implements to watch a run. The simulation knows nothing of any viewer:
 //! `sandhopper-viz` implements [`Recorder`] for Rerun.
 
+use crate::foot_loads::FootLoadsResult;
 use crate::history::HistoryRow;
 use sandhopper_rft::kernel::FacetLoad;
 
@@ -46,6 +47,9 @@ pub trait Recorder {
     fn begin(&mut self, surface_z_m: f64, bodies: &[BodyInfo]);
     /// Called for every logged snapshot.
     fn snapshot(&mut self, snapshot: &Snapshot<'_>);
+    /// Called once after the last snapshot, before [`Recorder::end`], with the loads on the
+    /// foot when the run computed them (`output.foot_loads = true`).
+    fn foot_loads(&mut self, _loads: &FootLoadsResult) {}
     /// Called once at the end (also after a failed run).
     fn end(&mut self) {}
 }

@@ -14,6 +14,10 @@ pub(crate) const PLOT_STEPPER: &str = "/plots/stepper_m";
 pub(crate) const PLOT_FORCE: &str = "/plots/sand_force_n";
 /// Group of the energy series.
 pub(crate) const PLOT_ENERGY: &str = "/plots/energy_j";
+/// Group of the mount force series (`output.foot_loads`).
+pub(crate) const PLOT_MOUNT_FORCE: &str = "/plots/mount_n";
+/// Group of the mount moment series (`output.foot_loads`).
+pub(crate) const PLOT_MOUNT_MOMENT: &str = "/plots/mount_n_m";
 
 /// Entity names under `world/<prefix>` that are not bodies.
 pub(crate) const RESERVED: [&str; 4] = ["sand", "stress", "submerged", "trajectory"];
@@ -47,6 +51,12 @@ pub(crate) fn default_blueprint() -> Blueprint {
             .into(),
         TimeSeriesView::new("energy (J)")
             .with_origin(PLOT_ENERGY)
+            .into(),
+        TimeSeriesView::new("mount force (N), with output.foot_loads")
+            .with_origin(PLOT_MOUNT_FORCE)
+            .into(),
+        TimeSeriesView::new("mount moment (N m), with output.foot_loads")
+            .with_origin(PLOT_MOUNT_MOMENT)
             .into(),
     ]);
     let root = Horizontal::new([

@@ -42,6 +42,8 @@
 //! | `plots/stepper_m/<prefix>/spring_deflection` | `Scalars` | every frame | `spring_deflection_m` (< 0 compressed), m |
 //! | `plots/sand_force_n/<prefix>/{x,y,z}` | `Scalars` | every frame | sand force on the stepper `sand_force_n`, N |
 //! | `plots/energy_j/<prefix>/{spring,kinetic,potential,spring_now,damper,sand_work,lock_loss,residual}` | `Scalars` | every frame | the energy books (`EnergyBooks`), J |
+//! | `W/stepper/foot_loads` | `Mesh3D` | static, at the end (`output.foot_loads`) | the stepper's facets coloured by their normal impulse (`recorder/foot_loads.rs`) |
+//! | `plots/mount_n/<prefix>/{x,y,z,magnitude}`, `plots/mount_n_m/<prefix>/...` | `Scalars` | every step, at the end (`output.foot_loads`) | the mount's force (N) and moment (N m) |
 //!
 //! Every `plots/` entity also has a static `SeriesLines` naming its series (prefixed by the
 //! entity prefix). Streams opened here carry a default blueprint: the 3-D view of `world`

@@ -12,6 +12,8 @@ use rerun::{
 use sandhopper_rft::vec3::{add, cross, dist, norm, sub};
 use sandhopper_sim::recorder::{BodyInfo, BodyPose, Recorder, Snapshot};
 
+mod foot_loads;
+
 /// What to log and how.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VizOptions {
@@ -498,6 +500,12 @@ impl Recorder for RerunRecorder {
             self.log_body_frame(k, &frame.poses[k], &loads);
         }
         self.log_scalars(frame.row);
+    }
+
+    fn foot_loads(&mut self, loads: &sandhopper_sim::foot_loads::FootLoadsResult) {
+        if self.ok() {
+            self.log_foot_loads(loads);
+        }
     }
 
     fn end(&mut self) {

@@ -129,10 +129,14 @@ pub fn run_built(
             break reason;
         }
     };
+    let result = run.finish(&label, reason);
     if let Some(r) = opts.recorder.as_deref_mut() {
+        if let Some(f) = &result.foot_loads {
+            r.foot_loads(f);
+        }
         r.end();
     }
-    Ok(run.finish(&label, reason))
+    Ok(result)
 }
 
 /// The run's clock.
