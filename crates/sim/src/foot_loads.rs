@@ -27,7 +27,9 @@
 //! `L = I_world omega`: `F_m = m a - m g - F_s` and `M_m = dL/dt - T_s - (r_m - c) x F_m`,
 //! `F_s, T_s` the sand's force and torque about the centre of mass `c` (the applied ones on
 //! free axes, the scaled facet sums on locked axes), `r_m` the mount. A stepper at rest under
-//! a resting body carries `F_m = -M_b g` (the body's weight, pushing down).
+//! a resting body carries `F_m = -M_b g` (the body's weight, pushing down). The spring's lock
+//! ([`crate::run::lock`]) is an instantaneous impulse exchanged after a step: it is not in the
+//! series (as a force over a step it would be that impulse over `dt`, an artefact of the step).
 
 use crate::coupling::{SandLoad, body_motion};
 use crate::world::{Role, SimWorld, a3};

@@ -80,9 +80,18 @@ fn facet_impulses_add_up_to_the_sand_impulse() {
             let js: f64 = f.facets.shear_impulse_n_s.iter().sum();
             assert!((jn - abs_z).abs() < 1e-9 * abs_z, "{jn} vs {abs_z}");
             assert!(js < 1e-9 * jn, "shear {js}");
-            // Pressure: the plate's uniform zeta 1e6 z at the deepest point at most.
             let pmax = f.peak_pressure_pa;
-            assert!(pmax > 0.0 && f.peak_mount_force_n > 0.0, "{pmax}");
+            assert!(pmax > 0.0, "{pmax}");
+            // Launch: the mount carries the compressed spring's push, k_s d = 37.9 N, down
+            // (the spring has barely extended after one step).
+            let first = f.mount[0];
+            let push = 1025.0 * 0.037;
+            eprintln!(
+                "first step: mount force {:?} N, k_s d = {push} N",
+                first.force_n
+            );
+            assert!((first.force_n[2] + push).abs() < 2e-3 * push, "{first:?}");
+            assert!((f.peak_mount_force_n - first.force_n[2].abs()).abs() < 2e-3 * push);
         }
     }
 }
