@@ -4,6 +4,7 @@ mod cmd_alpha;
 mod cmd_check;
 mod cmd_compare;
 mod cmd_fit;
+mod cmd_mesh;
 mod cmd_optimize;
 mod cmd_paper;
 mod cmd_run;
@@ -32,6 +33,8 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Validate a scene and its meshes without running it.
     Check(cmd_check::CheckArgs),
+    /// Write a scene's stepper as a closed mesh file (.obj or .stl, full precision).
+    Mesh(cmd_mesh::MeshArgs),
     /// Run a scene over a grid of parameter values (in parallel, resumable, shardable).
     Sweep(cmd_sweep::SweepArgs),
     /// Join the shard directories of one sweep into one results.csv/json.
@@ -52,6 +55,7 @@ fn main() -> ExitCode {
         Command::Paper(a) => cmd_paper::run(&a),
         Command::Run(a) => cmd_run::run(&a),
         Command::Check(a) => cmd_check::run(&a),
+        Command::Mesh(a) => cmd_mesh::run(&a),
         Command::Sweep(a) => cmd_sweep::run(&a),
         Command::SweepMerge(a) => cmd_sweep::merge(&a),
         Command::Fit(a) => cmd_fit::run(&a),
