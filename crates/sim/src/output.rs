@@ -115,36 +115,41 @@ pub fn history_csv(rows: &[HistoryRow]) -> String {
     let mut s = HISTORY_COLUMNS.join(",");
     s.push('\n');
     for r in rows {
-        let e = &r.energy;
-        let mut vals: Vec<f64> = vec![r.t_s, r.dt_s];
-        vals.extend(r.body_com_m);
-        vals.extend(r.body_rotation_xyzw);
-        vals.extend(r.body_velocity_m_per_s);
-        vals.extend(r.body_angular_velocity_rad_per_s);
-        vals.extend(r.stepper_com_m);
-        vals.extend(r.stepper_rotation_xyzw);
-        vals.extend(r.stepper_velocity_m_per_s);
-        vals.extend(r.stepper_angular_velocity_rad_per_s);
-        vals.push(r.stepper_depth_m);
-        vals.extend(r.sand_force_n);
-        vals.extend(r.sand_torque_n_m);
-        vals.push(r.body_sand_force_n[2]);
-        vals.push(r.spring_deflection_m);
-        vals.extend([
-            e.spring_j,
-            e.kinetic_j,
-            e.potential_j,
-            e.spring_now_j,
-            e.damper_j,
-            e.sand_work_j,
-            e.lock_loss_j,
-            e.residual_j,
-        ]);
-        let line: Vec<String> = vals.iter().map(|v| format!("{v}")).collect();
+        let line: Vec<String> = history_values(r).iter().map(|v| format!("{v}")).collect();
         s.push_str(&line.join(","));
         s.push('\n');
     }
     s
+}
+
+/// One row's values in the order of [`HISTORY_COLUMNS`] (a CSV line, a column of a table).
+pub fn history_values(r: &HistoryRow) -> Vec<f64> {
+    let e = &r.energy;
+    let mut vals: Vec<f64> = vec![r.t_s, r.dt_s];
+    vals.extend(r.body_com_m);
+    vals.extend(r.body_rotation_xyzw);
+    vals.extend(r.body_velocity_m_per_s);
+    vals.extend(r.body_angular_velocity_rad_per_s);
+    vals.extend(r.stepper_com_m);
+    vals.extend(r.stepper_rotation_xyzw);
+    vals.extend(r.stepper_velocity_m_per_s);
+    vals.extend(r.stepper_angular_velocity_rad_per_s);
+    vals.push(r.stepper_depth_m);
+    vals.extend(r.sand_force_n);
+    vals.extend(r.sand_torque_n_m);
+    vals.push(r.body_sand_force_n[2]);
+    vals.push(r.spring_deflection_m);
+    vals.extend([
+        e.spring_j,
+        e.kinetic_j,
+        e.potential_j,
+        e.spring_now_j,
+        e.damper_j,
+        e.sand_work_j,
+        e.lock_loss_j,
+        e.residual_j,
+    ]);
+    vals
 }
 
 /// Write `history.csv` and then `summary.json` into `dir` (created if missing), each atomically.

@@ -87,6 +87,9 @@ pub struct Spring {
     pub damping_n_s_per_m: f64,
     pub lock_at_natural_length: bool,
     pub locked: bool,
+    /// The motor's target deflection, m: 0 (natural length) unless a drive moved it
+    /// ([`crate::run::drive`]).
+    pub target_m: f64,
     /// Axis of the hopper in the stepper frame.
     pub axis_local: [f64; 3],
     pub anchor_on_stepper_m: [f64; 3],
@@ -425,6 +428,7 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
             damping_n_s_per_m: h.damping_n_s_per_m,
             lock_at_natural_length: h.lock_at_natural_length,
             locked: false,
+            target_m: 0.0,
             axis_local: [0.0, 0.0, 1.0],
             anchor_on_stepper_m: [0.0, 0.0, l],
         });

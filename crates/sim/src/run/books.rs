@@ -138,6 +138,17 @@ impl Books {
         }
     }
 
+    /// Book the drive's work, J ([`super::drive`]); a moved spring target also moves the
+    /// energy the damper's book starts the next step from.
+    pub fn book_drive_work(&mut self, w: &SimWorld, work_j: f64) {
+        self.now.drive_work_j = Some(self.now.drive_work_j.unwrap_or(0.0) + work_j);
+        if let (Some((v, _)), Some(s)) = (self.spring_prev, &w.spring)
+            && !s.locked
+        {
+            self.spring_prev = Some((v, spring_energy_j(w)));
+        }
+    }
+
     /// Book energy lost at the lock, J.
     pub fn book_lock_loss(&mut self, loss_j: f64) {
         self.now.lock_loss_j += loss_j;
@@ -162,10 +173,13 @@ pub fn spring_motor_impulse_n_s(w: &SimWorld) -> Option<f64> {
     Some(SPRING_MOTOR_IMPULSE_SIGN * j.data.motors[JointAxis::LinX as usize].impulse)
 }
 
-/// Energy held by the spring now, `ks x^2 / 2` (0 once locked), J.
+/// Energy held by the spring now, `ks (x - x_0)^2 / 2` for the motor's target `x_0` (0 unless
+/// a drive moved it; 0 once locked), J.
 pub fn spring_energy_j(w: &SimWorld) -> f64 {
     match (&w.spring, spring_state(w)) {
-        (Some(s), Some(ss)) if !s.locked => 0.5 * s.stiffness_n_per_m * ss.deflection_m.powi(2),
+        (Some(s), Some(ss)) if !s.locked => {
+            0.5 * s.stiffness_n_per_m * (ss.deflection_m - s.target_m).powi(2)
+        }
         _ => 0.0,
     }
 }

@@ -86,7 +86,8 @@ pub struct LockEvent {
     pub t_s: f64,
     /// The momentum exchange.
     pub exchange: Exchange,
-    /// Energy lost: `mu v_rel^2 / 2` plus the spring's `ks x1^2 / 2`, J.
+    /// Energy lost: `mu v_rel^2 / 2` plus the spring's `ks (x1 - x_0)^2 / 2` (`x_0`: the motor's
+    /// target, 0 unless a drive moved it), J.
     pub loss_j: f64,
 }
 
@@ -178,7 +179,7 @@ impl LockWatch {
         if s.locked || !s.lock_at_natural_length {
             return None;
         }
-        let k = s.stiffness_n_per_m;
+        let (k, x_0) = (s.stiffness_n_per_m, s.target_m);
         let x1 = spring_state(w)?.deflection_m;
         let x0 = self.prev_deflection_m.replace(x1).unwrap_or(x1);
         let reached = x1 >= 0.0;
@@ -191,7 +192,7 @@ impl LockWatch {
         Some(LockEvent {
             t_s: t_s - dt_s + theta * dt_s,
             exchange,
-            loss_j: exchange.loss_j + 0.5 * k * x1 * x1,
+            loss_j: exchange.loss_j + 0.5 * k * (x1 - x_0).powi(2),
         })
     }
 }

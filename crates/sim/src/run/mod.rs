@@ -9,9 +9,10 @@
 //! | 2 | sample | [`sample`] | state at `t`, last loads, books | history row, recorder snapshot |
 //! | 3 | check stop and guard | [`stop`] | tracker, last guard verdict | stop reason |
 //! | 4 | apply the sand | [`sand`] | poses, velocities | user forces, sand-joint caps |
+//! | 4b | apply the drive | [`drive`] | the controller's wrenches | user forces (a plain run: none) |
 //! | 5 | step rapier | [`sand::step_rapier`] | everything | poses, velocities, `t += dt` |
 //! | 6 | read the sand | [`sand`] | motor impulses | loads of the step |
-//! | 7 | book the flows | [`books`] | loads, spring | sand work, damper |
+//! | 7 | book the flows | [`books`] | loads, spring, drive | sand work, damper, drive work |
 //! | 8 | decide the lock | [`lock`] | spring | the inelastic exchange, lock joint, lock loss, release time |
 //! | 9 | book the state | [`books`] | state | kinetic, potential, spring, residual |
 //! | 10 | track | [`track`] | state, loads | rise, apex, landing, settling, drag |
@@ -22,6 +23,7 @@
 //! the [`Summary`].
 
 pub mod books;
+pub mod drive;
 pub mod lock;
 pub mod sample;
 pub mod sand;
@@ -43,7 +45,7 @@ use books::Books;
 use sample::Sampler;
 use sandhopper_scene::scene::LoadedScene;
 use std::ops::ControlFlow;
-use summary::RunLabel;
+pub use summary::RunLabel;
 use track::Tracker;
 
 /// A run's result; with `error`, the summary and history stop where the run went wrong.
@@ -97,8 +99,7 @@ pub fn run_built(
     notes: &[String],
     mut opts: RunOptions<'_>,
 ) -> Result<RunResult, SimError> {
-    let coupling = Coupling::new(w.inputs.law.clone(), w.bodies.len())
-        .with_recoverable_fraction(w.inputs.recoverable_fraction);
+    let coupling = coupling_of(&w);
     let label = RunLabel {
         scene: &ls.scene.scene.name,
         law: coupling.law_name(),
@@ -128,6 +129,13 @@ pub fn run_built(
     Ok(run.finish(&label, reason))
 }
 
+/// The force hook of a world, as [`run_built`] builds it (for a world stepped from outside:
+/// [`Run::start`] with it, then [`Run::advance`] until it breaks, is [`run_built`]).
+pub fn coupling_of(w: &SimWorld) -> Coupling {
+    Coupling::new(w.inputs.law.clone(), w.bodies.len())
+        .with_recoverable_fraction(w.inputs.recoverable_fraction)
+}
+
 /// The run's clock.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Clock {
@@ -150,6 +158,8 @@ pub struct Run {
     error: Option<SimError>,
     /// Watches the spring for its lock.
     lock: lock::LockWatch,
+    /// A controller's wrenches (none in a plain run).
+    drive: drive::Drive,
 }
 
 impl Run {
@@ -202,6 +212,7 @@ impl Run {
             loads,
             error: None,
             lock,
+            drive: drive::Drive::new(n),
         })
     }
 
@@ -236,12 +247,21 @@ impl Run {
             &mut self.w,
             drawn.then_some(&mut self.sampler.facet_loads),
         );
+        // 4b. Apply the drive.
+        let driven = self.drive.is_active();
+        if driven {
+            self.drive.apply(&mut self.w);
+        }
         sand::step_rapier(&mut self.w, dt);
         self.clock.t_s += dt;
         self.clock.step += 1;
         self.loads = sand::read(&mut self.coupling, &self.w, dt);
         // 7. Book the flows.
         self.books.book_flows(&self.w, &self.loads);
+        if driven {
+            let work = self.drive.work_j(&self.w, dt);
+            self.books.book_drive_work(&self.w, work);
+        }
         // 8. Decide the lock.
         if let Some(ev) = self.lock.decide(&mut self.w, self.clock.t_s, dt) {
             self.books.book_lock_loss(ev.loss_j);
@@ -264,17 +284,60 @@ impl Run {
         ControlFlow::Continue(())
     }
 
-    /// The result of a run that stopped for `reason`.
-    pub fn finish(self, label: &RunLabel<'_>, reason: StopReason) -> RunResult {
+    /// Hold an external force and torque (world, at the centre of mass) on body `k` (stepper
+    /// first) from the next step on; zeros remove it. Its work is booked ([`drive`]).
+    pub fn set_external_wrench(
+        &mut self,
+        k: usize,
+        force_n: [f64; 3],
+        torque_n_m: [f64; 3],
+    ) -> Result<(), drive::DriveError> {
+        self.drive.set_wrench(&self.w, k, force_n, torque_n_m)
+    }
+
+    /// The external force and torque held on body `k` (zeros when none).
+    pub fn external_wrench(&self, k: usize) -> ([f64; 3], [f64; 3]) {
+        self.drive.wrench(k)
+    }
+
+    /// Move the spring motor's target deflection to `x0_m` (rest length `L + x0_m`; `x < 0`
+    /// compressed) from the next step on; the change of the spring's energy is booked as the
+    /// drive's work.
+    pub fn set_spring_target(&mut self, x0_m: f64) -> Result<(), drive::DriveError> {
+        let x = lock::spring_state(&self.w).map_or(0.0, |s| s.deflection_m);
+        let work = drive::set_spring_target(&mut self.w, x0_m, x)?;
+        self.books.book_drive_work(&self.w, work);
+        self.books.book_state(&self.w);
+        Ok(())
+    }
+
+    /// The summary of the run as it stands, stopped for `reason` (what [`Run::finish`] returns,
+    /// without ending the run).
+    pub fn summary(&self, label: &RunLabel<'_>, reason: StopReason) -> Summary {
         let complete = self.error.is_none() && reason != StopReason::BodiesMissing;
-        let summary = summary::summarize(
+        summary::summarize(
             label,
             &self.w,
             &self.tracker,
             &self.books.now,
             (reason, complete),
             (self.clock.t_s, self.clock.step),
-        );
+        )
+    }
+
+    /// The history sampled so far (empty unless the run records it).
+    pub fn history(&self) -> &[HistoryRow] {
+        &self.sampler.history
+    }
+
+    /// The guard's verdict on the last step (`None`: the run is sound).
+    pub fn error(&self) -> Option<&SimError> {
+        self.error.as_ref()
+    }
+
+    /// The result of a run that stopped for `reason`.
+    pub fn finish(self, label: &RunLabel<'_>, reason: StopReason) -> RunResult {
+        let summary = self.summary(label, reason);
         RunResult {
             summary,
             history: self.sampler.history,
