@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The layer rule (ARCHITECTURE.md): the physics and input crates know neither rapier nor rerun,
-# only the visualisation crate (and the binary through it) knows rerun, and no crate depends on a
-# layer above its own.
+# only the visualisation crate (and the binary and the Python bindings through it) knows rerun,
+# only the bindings know Python, and no crate depends on a layer above its own.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fail=0
@@ -28,4 +28,16 @@ deny sandhopper-sim 'sandhopper-(paper|sweep|viz|plot)'
 deny sandhopper-sweep 'sandhopper-(viz|plot)'
 deny sandhopper-viz 'sandhopper-(sweep|paper|plot|fit)'
 deny sandhopper-sweep 'sandhopper-fit'
+# The Python bindings sit beside the command line on top: nothing depends on either, and
+# neither on the other.
+for c in sandhopper-rft sandhopper-scene sandhopper-paper sandhopper-sim sandhopper-sweep \
+    sandhopper-fit sandhopper-plot sandhopper-viz sandhopper; do
+  deny "$c" 'sandhopper-py'
+done
+deny sandhopper-py 'sandhopper'
+# Only the bindings know Python.
+for c in sandhopper-rft sandhopper-scene sandhopper-paper sandhopper-sim sandhopper-sweep \
+    sandhopper-fit sandhopper-plot sandhopper-viz sandhopper; do
+  deny "$c" 'pyo3|numpy'
+done
 exit $fail

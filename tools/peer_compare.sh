@@ -10,6 +10,9 @@
 # 3. `cargo bench -p sandhopper-rft --bench facets` gives the Rust facets/s (1 and 2 threads).
 # 4. Both forces, both rates and their ratio are printed; the script fails if the forces differ
 #    by more than 1e-9 relative.
+# With the Python bindings installed (`pip install ./crates/py`; PYTHON names that interpreter),
+# the same plate and motion through `sandhopper.rft_wrench` (tools/peer_kernel_sandhopper.py)
+# are timed too, on 1 and 2 kernel threads, against the criterion time of the Rust kernel.
 #
 # Usage: tools/peer_compare.sh            (env: CARGO_TARGET_DIR, PYTHON, BENCH_ARGS)
 set -euo pipefail
@@ -98,6 +101,18 @@ HELPER="${CARGO_TARGET_DIR:-$WORK/peer-force/target}/release/peer-force"
 echo "running the numpy kernel ..." >&2
 "$PY" "$ROOT/tools/peer_kernel_numpy.py" --mesh "$WORK/plate.json" --repeat 20 --json >"$WORK/numpy.json"
 
+# --- 2b. the Rust kernel from Python (sandhopper.rft_wrench), when the bindings are installed
+SH_THREADS=""
+if "$PY" -c 'import sandhopper' 2>/dev/null; then
+    echo "running sandhopper.rft_wrench (1 and 2 kernel threads) ..." >&2
+    for thr in 1 2; do
+        RAYON_NUM_THREADS=$thr "$PY" "$ROOT/tools/peer_kernel_sandhopper.py" --mesh "$WORK/plate.json" --json >"$WORK/sandhopper$thr.json"
+    done
+    SH_THREADS="1 2"
+else
+    echo "sandhopper (Python) not installed: pip install ./crates/py to time rft_wrench too" >&2
+fi
+
 # --- 3. the Rust rate (criterion) ---------------------------------------------------------
 echo "cargo bench -p sandhopper-rft --bench facets (1 and 2 threads, 101120 facets) ..." >&2
 # shellcheck disable=SC2086
@@ -108,11 +123,12 @@ echo "cargo bench -p sandhopper-rft --bench facets (1 and 2 threads, 101120 face
 }
 
 # --- 4. report ----------------------------------------------------------------------------
-"$PY" - "$WORK/rust.json" "$WORK/numpy.json" "$WORK/bench.txt" <<'EOF'
-import json, re, sys
+"$PY" - "$WORK/rust.json" "$WORK/numpy.json" "$WORK/bench.txt" "$WORK" "$SH_THREADS" <<'EOF'
+import json, os, re, sys
 rust = json.load(open(sys.argv[1]))
 nump = json.load(open(sys.argv[2]))
 bench = open(sys.argv[3]).read()
+sh = {int(t): json.load(open(os.path.join(sys.argv[4], f"sandhopper{t}.json"))) for t in sys.argv[5].split()}
 unit = {"elem/s": 1.0, "Kelem/s": 1e3, "Melem/s": 1e6, "Gelem/s": 1e9}
 rates = {}
 for m in re.finditer(r"facet_kernel/(\d)thr/(\d+)\s+time:\s+\[[^\]]*\]\s+thrpt:\s+\[\s*\S+ \S+ (\S+) (\S+)", bench):
@@ -133,6 +149,14 @@ npf = nump["facets_per_s"]
 print(f"numpy {nump['numpy']} (1 thread):  {npf:.4g} facets/s ({nump['seconds_per_call_median'] * 1e3:.2f} ms per call)")
 for thr in sorted(rates):
     print(f"Rust, {thr} thread{'s' if thr > 1 else ' '}:        {rates[thr]:.4g} facets/s ({rust['facets'] / rates[thr] * 1e6:.1f} us per call), {rates[thr] / npf:.0f}x numpy")
+for thr, r in sorted(sh.items()):
+    d = sum((a - b) ** 2 for a, b in zip(fr, r["force_n"])) ** 0.5 / norm
+    rust_s = rust["facets"] / rates[thr] if thr in rates else float("nan")
+    print(f"sandhopper.rft_wrench, {thr} thread{'s' if thr > 1 else ' '}: {r['seconds_per_call_mesh'] * 1e6:.1f} us per call with a Mesh "
+          f"({r['seconds_per_call_mesh'] / rust_s:.3f} x the Rust kernel's time), "
+          f"{r['seconds_per_call_arrays'] * 1e3:.2f} ms with the raw arrays (mesh converted each call); "
+          f"force differs by {d:.1e}")
+    diff = max(diff, d)
 if diff > 1e-9:
     sys.exit(f"the forces differ by {diff:.2e} relative (> 1e-9)")
 EOF

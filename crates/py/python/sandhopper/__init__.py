@@ -1,0 +1,409 @@
+"""Sandhopper from Python: robots hopping and dragging in sand, rigid bodies (rapier) with
+per-facet Resistive Force Theory, at native speed.
+
+The functions and classes here are a thin layer over the Rust crates (the extension module
+``sandhopper._native``): no physics is computed in Python. Conventions are the command line's:
+world ``+z`` up, sand below the surface, SI units, forces and torques *by the sand on the body*.
+
+>>> import sandhopper as sh
+>>> scene = sh.Scene.load("scenes/paper_vertical.toml", set={"stepper.slope_deg": 45})
+>>> result = scene.run()
+>>> result.summary["max_body_rise_m"]          # the same number as `sandhopper run --json`
+>>> result.history["body_z_m"]                 # numpy arrays (a DataFrame with pandas)
+
+Errors: bad input raises ``ValueError`` with the message the command line prints before
+exiting with code 2; a run that went numerically wrong raises ``sandhopper.NumericalError``
+(code 3), whose ``result`` attribute holds the partial result.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _native
+from ._native import Mesh, NumericalError
+
+__version__ = _native.__version__
+
+__all__ = [
+    "alpha",
+    "rft_wrench",
+    "Mesh",
+    "Scene",
+    "RunResult",
+    "World",
+    "sweep",
+    "fit",
+    "NumericalError",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _value_text(v: Any) -> str:
+    """A Python value as the text of ``--set key=VALUE`` (TOML-like)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float, np.integer, np.floating)):
+        return repr(float(v)) if isinstance(v, (float, np.floating)) else str(int(v))
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_value_text(x) for x in v) + "]"
+    raise ValueError(f"a scene value must be a number, a bool, a string or a list, got {v!r}")
+
+
+def _sets(set: Optional[Union[Mapping[str, Any], Iterable[str]]]) -> List[str]:
+    if set is None:
+        return []
+    if isinstance(set, Mapping):
+        return [f"{k}={_value_text(v)}" for k, v in set.items()]
+    if isinstance(set, str):
+        return [set]
+    return [str(s) for s in set]
+
+
+def _f64(a: Any) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def alpha(beta_deg: Any, gamma_deg: Any, coefficients: Union[str, Sequence[float]] = "generic"):
+    """The RFT stress per unit depth ``(alpha_x, alpha_z)`` in N/cm^3 (before ``zeta``) of Li,
+    Zhang & Goldman (2013), Eq. 3, extended outside the fitted square, for every element of the
+    broadcast angle arrays (degrees): attack angle ``beta`` (plate against the horizontal),
+    intrusion angle ``gamma`` (velocity against the horizontal, 90 = straight down).
+
+    ``alpha_z > 0`` pushes the plate up; ``alpha_x > 0`` opposes the horizontal motion.
+    ``coefficients``: ``generic``, ``lp-poppy``, ``cp-poppy`` or the nine numbers
+    ``A00 A10 B11 B01 B-11 C11 C01 C-11 D10``. Scalars in, 0-d arrays out.
+    """
+    b = np.asarray(beta_deg, dtype=np.float64)
+    g = np.asarray(gamma_deg, dtype=np.float64)
+    return _native.alpha(b, g, coefficients)
+
+
+def rft_wrench(
+    vertices: Any,
+    triangles: Any = None,
+    position: Sequence[float] = (0.0, 0.0, 0.0),
+    rotation: Any = None,
+    velocity: Sequence[float] = (0.0, 0.0, 0.0),
+    angular_velocity: Sequence[float] = (0.0, 0.0, 0.0),
+    law: str = "rft",
+    zeta: float = 2.0,
+    surface_z: float = 0.0,
+    about: Optional[Sequence[float]] = None,
+    per_facet: bool = False,
+    coefficients: Union[str, Sequence[float], None] = None,
+    medium: Optional[Mapping[str, Any]] = None,
+) -> Dict[str, Any]:
+    """The per-facet RFT force and torque of the sand on a triangle mesh (the Rust kernel; the
+    GIL is released and rayon's threads are used above 8192 facets).
+
+    ``vertices`` ``(n, 3)`` float64 in the body frame (m) and ``triangles`` ``(m, 3)`` integer
+    indices, counter-clockwise seen from outside; or a prepared ``sandhopper.Mesh`` (then no
+    ``triangles``), which skips converting the mesh on every call. C-contiguous float64 and
+    int64 arrays are read in place.
+
+    Pose: ``world_from_body`` = ``rotation`` (3 x 3, default identity) and ``position`` (m).
+    Motion: ``velocity`` (m/s) of the point ``about`` (world, default ``position``) and
+    ``angular_velocity`` (rad/s, world); the torque is about ``about``. Sand below
+    ``surface_z``. ``law``: ``rft`` (Li et al. 2013), ``dynamic-rft`` (Agarwal et al. 2021),
+    ``rft3d`` (Agarwal et al. 2023); ``zeta`` in N/cm^3 of stress per depth on a horizontal
+    plate; ``coefficients`` as for ``alpha``; ``medium``: other ``[medium]`` scene keys
+    (``density_kg_per_m3``, ``lambda``, ``internal_friction``, ``surface_friction``), checked as
+    a scene checks them.
+
+    Returns a dict: ``force_n``, ``torque_n_m`` (arrays of 3), ``loaded_area_m2``,
+    ``submerged_area_m2``, ``power_w``, ``loaded_facets``, ``max_depth_m``; with
+    ``per_facet=True`` also ``per_facet``: ``facet`` (indices), ``point_m`` (centres of
+    pressure), ``force_n`` (``(k, 3)``), ``area_m2``, ``mean_depth_m`` of every loaded facet.
+    """
+    if rotation is None:
+        rotation = np.eye(3)
+    rot = [[float(x) for x in row] for row in np.asarray(rotation, dtype=np.float64)]
+    if not isinstance(vertices, Mesh):
+        vertices = _f64(vertices)
+        if triangles is not None:
+            triangles = np.ascontiguousarray(triangles, dtype=np.int64)
+    med = [f"{k}={_value_text(v)}" for k, v in (medium or {}).items()]
+    return _native.rft_wrench(
+        vertices,
+        triangles,
+        [float(x) for x in position],
+        rot,
+        [float(x) for x in velocity],
+        [float(x) for x in angular_velocity],
+        law=law,
+        zeta=float(zeta),
+        surface_z=float(surface_z),
+        about=None if about is None else [float(x) for x in about],
+        per_facet=per_facet,
+        coefficients=coefficients,
+        medium=med,
+    )
+
+
+def _table(columns: Sequence[str], data: Mapping[str, Any]):
+    """A pandas DataFrame when pandas is installed, else the dict of columns."""
+    try:
+        import pandas as pd  # noqa: F401
+    except ImportError:
+        return dict(data)
+    return pd.DataFrame({c: data[c] for c in columns})
+
+
+def _history(columns: Sequence[str], values: np.ndarray):
+    return _table(columns, {c: values[i] for i, c in enumerate(columns)})
+
+
+class RunResult:
+    """The result of a run: ``summary`` (dict, the values of ``sandhopper run --json``) and
+    ``history`` (the time series of ``history.csv``: a dict of numpy arrays, or a pandas
+    DataFrame when pandas is installed)."""
+
+    def __init__(self, summary: Dict[str, Any], history: Any, error: Optional[str] = None):
+        self.summary = summary
+        self.history = history
+        #: The message of the numerical error that stopped the run (``None``: complete).
+        self.error = error
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (f"RunResult(scene={s.get('scene')!r}, stopped={s.get('stop_reason')!r}, "
+                f"max_body_rise_m={s.get('max_body_rise_m')!r})")
+
+
+def _result(raw) -> RunResult:
+    summary, columns, values, error = raw
+    r = RunResult(json.loads(summary), _history(columns, values), error)
+    if error is not None:
+        e = NumericalError(error)
+        e.result = r
+        raise e
+    return r
+
+
+class Scene:
+    """A scene file (TOML) with overrides, loaded and checked (its meshes too) as
+    ``sandhopper check`` does; bad keys or values raise ``ValueError`` with its message."""
+
+    def __init__(self, native: "_native.Scene"):
+        self._native = native
+
+    @staticmethod
+    def load(path: PathLike, set: Optional[Union[Mapping[str, Any], Iterable[str]]] = None) -> "Scene":
+        """Load ``path`` with overrides: ``set={"stepper.slope_deg": 45}`` (or strings
+        ``"key=value"``, as ``--set``)."""
+        return Scene(_native.Scene.load(os.fspath(path), _sets(set)))
+
+    @property
+    def path(self) -> str:
+        return os.fspath(self._native.path)
+
+    @property
+    def sets(self) -> List[str]:
+        """The overrides, as ``--set`` strings."""
+        return list(self._native.sets)
+
+    @property
+    def name(self) -> str:
+        return self._native.name
+
+    @property
+    def law(self) -> str:
+        return self._native.law
+
+    def with_set(self, set: Union[Mapping[str, Any], Iterable[str]]) -> "Scene":
+        """The same scene with more overrides (later ones win)."""
+        return Scene(self._native.with_sets(_sets(set)))
+
+    def run(self, rrd: Optional[PathLike] = None) -> RunResult:
+        """Run to the stop condition (``sandhopper run``); with ``rrd``, record it for Rerun.
+        The GIL is released while it runs."""
+        return _result(self._native.run_raw(None if rrd is None else os.fspath(rrd)))
+
+    def __repr__(self) -> str:
+        return f"Scene.load({self.path!r}, set={self.sets!r})"
+
+
+class World:
+    """A scene's world stepped from Python, one pass of the run pipeline per step (the same
+    pipeline as ``Scene.run``: stepping until ``done`` gives the same summary).
+
+    A controller reads ``state(body)`` and ``spring()`` and acts through ``apply_wrench``
+    (external force and torque, world axes, at the centre of mass, held until changed) and
+    ``set_spring_target`` (the spring motor's target deflection: rest length = natural length
+    + target). The drive's work is booked (``energy()["drive_work_j"]``), so the energy guard
+    keeps watching the run.
+    """
+
+    def __init__(self, scene: Scene, history: bool = False):
+        self._scene = scene
+        self._native = _native.World(scene._native, history)
+
+    def step(self, n: int = 1) -> bool:
+        """Step ``n`` times (each a rapier step of the size the run chooses: 10 us near the
+        sand, 200 us in flight by default). Returns ``False`` once the run has stopped."""
+        return self._native.step(int(n))
+
+    def run(self) -> RunResult:
+        """Step until the run stops; the result as ``Scene.run`` gives it."""
+        while self._native.step(1 << 20):
+            pass
+        return self.result()
+
+    def reset(self) -> None:
+        """Back to t = 0: the scene's initial state, no drive, no recording."""
+        self._native.reset()
+
+    def record(self, path: PathLike) -> None:
+        """Record the rest of the run for Rerun into ``path`` (``.rrd``)."""
+        self._native.record(os.fspath(path))
+
+    def stop_recording(self) -> None:
+        self._native.stop_recording()
+
+    @property
+    def done(self) -> bool:
+        return self._native.done
+
+    @property
+    def stop_reason(self) -> Optional[str]:
+        return self._native.stop_reason
+
+    @property
+    def time(self) -> float:
+        """Simulated time, s."""
+        return self._native.time
+
+    @property
+    def steps(self) -> int:
+        return self._native.steps
+
+    @property
+    def bodies(self) -> List[str]:
+        """The bodies' names, stepper first (``stepper``, ``body``)."""
+        return list(self._native.bodies)
+
+    def state(self, body: Union[str, int] = "stepper") -> Dict[str, Any]:
+        """A body's state: ``position_m`` (centre of mass), ``origin_m``, ``rotation_xyzw``,
+        ``velocity_m_per_s``, ``angular_velocity_rad_per_s``, ``sand_force_n`` and
+        ``sand_torque_n_m`` (about the centre of mass, over the last step), ``depth_m`` (of the
+        lowest point, > 0 below the surface), ``in_sand``, ``mass_kg``, and the external wrench
+        held on it."""
+        return self._native.state(body)
+
+    def spring(self) -> Optional[Dict[str, Any]]:
+        """The spring: ``deflection_m`` (< 0 compressed), ``rate_m_per_s``, ``target_m``,
+        ``stiffness_n_per_m``, ``damping_n_s_per_m``, ``locked``; ``None`` without one."""
+        return self._native.spring()
+
+    def apply_wrench(self, body: Union[str, int], force: Sequence[float],
+                     torque: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+        """Hold ``force`` (N) and ``torque`` (N m) on ``body`` from the next step on."""
+        self._native.apply_wrench(body, [float(x) for x in force], [float(x) for x in torque])
+
+    def set_spring_target(self, x0_m: float) -> None:
+        """Move the spring motor's target deflection (m; rest length = natural length +
+        ``x0_m``). Refused once the spring is locked."""
+        self._native.set_spring_target(float(x0_m))
+
+    def energy(self) -> Dict[str, float]:
+        """The energy books now (J), as in the summary's ``energy``."""
+        return json.loads(self._native.energy_json())
+
+    @property
+    def summary(self) -> Dict[str, Any]:
+        """The summary once the run has stopped (``RuntimeError`` before)."""
+        return json.loads(self._native.summary_json())
+
+    @property
+    def history(self):
+        """The time series sampled so far (``World(scene, history=True)``)."""
+        columns, values = self._native.history_raw()
+        return _history(columns, values)
+
+    def result(self) -> RunResult:
+        """The run's result once it has stopped; raises ``NumericalError`` as ``Scene.run``."""
+        columns, values = self._native.history_raw()
+        return _result((self._native.summary_json(), columns, values, self._native.error_message()))
+
+    def __repr__(self) -> str:
+        return repr(self._native)
+
+
+def _vary_text(key: str, v: Any) -> str:
+    if isinstance(v, str):
+        return f"{key}={v}"
+    vals = list(v)
+    if not vals:
+        raise ValueError(f"vary {key}: no values")
+    return f"{key}=" + ",".join(_value_text(x) for x in vals)
+
+
+def sweep(scene: Scene, vary: Mapping[str, Any], jobs: int = 2, engine: str = "3d"):
+    """The cases of ``scene`` with each key of ``vary`` taking its values (a list, or a range
+    ``"START:STOP:STEP"``, inclusive), the cartesian product with the first key varying
+    slowest, evaluated by ``engine`` (``3d``: the sandbox; ``reduced``: the paper's reduced
+    model) on ``jobs`` threads (0: all cores), as ``sandhopper sweep``. The same numbers on any
+    number of threads.
+
+    Returns a table with one row per case: ``case``, the varied keys, the metrics of
+    ``results.csv`` (``max_body_rise_m``, ...; ``None``/NaN when missing), ``complete``,
+    ``stop_reason``, ``failure``: a DataFrame with pandas, else a dict of columns (numpy arrays
+    for numbers, lists otherwise).
+    """
+    columns, rows = _native.sweep_raw(scene._native, [_vary_text(k, v) for k, v in vary.items()],
+                                      jobs=int(jobs), engine=engine)
+    data: Dict[str, Any] = {}
+    for i, c in enumerate(columns):
+        col = [r[i] for r in rows]
+        if all(isinstance(x, (int, float)) and not isinstance(x, bool) or x is None for x in col) \
+                and any(x is not None for x in col):
+            data[c] = np.array([math.nan if x is None else x for x in col],
+                               dtype=np.int64 if c == "case" else np.float64)
+        else:
+            data[c] = col
+    return _table(columns, data)
+
+
+def fit(
+    scene: Scene,
+    fit: Union[Mapping[str, Sequence[float]], Iterable[str]],
+    data: Optional[PathLike] = None,
+    match: Optional[str] = None,
+    measure: Optional[str] = None,
+    sd: Optional[str] = None,
+    unweighted: bool = False,
+    exclude: Sequence[Any] = (),
+    engine: str = "3d",
+    method: str = "lm",
+    max_evals: Optional[int] = None,
+    loo: bool = True,
+    jobs: int = 0,
+    progress: Any = None,
+) -> Dict[str, Any]:
+    """Fit scene keys to measurements, as ``sandhopper fit``: ``fit={"medium.zeta": (0.5,
+    600)}`` (bounds) or ``["medium.zeta=0.5:600"]``; ``data`` a CSV (default: the seed paper's
+    Table 2 beside the scene), ``match`` ``COLUMN=KEY``, ``measure`` ``COLUMN=METRIC``, ``sd``
+    a column; ``method`` ``lm`` (Levenberg-Marquardt) or ``nelder-mead``; ``loo`` the
+    leave-one-out refits; ``progress`` a callable given a dict after each evaluation.
+
+    Returns the report as a dict (the content of ``fit --json``: ``parameters``,
+    ``uncertainty``, ``rms_m``, ``rows``, ``set``, ...).
+    """
+    if isinstance(fit, Mapping):
+        specs = [f"{k}={_value_text(lo)}:{_value_text(hi)}" for k, (lo, hi) in fit.items()]
+    else:
+        specs = [str(s) for s in fit]
+    text = _native.fit_raw(
+        scene._native, specs, None if data is None else os.fspath(data), match, measure, sd,
+        unweighted, [str(x) for x in exclude], engine, method, max_evals, loo, int(jobs),
+        progress)
+    return json.loads(text)

@@ -1,0 +1,378 @@
+//! `alpha`, `Mesh` and `rft_wrench`: the RFT crate on numpy arrays.
+//!
+//! Conventions are the RFT crate's (`sandhopper_rft`): world `+z` up, sand below
+//! `surface_z`, forces and torques by the sand on the body, SI units; `alpha` in N/cm^3
+//! before `zeta` (Li et al. 2013, Eq. 3).
+
+use crate::errors;
+use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadonlyArrayDyn};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use sandhopper_rft::kernel::{BodyMotion, FacetLoad, FacetMesh, KernelScratch, Wrench};
+use sandhopper_rft::law::StressLaw;
+use sandhopper_rft::mesh::TriMesh;
+use sandhopper_rft::{CoefficientSet, Coefficients};
+use sandhopper_scene::scene;
+use sandhopper_sim::inputs::PhysicsInputs;
+use std::path::Path;
+use std::sync::{Arc, Mutex};
+
+/// A coefficient set by name or as the nine numbers of Li et al.'s table.
+fn coefficients_of(c: &Bound<'_, PyAny>) -> PyResult<Coefficients> {
+    if let Ok(name) = c.extract::<String>() {
+        let set: CoefficientSet = name
+            .parse()
+            .map_err(|e| errors::input(format!("coefficients: {e}")))?;
+        return Ok(set.coefficients());
+    }
+    let v: Vec<f64> = c.extract().map_err(|_| {
+        errors::input(
+            "coefficients: allowed: generic, lp-poppy, cp-poppy, or the nine numbers A00, A10, B11, B01, B-11, C11, C01, C-11, D10 (N/cm^3)",
+        )
+    })?;
+    let a: [f64; 9] = v.try_into().map_err(|v: Vec<f64>| {
+        errors::input(format!(
+            "coefficients: nine numbers (A00, A10, B11, B01, B-11, C11, C01, C-11, D10), got {}",
+            v.len()
+        ))
+    })?;
+    Coefficients::from_array(a).map_err(|e| errors::input(format!("coefficients: {e}")))
+}
+
+/// `alpha(beta, gamma)` of Li et al. (2013), Eq. 3, for every element of the broadcast arrays
+/// of angles (degrees): `(alpha_x, alpha_z)` in N/cm^3 before `zeta`.
+#[pyfunction]
+#[pyo3(signature = (beta_deg, gamma_deg, coefficients = None))]
+pub fn alpha<'py>(
+    py: Python<'py>,
+    beta_deg: PyReadonlyArrayDyn<'py, f64>,
+    gamma_deg: PyReadonlyArrayDyn<'py, f64>,
+    coefficients: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let c = match coefficients {
+        Some(c) => coefficients_of(c)?,
+        None => Coefficients::GENERIC,
+    };
+    let b = beta_deg.as_array();
+    let g = gamma_deg.as_array();
+    let shape = broadcast_shape(b.shape(), g.shape()).ok_or_else(|| {
+        errors::input(format!(
+            "beta_deg and gamma_deg: shapes {:?} and {:?} do not broadcast",
+            b.shape(),
+            g.shape()
+        ))
+    })?;
+    let bb = b
+        .broadcast(shape.clone())
+        .ok_or_else(|| errors::input("beta_deg: shape"))?;
+    let gg = g
+        .broadcast(shape.clone())
+        .ok_or_else(|| errors::input("gamma_deg: shape"))?;
+    let mut ax = numpy::ndarray::ArrayD::<f64>::zeros(shape.clone());
+    let mut az = numpy::ndarray::ArrayD::<f64>::zeros(shape);
+    numpy::ndarray::Zip::from(&mut ax)
+        .and(&mut az)
+        .and(&bb)
+        .and(&gg)
+        .for_each(|x, z, &beta, &gamma| {
+            let a = c.alpha_deg(beta, gamma);
+            *x = a.x;
+            *z = a.z;
+        });
+    Ok((
+        ax.into_pyarray(py).into_any(),
+        az.into_pyarray(py).into_any(),
+    ))
+}
+
+/// numpy's broadcasting of two shapes.
+fn broadcast_shape(a: &[usize], b: &[usize]) -> Option<Vec<usize>> {
+    let n = a.len().max(b.len());
+    let mut out = vec![0; n];
+    for i in 0..n {
+        let x = if i + a.len() >= n {
+            a[i + a.len() - n]
+        } else {
+            1
+        };
+        let y = if i + b.len() >= n {
+            b[i + b.len() - n]
+        } else {
+            1
+        };
+        out[i] = match (x, y) {
+            (x, y) if x == y => x,
+            (1, y) => y,
+            (x, 1) => x,
+            _ => return None,
+        };
+    }
+    Some(out)
+}
+
+/// Rows of an `(n, 3)` array, read in place when it is C-contiguous.
+fn rows3<T: numpy::Element + Copy>(
+    name: &str,
+    a: &PyReadonlyArray2<'_, T>,
+) -> PyResult<Vec<[T; 3]>> {
+    let v = a.as_array();
+    if v.ncols() != 3 {
+        return Err(errors::input(format!(
+            "{name}: an array of shape (n, 3), got {:?}",
+            v.shape()
+        )));
+    }
+    Ok(match v.as_slice() {
+        Some(s) => s.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+        None => v.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect(),
+    })
+}
+
+/// A triangle mesh prepared once for the kernel (its facets as structure of arrays).
+///
+/// `Mesh(vertices, triangles)`: vertices `(n, 3)` float64 in the body frame (m), triangles
+/// `(m, 3)` integer indices, counter-clockwise seen from outside (outward normals). Passing a
+/// `Mesh` to `rft_wrench` instead of the arrays skips the preparation, which costs more than
+/// one kernel call on large meshes.
+#[pyclass(module = "sandhopper._native", frozen)]
+#[derive(Debug)]
+pub struct Mesh {
+    pub facets: Arc<FacetMesh>,
+    pub scratch: Mutex<KernelScratch>,
+}
+
+#[pymethods]
+impl Mesh {
+    #[new]
+    fn py_new(
+        py: Python<'_>,
+        vertices: PyReadonlyArray2<'_, f64>,
+        triangles: PyReadonlyArray2<'_, i64>,
+    ) -> PyResult<Mesh> {
+        let v = rows3("vertices", &vertices)?;
+        let t = rows3("triangles", &triangles)?;
+        let tri = t
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let idx = t.map(u32::try_from);
+                match idx {
+                    [Ok(a), Ok(b), Ok(c)] => Ok([a, b, c]),
+                    _ => Err(errors::input(format!(
+                        "triangles: triangle {i} has an index that is negative or above 2^32: {t:?}"
+                    ))),
+                }
+            })
+            .collect::<PyResult<Vec<[u32; 3]>>>()?;
+        let mesh = TriMesh::new(v, tri).map_err(|e| errors::input(e.to_string()))?;
+        let facets = py.detach(|| FacetMesh::from_trimesh(&mesh));
+        Ok(Mesh {
+            facets: Arc::new(facets),
+            scratch: Mutex::new(KernelScratch::default()),
+        })
+    }
+
+    /// Number of facets.
+    fn __len__(&self) -> usize {
+        self.facets.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Mesh({} facets, {} vertices)",
+            self.facets.len(),
+            self.facets.vertices().len()
+        )
+    }
+}
+
+/// The law of `rft_wrench` from the scene keys of `[medium]` (checked as a scene checks them).
+fn law_of(
+    law: &str,
+    coefficients: Option<&Bound<'_, PyAny>>,
+    zeta: f64,
+    medium: &[String],
+) -> PyResult<Arc<dyn StressLaw>> {
+    if law == "paper" {
+        return Err(errors::input(
+            "law `paper` is the seed paper's lumped law on a plate stepper's lowest point, not a per-facet law; allowed here: rft, dynamic-rft, rft3d",
+        ));
+    }
+    let mut sets = vec![format!("medium.law={law}"), format!("medium.zeta={zeta}")];
+    if let Some(c) = coefficients {
+        if let Ok(name) = c.extract::<String>() {
+            sets.push(format!("medium.coefficients={name}"));
+        } else {
+            let v: Vec<f64> = c.extract().map_err(|_| {
+                errors::input(
+                    "coefficients: allowed: generic, lp-poppy, cp-poppy, or the nine numbers A00, A10, B11, B01, B-11, C11, C01, C-11, D10 (N/cm^3)",
+                )
+            })?;
+            let list: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+            sets.push("medium.coefficients=custom".into());
+            sets.push(format!("medium.custom_coefficients=[{}]", list.join(", ")));
+        }
+    }
+    sets.extend(medium.iter().map(|s| format!("medium.{s}")));
+    let ls = scene::parse(
+        "[scene]\nname = \"rft_wrench\"\n",
+        Path::new("rft_wrench"),
+        &sets,
+    )
+    .map_err(|e| errors::scene(&e))?;
+    let inputs = PhysicsInputs::resolve(&ls).map_err(|e| errors::sim(&e))?;
+    Ok(inputs.law)
+}
+
+fn arr3(name: &str, v: Vec<f64>) -> PyResult<[f64; 3]> {
+    v.try_into()
+        .map_err(|v: Vec<f64>| errors::input(format!("{name}: three numbers, got {}", v.len())))
+}
+
+fn mat3(r: Vec<Vec<f64>>) -> PyResult<[[f64; 3]; 3]> {
+    let rows: Vec<[f64; 3]> = r
+        .into_iter()
+        .map(|row| arr3("rotation", row))
+        .collect::<PyResult<_>>()?;
+    rows.try_into().map_err(|v: Vec<[f64; 3]>| {
+        errors::input(format!("rotation: a 3 x 3 matrix, got {} rows", v.len()))
+    })
+}
+
+/// The wrench as a dict (and the per-facet loads as arrays).
+fn wrench_dict<'py>(
+    py: Python<'py>,
+    w: &Wrench,
+    loads: Option<Vec<FacetLoad>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("force_n", w.force_n.to_vec().into_pyarray(py))?;
+    d.set_item("torque_n_m", w.torque_n_m.to_vec().into_pyarray(py))?;
+    d.set_item("loaded_area_m2", w.loaded_area_m2)?;
+    d.set_item("submerged_area_m2", w.submerged_area_m2)?;
+    d.set_item("power_w", w.power_w)?;
+    d.set_item("loaded_facets", w.loaded_facets)?;
+    d.set_item("max_depth_m", w.max_depth_m)?;
+    if let Some(l) = loads {
+        let f = PyDict::new(py);
+        let n = l.len();
+        let rows = |g: &dyn Fn(&FacetLoad) -> [f64; 3]| -> PyResult<Bound<'py, PyArray2<f64>>> {
+            let flat: Vec<f64> = l.iter().flat_map(g).collect();
+            Ok(flat.into_pyarray(py).reshape([n, 3])?)
+        };
+        f.set_item(
+            "facet",
+            l.iter()
+                .map(|x| x.facet)
+                .collect::<Vec<u32>>()
+                .into_pyarray(py),
+        )?;
+        f.set_item("point_m", rows(&|x| x.point_m)?)?;
+        f.set_item("force_n", rows(&|x| x.force_n)?)?;
+        f.set_item(
+            "area_m2",
+            l.iter()
+                .map(|x| x.area_m2)
+                .collect::<Vec<f64>>()
+                .into_pyarray(py),
+        )?;
+        f.set_item(
+            "mean_depth_m",
+            l.iter()
+                .map(|x| x.mean_depth_m)
+                .collect::<Vec<f64>>()
+                .into_pyarray(py),
+        )?;
+        d.set_item("per_facet", f)?;
+    }
+    Ok(d)
+}
+
+/// The RFT force and torque of the sand on a mesh in a pose and motion (the Rust kernel, on
+/// rayon's threads above 8192 facets, with the GIL released). See the stub for the arguments.
+#[pyfunction]
+#[pyo3(signature = (
+    vertices, triangles, position, rotation, velocity, angular_velocity,
+    law = "rft", zeta = 2.0, surface_z = 0.0, about = None, per_facet = false,
+    coefficients = None, medium = Vec::new(),
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn rft_wrench<'py>(
+    py: Python<'py>,
+    vertices: &Bound<'py, PyAny>,
+    triangles: Option<PyReadonlyArray2<'py, i64>>,
+    position: Vec<f64>,
+    rotation: Vec<Vec<f64>>,
+    velocity: Vec<f64>,
+    angular_velocity: Vec<f64>,
+    law: &str,
+    zeta: f64,
+    surface_z: f64,
+    about: Option<Vec<f64>>,
+    per_facet: bool,
+    coefficients: Option<&Bound<'py, PyAny>>,
+    medium: Vec<String>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let position = arr3("position", position)?;
+    let motion = BodyMotion {
+        rotation: mat3(rotation)?,
+        translation_m: position,
+        reference_point_m: match about {
+            Some(a) => arr3("about", a)?,
+            None => position,
+        },
+        linear_velocity_m_per_s: arr3("velocity", velocity)?,
+        angular_velocity_rad_per_s: arr3("angular_velocity", angular_velocity)?,
+    };
+    let all = [
+        motion.translation_m,
+        motion.reference_point_m,
+        motion.linear_velocity_m_per_s,
+        motion.angular_velocity_rad_per_s,
+    ];
+    if !all
+        .iter()
+        .flatten()
+        .chain(motion.rotation.iter().flatten())
+        .all(|x| x.is_finite())
+        || !surface_z.is_finite()
+    {
+        return Err(errors::input(
+            "position, rotation, velocity, angular_velocity, about and surface_z must be finite numbers",
+        ));
+    }
+    let law = law_of(law, coefficients, zeta, &medium)?;
+    let owned;
+    let mesh: &Mesh = if let Ok(m) = vertices.cast::<Mesh>() {
+        if triangles.is_some() {
+            return Err(errors::input(
+                "triangles: give either a Mesh (and no triangles) or vertices and triangles",
+            ));
+        }
+        owned = m.clone().unbind();
+        owned.get()
+    } else {
+        let v: PyReadonlyArray2<'py, f64> = vertices.extract().map_err(|_| {
+            errors::input("vertices: a float64 array of shape (n, 3), or a sandhopper.Mesh")
+        })?;
+        let t = triangles.ok_or_else(|| {
+            errors::input("triangles: missing (an integer array of shape (m, 3))")
+        })?;
+        let m = Bound::new(py, Mesh::py_new(py, v, t)?)?;
+        owned = m.unbind();
+        owned.get()
+    };
+    let (w, loads) = py.detach(|| {
+        let mut scratch = mesh.scratch.lock().unwrap_or_else(|e| e.into_inner());
+        let mut loads = per_facet.then(Vec::new);
+        let w = law.wrench(
+            &mesh.facets,
+            &motion,
+            surface_z,
+            &mut scratch,
+            loads.as_mut(),
+        );
+        (w, loads)
+    });
+    wrench_dict(py, &w, loads)
+}

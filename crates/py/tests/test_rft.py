@@ -1,0 +1,176 @@
+"""``alpha`` and ``rft_wrench`` against the Rust kernel and against closed forms."""
+
+import math
+
+import numpy as np
+import pytest
+
+import sandhopper as sh
+
+# Li et al. (2013), generic set (N/cm^3): A00 A10 B11 B01 B-11 C11 C01 C-11 D10.
+GENERIC = [0.206, 0.169, 0.212, 0.358, 0.055, -0.124, 0.253, 0.007, 0.088]
+
+
+def test_alpha_closed_form_on_the_axes():
+    a00, a10, b11, b01, b_11, c11, c01, c_11, d10 = GENERIC
+    # beta = 0, gamma = 90 deg: sin(2b) = 0, cos(2b) = 1, sin(g) = 1, cos(g) = 0 in Eq. 3.
+    ax, az = sh.alpha(0.0, 90.0)
+    assert az == pytest.approx(a00 + a10 + b11 + b01 + b_11, rel=1e-14)
+    assert ax == pytest.approx(0.0, abs=1e-15)
+    # beta = 0, gamma = 0 (horizontal drag of a horizontal plate): alpha_z = A00 + A10.
+    ax, az = sh.alpha(0.0, 0.0)
+    assert az == pytest.approx(a00 + a10, rel=1e-14)
+    assert ax == pytest.approx(c11 + c01 + c_11, rel=1e-14)
+
+
+def test_alpha_is_vectorised_and_broadcast():
+    beta = np.linspace(-90, 90, 7)[:, None]
+    gamma = np.linspace(-90, 90, 5)[None, :]
+    ax, az = sh.alpha(beta, gamma, coefficients="lp-poppy")
+    assert ax.shape == az.shape == (7, 5)
+    for i in range(7):
+        for j in range(5):
+            sx, sz = sh.alpha(float(beta[i, 0]), float(gamma[0, j]), coefficients="lp-poppy")
+            assert (ax[i, j], az[i, j]) == (float(sx), float(sz))
+
+
+def test_alpha_matches_the_command_line(cli):
+    import json
+    for b, g in [(30.0, 60.0), (-45.0, 10.0), (120.0, -150.0)]:
+        out = json.loads(cli("alpha", f"--beta-deg={b}", f"--gamma-deg={g}", "--json").stdout)
+        ax, az = sh.alpha(b, g)
+        assert float(ax) == out["alpha_x_n_per_cm3"]
+        assert float(az) == out["alpha_z_n_per_cm3"]
+
+
+def test_alpha_custom_coefficients_equal_the_named_set():
+    ax, az = sh.alpha([10.0, 50.0], [20.0, -70.0], coefficients=GENERIC)
+    bx, bz = sh.alpha([10.0, 50.0], [20.0, -70.0])
+    assert np.array_equal(ax, bx) and np.array_equal(az, bz)
+
+
+def random_body(rng, n_lat=10, n_lon=16):
+    """A closed, outward-wound star-shaped mesh: a UV sphere with random radii (m)."""
+    r0 = rng.uniform(0.02, 0.08)
+    verts = [[0.0, 0.0, r0 * rng.uniform(0.7, 1.3)]]
+    for i in range(1, n_lat):
+        th = math.pi * i / n_lat
+        for j in range(n_lon):
+            ph = 2 * math.pi * j / n_lon
+            r = r0 * rng.uniform(0.7, 1.3)
+            verts.append([r * math.sin(th) * math.cos(ph), r * math.sin(th) * math.sin(ph),
+                          r * math.cos(th)])
+    verts.append([0.0, 0.0, -r0 * rng.uniform(0.7, 1.3)])
+    bottom = len(verts) - 1
+    ring = lambda i, j: 1 + (i - 1) * n_lon + (j % n_lon)  # noqa: E731
+    tris = []
+    for j in range(n_lon):
+        tris.append([0, ring(1, j), ring(1, j + 1)])
+        tris.append([bottom, ring(n_lat - 1, j + 1), ring(n_lat - 1, j)])
+    for i in range(1, n_lat - 1):
+        for j in range(n_lon):
+            a, b, c, d = ring(i, j), ring(i, j + 1), ring(i + 1, j), ring(i + 1, j + 1)
+            tris += [[a, c, b], [b, c, d]]
+    return np.array(verts), np.array(tris, dtype=np.int64), r0
+
+
+def random_rotation(rng):
+    q = rng.normal(size=4)
+    x, y, z, w = q / np.linalg.norm(q)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+@pytest.mark.parametrize("law", ["rft", "dynamic-rft", "rft3d"])
+@pytest.mark.parametrize("seed", range(4))
+def test_rft_wrench_equals_the_rust_kernel(kernel, law, seed):
+    rng = np.random.default_rng(1000 * seed + len(law))
+    v, t, r0 = random_body(rng)
+    rot = random_rotation(rng)
+    pos = [rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.8, 0.6) * r0]
+    vel = list(rng.normal(size=3))
+    om = list(rng.normal(size=3) * (0 if seed == 0 else 3))  # seed 0: pure translation
+    about = None if seed % 2 else [pos[0] + 0.01, pos[1], pos[2] - 0.02]
+    medium = {"density_kg_per_m3": 1500.0, "lambda": 0.8, "surface_friction": 0.35}
+    case = dict(vertices=v.tolist(), triangles=t.tolist(), position=pos, rotation=rot.tolist(),
+                velocity=vel, angular_velocity=om, about=about, law=law, zeta=2.5, surface_z=0.01,
+                coefficients="generic", **medium)
+    want = kernel(case)
+    got = sh.rft_wrench(v, t, pos, rot, vel, om, law=law, zeta=2.5, surface_z=0.01, about=about,
+                        per_facet=True, medium=medium)
+    # The same kernel on the same numbers: the same bits.
+    assert got["force_n"].tolist() == want["force_n"]
+    assert got["torque_n_m"].tolist() == want["torque_n_m"]
+    for k in ("loaded_area_m2", "submerged_area_m2", "power_w", "loaded_facets", "max_depth_m"):
+        assert got[k] == want[k], k
+    assert got["per_facet"]["facet"].tolist() == want["facets"]
+    assert want["loaded_facets"] > 0
+    # The per-facet loads add up to the force (to round-off), and a prepared Mesh gives the
+    # same wrench as the arrays.
+    pf = got["per_facet"]["force_n"].sum(axis=0)
+    scale = np.abs(got["per_facet"]["force_n"]).sum()
+    assert np.allclose(pf, got["force_n"], rtol=0, atol=1e-12 * scale)
+    m = sh.Mesh(v, t)
+    again = sh.rft_wrench(m, None, pos, rot, vel, om, law=law, zeta=2.5, surface_z=0.01,
+                          about=about, medium=medium)
+    assert again["force_n"].tolist() == want["force_n"]
+    assert "per_facet" not in again
+
+
+def test_rft_wrench_of_a_buried_box_pushed_down():
+    """A horizontal plate pushed straight down, fully below the surface: every facet of the
+    bottom loaded, F_z = zeta * 1e6 * alpha_z(0, 90) / alpha_z(0, 90)... i.e. the seed paper's
+    `zeta * depth * area` (N/cm^3 -> N/m^3: 1e6) for the bottom face, the top face trailing."""
+    size = [0.1, 0.08, 0.004]
+    # A box: 8 corners, 12 outward triangles.
+    hx, hy, hz = (s / 2 for s in size)
+    v = np.array([[sx * hx, sy * hy, sz * hz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    idx = lambda sx, sy, sz: (sx > 0) * 4 + (sy > 0) * 2 + (sz > 0)  # noqa: E731
+    faces = []
+    for axis in range(3):
+        for s in (-1, 1):
+            c = []
+            for a in (-1, 1):
+                for b in (-1, 1):
+                    p = [0, 0, 0]
+                    p[axis] = s
+                    p[(axis + 1) % 3] = a
+                    p[(axis + 2) % 3] = b
+                    c.append(idx(*p))
+            q = [c[0], c[1], c[3], c[2]]
+            if s < 0:
+                q = q[::-1]
+            faces += [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]
+    t = np.array(faces, dtype=np.int64)
+    depth = 0.05
+    w = sh.rft_wrench(v, t, [0, 0, -depth], np.eye(3), [0, 0, -0.01], [0, 0, 0], zeta=2.0)
+    a = size[0] * size[1]
+    # rft (Li et al.): the stress on a leading horizontal facet moving down is
+    # zeta * 1e6 * depth (the definition of zeta); the bottom face is at depth + hz.
+    assert w["force_n"][2] == pytest.approx(2.0e6 * (depth + hz) * a, rel=1e-9)
+    assert abs(w["force_n"][0]) < 1e-9 and abs(w["force_n"][1]) < 1e-9
+
+
+def test_rft_wrench_bad_input_raises_value_error():
+    v, t, _ = random_body(np.random.default_rng(0))
+    with pytest.raises(ValueError, match=r"\(n, 3\)"):
+        sh.rft_wrench(v[:, :2], t)
+    bad = t.copy()
+    bad[0, 0] = len(v)
+    with pytest.raises(ValueError, match="refers to a vertex beyond"):
+        sh.rft_wrench(v, bad)
+    with pytest.raises(ValueError, match="medium.law"):
+        sh.rft_wrench(v, t, law="granite")
+    with pytest.raises(ValueError, match="not a per-facet law"):
+        sh.rft_wrench(v, t, law="paper")
+    with pytest.raises(ValueError, match="medium.zeta"):
+        sh.rft_wrench(v, t, zeta=-1.0)
+    with pytest.raises(ValueError, match="coefficient"):
+        sh.rft_wrench(v, t, coefficients="sugar")
+    with pytest.raises(ValueError, match="finite"):
+        sh.rft_wrench(v, t, velocity=[float("nan"), 0, 0])
+    with pytest.raises(ValueError):
+        sh.alpha(np.zeros(3), np.zeros(4))
