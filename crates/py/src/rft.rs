@@ -215,7 +215,7 @@ fn law_of(
     }
     sets.extend(medium.iter().map(|s| format!("medium.{s}")));
     let ls = scene::parse(
-        "[scene]\nname = \"rft_wrench\"\n",
+        "[scene]\nname = \"rft_wrench\"\n[stepper]\nmass_kg = 1.0\n",
         Path::new("rft_wrench"),
         &sets,
     )

@@ -101,11 +101,19 @@ def test_rft_wrench_equals_the_rust_kernel(kernel, law, seed):
     want = kernel(case)
     got = sh.rft_wrench(v, t, pos, rot, vel, om, law=law, zeta=2.5, surface_z=0.01, about=about,
                         per_facet=True, medium=medium)
-    # The same kernel on the same numbers: the same bits.
-    assert got["force_n"].tolist() == want["force_n"]
-    assert got["torque_n_m"].tolist() == want["torque_n_m"]
-    for k in ("loaded_area_m2", "submerged_area_m2", "power_w", "loaded_facets", "max_depth_m"):
-        assert got[k] == want[k], k
+    # The same kernel on the same numbers (to the last bits: serde_json's default float parser
+    # may round the JSON inputs of the helper one unit in the last place off).
+    def close(x, y, scale):
+        assert np.allclose(np.asarray(x, dtype=float), np.asarray(y, dtype=float), rtol=0,
+                           atol=1e-12 * scale), (x, y)
+
+    fscale = np.abs(got["per_facet"]["force_n"]).sum()
+    close(got["force_n"], want["force_n"], fscale)
+    close(got["torque_n_m"], want["torque_n_m"], fscale * (r0 + np.abs(pos).max() + 0.03))
+    for k in ("loaded_area_m2", "submerged_area_m2", "max_depth_m"):
+        assert got[k] == pytest.approx(want[k], rel=1e-12, abs=1e-15), k
+    close(got["power_w"], want["power_w"], fscale * (np.abs(vel).sum() + np.abs(om).sum() * r0 * 2))
+    assert got["loaded_facets"] == want["loaded_facets"]
     assert got["per_facet"]["facet"].tolist() == want["facets"]
     assert want["loaded_facets"] > 0
     # The per-facet loads add up to the force (to round-off), and a prepared Mesh gives the
@@ -116,7 +124,7 @@ def test_rft_wrench_equals_the_rust_kernel(kernel, law, seed):
     m = sh.Mesh(v, t)
     again = sh.rft_wrench(m, None, pos, rot, vel, om, law=law, zeta=2.5, surface_z=0.01,
                           about=about, medium=medium)
-    assert again["force_n"].tolist() == want["force_n"]
+    assert again["force_n"].tolist() == got["force_n"].tolist()
     assert "per_facet" not in again
 
 
@@ -141,7 +149,7 @@ def test_rft_wrench_of_a_buried_box_pushed_down():
                     p[(axis + 2) % 3] = b
                     c.append(idx(*p))
             q = [c[0], c[1], c[3], c[2]]
-            if s < 0:
+            if s > 0:  # counter-clockwise seen from outside
                 q = q[::-1]
             faces += [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]
     t = np.array(faces, dtype=np.int64)

@@ -109,7 +109,7 @@ def test_sweep_equals_the_command_line(cli, tmp_path):
     p = cli("sweep", "scenes/paper_vertical.toml", "--vary", "stepper.slope_deg=45,90",
             "--vary", "hopper.precompression_m=0.03:0.037:0.007", "--json", "-j", "2",
             "--out", tmp_path / "sweep")
-    rows = json.loads(p.stdout)["rows"]
+    rows = json.loads(p.stdout)["cases"]
     assert [r["max_body_rise_m"] for r in rows] == list(c1["max_body_rise_m"])
 
 
