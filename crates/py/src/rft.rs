@@ -258,7 +258,7 @@ fn wrench_dict<'py>(
         let n = l.len();
         let rows = |g: &dyn Fn(&FacetLoad) -> [f64; 3]| -> PyResult<Bound<'py, PyArray2<f64>>> {
             let flat: Vec<f64> = l.iter().flat_map(g).collect();
-            Ok(flat.into_pyarray(py).reshape([n, 3])?)
+            flat.into_pyarray(py).reshape([n, 3])
         };
         f.set_item(
             "facet",

@@ -74,7 +74,7 @@ pub fn history_array<'py>(
             flat[c * rows.len() + i] = v;
         }
     }
-    Ok(flat.into_pyarray(py).reshape([nc, rows.len()])?)
+    flat.into_pyarray(py).reshape([nc, rows.len()])
 }
 
 /// What the Python layer turns into a `RunResult`: the summary (JSON), the history columns

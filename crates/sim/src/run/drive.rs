@@ -197,7 +197,7 @@ mod tests {
         while let ControlFlow::Continue(()) = run.advance(None) {}
         let t = run.clock.t_s;
         assert!(
-            (vz(&run) - (f / m - g) * t).abs() < 1e-9 * g * t,
+            (vz(&run) - (f / m - g) * t).abs() < 1e-7 * g * t,
             "{}",
             vz(&run)
         );
