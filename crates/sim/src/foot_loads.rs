@@ -293,8 +293,8 @@ impl FootLoads {
         });
     }
 
-    /// The run's loads.
-    pub fn finish(self) -> FootLoadsResult {
+    /// The peaks so far: pressure on any facet, Pa; mount force, N; mount moment, N m.
+    pub fn peaks(&self) -> (f64, f64, f64) {
         let norm = |v: [f64; 3]| dot(v, v).sqrt();
         let peak_pressure_pa = self
             .totals
@@ -312,6 +312,12 @@ impl FootLoads {
             .iter()
             .map(|s| norm(s.moment_n_m))
             .fold(0.0, f64::max);
+        (peak_pressure_pa, peak_mount_force_n, peak_mount_moment_n_m)
+    }
+
+    /// The run's loads.
+    pub fn finish(self) -> FootLoadsResult {
+        let (peak_pressure_pa, peak_mount_force_n, peak_mount_moment_n_m) = self.peaks();
         FootLoadsResult {
             vertices: self.vertices,
             triangles: self.triangles,

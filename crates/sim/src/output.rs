@@ -217,6 +217,18 @@ pub fn history_csv(rows: &[HistoryRow]) -> String {
     s
 }
 
+/// One row's values in the order of [`history_columns`] (a column of a table). Every field of
+/// [`HistoryCsvRow`] is an `f64`.
+pub fn history_values(r: &HistoryRow) -> Vec<f64> {
+    csv_fields(&HistoryCsvRow::from(r))
+        .into_iter()
+        .map(|(_, cell)| match cell {
+            Cell::Number(v) => v,
+            _ => f64::NAN,
+        })
+        .collect()
+}
+
 /// Write `history.csv` and then `summary.json` into `dir` (created if missing), each atomically.
 pub fn write_run(dir: &Path, summary: &Summary, rows: &[HistoryRow]) -> Result<(), SimError> {
     prepare_dir(dir)?;
