@@ -10,7 +10,7 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use sandhopper_rft::Coefficients;
-use sandhopper_rft::kernel::{KernelScratch, integrate};
+use sandhopper_rft::kernel::{KernelScratch, Terrain, integrate};
 use sandhopper_rft::law::ElementLaw;
 use sandhopper_rft::law::agarwal2023::{Agarwal2023, Rft3dMedium};
 use sandhopper_rft::law::li2013::Li2013;
@@ -37,7 +37,14 @@ fn bench_law<L: ElementLaw>(c: &mut Criterion, group_name: &str, law: &L) {
                 |b, mesh| {
                     pool.install(|| {
                         b.iter(|| {
-                            black_box(integrate(law, mesh, black_box(&m), 0.0, &mut scratch, None))
+                            black_box(integrate(
+                                law,
+                                mesh,
+                                black_box(&m),
+                                &Terrain::flat(0.0),
+                                &mut scratch,
+                                None,
+                            ))
                         })
                     })
                 },

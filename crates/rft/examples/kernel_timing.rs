@@ -2,7 +2,7 @@
 //! `THREADS=1 ISA=portable|avx2|avx512 LIFT=0 cargo run --release -p sandhopper-rft --example kernel_timing -- FACETS SPIN(0|1)`.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 use sandhopper_rft::Coefficients;
-use sandhopper_rft::kernel::{KernelScratch, integrate};
+use sandhopper_rft::kernel::{KernelScratch, Terrain, integrate};
 use sandhopper_rft::law::li2013::Li2013;
 #[path = "../benches/common/mod.rs"]
 mod common;
@@ -44,11 +44,11 @@ fn main() {
     let t0 = std::time::Instant::now();
     pool.install(|| {
         for _ in 0..iters {
-            f += integrate(&law, &mesh, &m, 0.0, &mut sc, None).force_n[2];
+            f += integrate(&law, &mesh, &m, &Terrain::flat(0.0), &mut sc, None).force_n[2];
         }
     });
     let dt = t0.elapsed().as_secs_f64();
-    let w = integrate(&law, &mesh, &m, 0.0, &mut sc, None);
+    let w = integrate(&law, &mesh, &m, &Terrain::flat(0.0), &mut sc, None);
     eprintln!("loaded facets {} of {}", w.loaded_facets, mesh.len());
     println!(
         "{} facets, spin {spin}: {:.1} ns/facet, {:.3e} facets/s (check {f:.3})",

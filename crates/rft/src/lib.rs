@@ -9,15 +9,16 @@
 //! * [`element`]: the per-element law interface ([`element::ElementLaw`]) the kernel calls;
 //! * [`body`]: value types shared by kernel and laws (pose and twist, wrench, facet load);
 //! * [`mesh`] and [`kernel`]: the per-facet 3-D evaluation on a triangle mesh in a pose, with
-//!   facets crossing the surface clipped to their submerged part.
+//!   facets crossing the surface clipped to their submerged part;
+//! * [`terrain`]: the free surface (flat, a plane hillside, a heightfield) and the depth below it.
 //!
 //! ## World conventions (used by every module)
 //!
 //! | quantity | convention | unit |
 //! |---|---|---|
 //! | world frame | right-handed, `+z` up | m |
-//! | sand surface | the plane `z = surface_z_m`; sand below it | m |
-//! | depth | `surface_z_m - z`, positive below the surface, zero above | m |
+//! | sand surface | `z = s(x, y)` ([`terrain::Terrain`]: flat by default, a plane hillside or a heightfield); sand below it | m |
+//! | depth | `s(x, y) - z`, measured vertically, positive below the surface | m |
 //! | facet normal | outward from the closed body surface, unit length | - |
 //! | force, torque | exerted **by the sand on the body**, torque about a given point | N, N m |
 //! | stress | force per area of the facet | N/m^2 |
@@ -29,6 +30,7 @@ pub mod element;
 pub mod kernel;
 pub mod law;
 pub mod mesh;
+pub mod terrain;
 pub mod vec3;
 
 pub use alpha::Alpha;
@@ -51,4 +53,6 @@ pub enum RftError {
     InvalidLaw { law: &'static str, reason: String },
     #[error("mesh: {reason}")]
     InvalidMesh { reason: String },
+    #[error("terrain: {reason}")]
+    InvalidTerrain { reason: String },
 }

@@ -15,7 +15,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use proptest::prelude::*;
-use sandhopper_rft::kernel::{BodyMotion, FacetLoad, FacetMesh, KernelScratch, integrate};
+use sandhopper_rft::kernel::{BodyMotion, FacetLoad, FacetMesh, KernelScratch, Terrain, integrate};
 use sandhopper_rft::law::li2013::Li2013;
 use sandhopper_rft::mesh::TriMesh;
 use sandhopper_rft::{Coefficients, N_PER_CM3_TO_N_PER_M3};
@@ -59,7 +59,14 @@ fn motion(rotation: [[f64; 3]; 3], centre: [f64; 3], v: [f64; 3], w: [f64; 3]) -
 }
 
 fn wrench(mesh: &FacetMesh, m: &BodyMotion) -> sandhopper_rft::kernel::Wrench {
-    integrate(&law(), mesh, m, 0.0, &mut KernelScratch::default(), None)
+    integrate(
+        &law(),
+        mesh,
+        m,
+        &Terrain::flat(0.0),
+        &mut KernelScratch::default(),
+        None,
+    )
 }
 
 /// The wrench and the per-facet loads.
@@ -72,7 +79,7 @@ fn wrench_and_loads(
         &law(),
         mesh,
         m,
-        0.0,
+        &Terrain::flat(0.0),
         &mut KernelScratch::default(),
         Some(&mut loads),
     );
@@ -309,7 +316,7 @@ proptest! {
             // the plate's highest point `depth` below the surface
             let half = 0.5 * (0.05 * tilt.sin().abs() + 1e-3 * tilt.cos());
             let m = motion(rot_y(tilt), [0.0, 0.0, -depth - half], v, [0.0; 3]);
-            integrate(&Li2013::new(Coefficients::GENERIC, zeta), &fm, &m, 0.0,
+            integrate(&Li2013::new(Coefficients::GENERIC, zeta), &fm, &m, &Terrain::flat(0.0),
                       &mut KernelScratch::default(), None).force_n
         };
         let f1 = f(&base, z, 2.0);
@@ -431,7 +438,7 @@ fn instruction_sets_agree_bit_for_bit() {
                 &law(),
                 &mesh,
                 &m,
-                0.0,
+                &Terrain::flat(0.0),
                 &mut KernelScratch::with_isa(isa),
                 None,
             );
@@ -439,7 +446,7 @@ fn instruction_sets_agree_bit_for_bit() {
                 &law(),
                 &mesh,
                 &m,
-                0.0,
+                &Terrain::flat(0.0),
                 &mut KernelScratch::with_isa(isa),
                 Some(&mut loads),
             );
@@ -447,7 +454,7 @@ fn instruction_sets_agree_bit_for_bit() {
                 &dynamic,
                 &mesh,
                 &m,
-                0.0,
+                &Terrain::flat(0.0),
                 &mut KernelScratch::with_isa(isa),
                 None,
             );
@@ -456,7 +463,7 @@ fn instruction_sets_agree_bit_for_bit() {
                 &rft3d,
                 &mesh,
                 &m,
-                0.0,
+                &Terrain::flat(0.0),
                 &mut KernelScratch::with_isa(isa),
                 Some(&mut loads_3d),
             );

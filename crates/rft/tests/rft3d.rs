@@ -9,7 +9,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use sandhopper_rft::Coefficients;
-use sandhopper_rft::kernel::{BodyMotion, FacetLoad, FacetMesh, KernelScratch, Wrench, integrate};
+use sandhopper_rft::kernel::{
+    BodyMotion, FacetLoad, FacetMesh, KernelScratch, Terrain, Wrench, integrate,
+};
 use sandhopper_rft::law::agarwal2023::{Agarwal2023, Rft3dCoefficients, Rft3dMedium, monomials};
 use sandhopper_rft::law::li2013::Li2013;
 use sandhopper_rft::law::{BATCH, ElementLaw, LawBatch};
@@ -73,7 +75,14 @@ fn motion(rotation: [[f64; 3]; 3], centre: [f64; 3], v: [f64; 3], w: [f64; 3]) -
 }
 
 fn wrench<L: ElementLaw>(law: &L, mesh: &FacetMesh, m: &BodyMotion) -> Wrench {
-    integrate(law, mesh, m, 0.0, &mut KernelScratch::default(), None)
+    integrate(
+        law,
+        mesh,
+        m,
+        &Terrain::flat(0.0),
+        &mut KernelScratch::default(),
+        None,
+    )
 }
 
 fn wrench_and_loads<L: ElementLaw>(
@@ -86,7 +95,7 @@ fn wrench_and_loads<L: ElementLaw>(
         law,
         mesh,
         m,
-        0.0,
+        &Terrain::flat(0.0),
         &mut KernelScratch::default(),
         Some(&mut loads),
     );

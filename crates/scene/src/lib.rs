@@ -7,10 +7,12 @@
 //! |---|---|
 //! | [`scene`] | TOML scenes: every key declared once ([`scene::schema`]), `--set` overrides, validation with file, key and allowed range |
 //! | [`mesh_io`] | STL/OBJ import with topology checks, mass properties |
+//! | [`heightfield_io`] | `[terrain]` resolved into the free surface: hillside, heightfield from CSV or 16-bit PNG |
 //!
 //! World frame: `+z` up, sand below `medium.surface_z_m`; SI units throughout; degrees only
 //! in the keys people type (`*_deg`).
 
+pub mod heightfield_io;
 pub mod mesh_io;
 pub mod scene;
 
@@ -38,6 +40,13 @@ pub enum SceneError {
     },
     #[error("--set {spec}: {reason}")]
     Override { spec: String, reason: String },
+    #[error("{}: `{key}` = `{}`: {reason}", scene.display(), file.display())]
+    Terrain {
+        scene: PathBuf,
+        key: String,
+        file: PathBuf,
+        reason: String,
+    },
     #[error("{}: stepper.mesh_file: {source}", scene.display())]
     Mesh {
         scene: PathBuf,

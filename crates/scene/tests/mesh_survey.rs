@@ -12,7 +12,7 @@
 use std::path::Path;
 
 use sandhopper_rft::CoefficientSet;
-use sandhopper_rft::kernel::{BodyMotion, FacetMesh, KernelScratch, integrate};
+use sandhopper_rft::kernel::{BodyMotion, FacetMesh, KernelScratch, Terrain, integrate};
 use sandhopper_rft::law::li2013::Li2013;
 use sandhopper_scene::mesh_io::{Enclosure, MeshImportOptions, load_mesh};
 
@@ -68,7 +68,14 @@ fn survey_meshes_in_a_directory() {
                     linear_velocity_m_per_s: [0.0, 0.0, -SPEED_M_PER_S],
                     angular_velocity_rad_per_s: [0.0; 3],
                 };
-                let w = integrate(&law, &fm, &motion, 0.0, &mut KernelScratch::default(), None);
+                let w = integrate(
+                    &law,
+                    &fm,
+                    &motion,
+                    &Terrain::flat(0.0),
+                    &mut KernelScratch::default(),
+                    None,
+                );
                 let said: Vec<String> = m
                     .warnings
                     .iter()

@@ -12,12 +12,14 @@
 //! | rotation `world_from_H` of the hopper frame | | unit quaternion | `stepper.yaw_deg`, `hopper.launch_tilt_deg`, `hopper.launch_azimuth_deg` |
 //! | gravity (magnitude, along `-z`) | `g` | m/s^2 | `world.gravity_m_per_s2` |
 //! | sand surface height | | m | `medium.surface_z_m` |
+//! | the free surface (flat, hillside, heightfield) | `s(x, y)` | m | `[terrain]`, `medium.surface_z_m` (`sandhopper_scene::heightfield_io::load_terrain`) |
 //! | the stress law (one object per run) | | | `medium.*`, built by the law registry (`sandhopper_rft::law::LawKind::build`) |
 //! | elasto-plastic recoverable fraction | `r` | - | `medium.recoverable_fraction` |
 
 use crate::SimError;
 use rapier3d_f64::glamx::DQuat;
 use sandhopper_rft::law::{LawInputs, PlateInputs, StressLaw};
+use sandhopper_rft::terrain::Terrain;
 use sandhopper_scene::SceneError;
 use sandhopper_scene::scene::{LoadedScene, Motion, Shape, StopAt};
 use std::sync::Arc;
@@ -72,7 +74,10 @@ pub struct PhysicsInputs {
     pub world_from_hopper: DQuat,
     /// Magnitude of gravity (it points along `-z`), m/s^2.
     pub gravity_m_per_s2: f64,
+    /// Height of the flat bed, or of the hillside at `x = y = 0`, m (`medium.surface_z_m`).
     pub surface_z_m: f64,
+    /// The free surface: depth is measured vertically below it.
+    pub terrain: Terrain,
     /// The stress law, built once and shared by the coupling.
     pub law: Arc<dyn StressLaw>,
     pub steps: StepSizes,
@@ -121,6 +126,7 @@ impl PhysicsInputs {
             world_from_hopper: hopper_rotation(ls),
             gravity_m_per_s2: sc.world.gravity_m_per_s2,
             surface_z_m: sc.medium.surface_z_m,
+            terrain: sandhopper_scene::heightfield_io::load_terrain(ls)?,
             law,
             steps: StepSizes {
                 contact_s: sc.solver.dt_contact_s,

@@ -13,11 +13,13 @@
 //! | [`history`] | one row of the time series |
 //! | [`output`] | CSV/JSON outputs written atomically |
 //! | [`recorder`] | the interface a viewer implements to watch a run |
+//! | [`terrain_mesh`] | the free surface (hillside, heightfield) as a mesh for viewers |
 //!
 //! Modules point one way: `inputs <- world <- coupling <- run`, and `energy <- history <-
 //! recorder <- run`; `output` reads `history` and `run`'s summary.
 //!
-//! World frame: `+z` up, sand below `medium.surface_z_m`; SI units throughout.
+//! World frame: `+z` up, sand below the free surface (`[terrain]`: flat at `medium.surface_z_m`
+//! by default; depth measured vertically); SI units throughout.
 
 pub mod coupling;
 pub mod elastoplastic;
@@ -27,6 +29,7 @@ pub mod inputs;
 pub mod output;
 pub mod recorder;
 pub mod run;
+pub mod terrain_mesh;
 pub mod world;
 
 pub use sandhopper_scene::SceneError;

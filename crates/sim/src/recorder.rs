@@ -44,6 +44,9 @@ pub struct Snapshot<'a> {
 pub trait Recorder {
     /// Called once before the first snapshot.
     fn begin(&mut self, surface_z_m: f64, bodies: &[BodyInfo]);
+    /// Called once after [`Recorder::begin`] when the surface is not the flat bed (a hillside
+    /// or a heightfield), with its mesh to draw instead of the flat surface at `surface_z_m`.
+    fn terrain(&mut self, _mesh: &crate::terrain_mesh::TerrainMesh) {}
     /// Called for every logged snapshot.
     fn snapshot(&mut self, snapshot: &Snapshot<'_>);
     /// Called once at the end (also after a failed run).

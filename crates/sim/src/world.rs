@@ -7,7 +7,9 @@
 //! | body | dynamic | `H`, origin at its centre of mass, `(0, 0, L - d)` above the stepper's origin |
 //!
 //! `world_from_H = Rz(yaw) * Rz(azimuth) * Ry(tilt) * Rz(-azimuth)`, then translated so that the
-//! stepper's lowest vertex is `initial_sinkage_m` below the surface.
+//! stepper's lowest vertex is `initial_sinkage_m` below the surface (on a hillside or a
+//! heightfield: its deepest vertex, vertically below the local surface). A heightfield must hold
+//! both bodies at the start (else the scene is refused).
 //!
 //! The spring is a prismatic joint (body 1 = stepper, anchor `(0, 0, L)`; body 2 = body, anchor
 //! its centre of mass) whose position motor in `MotorModel::ForceBased` with
@@ -314,8 +316,24 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
         .iter()
         .map(|p| (rot * v3(*p)).z)
         .fold(f64::INFINITY, f64::min);
-    let surface = inputs.surface_z_m;
-    let step_origin = DVec3::new(0.0, 0.0, surface - sc.stepper.initial_sinkage_m - min_z);
+    // The stepper's deepest vertex `initial_sinkage_m` below the surface, vertically below the
+    // local surface on a hillside or heightfield (the flat bed as it always was).
+    let origin_z = match inputs.terrain.flat_z() {
+        Some(surface) => surface - sc.stepper.initial_sinkage_m - min_z,
+        None => {
+            let t = &inputs.terrain;
+            let top = step_mesh
+                .vertices
+                .iter()
+                .map(|p| {
+                    let q = rot * v3(*p);
+                    t.height_m(q.x, q.y) - q.z
+                })
+                .fold(f64::NEG_INFINITY, f64::max);
+            top - sc.stepper.initial_sinkage_m
+        }
+    };
+    let step_origin = DVec3::new(0.0, 0.0, origin_z);
     let v0 = v3(sc.stepper.initial_velocity_m_per_s);
 
     let mut phys = PhysicsWorld::new();
@@ -446,6 +464,34 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
                 phys.impulse_joints
                     .insert(ground, b.handle, j.build(), true),
             );
+        }
+    }
+    // A heightfield must hold every body at its start.
+    if let Some([lo, hi]) = inputs.terrain.extent_m {
+        for b in &bodies {
+            let Some(rb) = phys.bodies.get(b.handle) else {
+                continue;
+            };
+            if !crate::coupling::inside_extent(rb, b, &inputs.terrain) {
+                let c = crate::coupling::box_corners(rb, b);
+                let span = |k: usize| {
+                    let v = c.iter().map(|p| p[k]);
+                    let (a, z) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, z), x| {
+                        (a.min(x), z.max(x))
+                    });
+                    format!("[{a:.4}, {z:.4}]")
+                };
+                return Err(SceneError::Terrain {
+                    scene: ls.path.clone(),
+                    key: "terrain.heightfield_file".into(),
+                    file: sandhopper_scene::heightfield_io::heightfield_path(ls).unwrap_or_default(),
+                    reason: format!(
+                        "too small for the run: its extent x in [{:.4}, {:.4}], y in [{:.4}, {:.4}] m does not hold the {} at its start (x in {}, y in {} m); a larger grid, or terrain.origin_m / terrain.cell_size_m that cover the start",
+                        lo[0], hi[0], lo[1], hi[1], b.role.name(), span(0), span(1)
+                    ),
+                }
+                .into());
+            }
         }
     }
     let world = SimWorld {

@@ -60,6 +60,9 @@ impl Recorder for Counting {
     fn begin(&mut self, surface_z_m: f64, bodies: &[BodyInfo]) {
         self.inner.begin(surface_z_m, bodies);
     }
+    fn terrain(&mut self, mesh: &sandhopper_sim::terrain_mesh::TerrainMesh) {
+        self.inner.terrain(mesh);
+    }
     fn snapshot(&mut self, frame: &Snapshot<'_>) {
         self.frames += 1;
         for l in frame.facet_loads.iter().flatten() {

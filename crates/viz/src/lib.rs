@@ -30,8 +30,8 @@
 //! |---|---|---|---|
 //! | `world` | `ViewCoordinates` | static | right-handed, Z up |
 //! | `W` (prefix only) | `Transform3D` | static | [`VizOptions::origin_offset_m`] |
-//! | `W/sand/surface` | `Mesh3D` | static, first frame | square quad at the surface, sand colour, alpha 0.35, centred on the stepper's start |
-//! | `W/sand/grid` | `LineStrips3D` | static, first frame | grid on the surface, 1/2/5 x 10^n m spacing |
+//! | `W/sand/surface` | `Mesh3D` | static, first frame | square quad at the surface, sand colour, alpha 0.35, centred on the stepper's start; on a hillside or heightfield the terrain's mesh from the simulation (`sandhopper_sim::terrain_mesh`) instead, with vertex normals |
+//! | `W/sand/grid` | `LineStrips3D` | static, first frame | grid on the flat surface, 1/2/5 x 10^n m spacing (not drawn on terrain) |
 //! | `W/<name>` | `Transform3D` | every frame | `world_from_body`: translation, quaternion |
 //! | `W/<name>/mesh` | `Mesh3D` | static | the body's mesh in its own frame, with vertex normals |
 //! | `W/stress/<name>` | `Arrows3D` | every frame with loads; empty once when the loads stop | one arrow per loaded facet, in world coordinates: vector `force * arrow_scale_m_per_n`, its head at the facet's centre of pressure (the arrow pushes on the facet from outside), colour by stress `|F| / submerged area` on a blue-cyan-green-yellow-red ramp up to [`VizOptions::stress_colour_max_pa`] (default: the largest seen so far on that body) |

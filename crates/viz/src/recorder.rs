@@ -11,6 +11,7 @@ use rerun::{
 };
 use sandhopper_rft::vec3::{add, cross, dist, norm, sub};
 use sandhopper_sim::recorder::{BodyInfo, BodyPose, Recorder, Snapshot};
+use sandhopper_sim::terrain_mesh::TerrainMesh;
 
 /// What to log and how.
 #[derive(Debug, Clone, PartialEq)]
@@ -117,6 +118,8 @@ pub struct RerunRecorder {
     /// Series-name prefix (`"<prefix> "` or empty).
     label: String,
     surface_z_m: f64,
+    /// The terrain to draw instead of the flat surface (a hillside or a heightfield).
+    terrain: Option<TerrainMesh>,
     bodies: Vec<BodyState>,
     sand_logged: bool,
     series_logged: bool,
@@ -173,6 +176,7 @@ impl RerunRecorder {
             prefix,
             label,
             surface_z_m: 0.0,
+            terrain: None,
             bodies: Vec::new(),
             sand_logged: false,
             series_logged: false,
@@ -275,6 +279,19 @@ impl RerunRecorder {
 
     /// The sand patch: a translucent quad with a grid, centred (on grid lines) under `centre`.
     fn log_sand(&mut self, centre: [f64; 3]) {
+        // A hillside or a heightfield: its mesh (computed by the simulation), no flat grid.
+        let terrain = self.terrain.as_ref().map(|t| {
+            Mesh3D::new(t.vertices.iter().map(|v| f32x3(*v)))
+                .with_triangle_indices(t.triangles.iter().copied())
+                .with_vertex_normals(vertex_normals(&t.vertices, &t.triangles))
+                .with_albedo_factor(SAND)
+        });
+        if let Some(mesh) = terrain {
+            let surface = self.world_path(&["sand", "surface"]);
+            self.log_static(&surface, &mesh);
+            self.sand_logged = true;
+            return;
+        }
         let radius = self
             .bodies
             .iter()
@@ -423,6 +440,10 @@ impl RerunRecorder {
 }
 
 impl Recorder for RerunRecorder {
+    fn terrain(&mut self, mesh: &TerrainMesh) {
+        self.terrain = Some(mesh.clone());
+    }
+
     fn begin(&mut self, surface_z_m: f64, bodies: &[BodyInfo]) {
         if !self.ok() {
             return;

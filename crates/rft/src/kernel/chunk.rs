@@ -3,12 +3,14 @@
 use super::clip::{Submerged, submerged};
 use super::columns::{block_cols, sum8};
 use super::facet_mesh::FacetMesh;
+use super::field;
 use super::isa::Isa;
 use super::kinematics::BodyKinematics;
 use super::load::load_of;
 use super::scratch::{BLOCK, Batch, ClassAcc, ClassRun, DENSE_MIN};
 use crate::body::{BodyMotion, FacetLoad, Wrench};
 use crate::element::{ElementLaw, ElementStress, LawBatch};
+use crate::terrain::Heightfield;
 
 /// What a chunk is asked to do.
 pub(crate) struct ChunkJob<'a, L> {
@@ -16,6 +18,9 @@ pub(crate) struct ChunkJob<'a, L> {
     pub(crate) facets: &'a FacetMesh,
     pub(crate) fr: &'a BodyKinematics,
     pub(crate) motion: &'a BodyMotion,
+    /// A heightfield surface (corner depths from it); `None`: a plane (`fr.depth0`,
+    /// `fr.depth_dir`).
+    pub(crate) field: Option<&'a Heightfield>,
     /// Per normal class, the stress when the body only translates.
     pub(crate) class_stress: Option<&'a [Option<ElementStress>]>,
     /// General motion: `v0 = v_ref - omega x r_ref` (so `v(p) = v0 + omega x p`) and the
@@ -324,7 +329,7 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
             a.resize(facets.class_normals.len(), ClassAcc::default());
         }
         let cs = self.class_stress;
-        let u = fr.up;
+        let u = fr.depth_dir;
         // The law's batches (general motion only: a translating body needs none).
         let mut batch = if cs.is_none() { batch } else { None };
         if let Some(b) = batch.as_deref_mut() {
@@ -342,8 +347,15 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
             let end = (start + BLOCK).min(range.end);
             // A block whose bounding sphere is clear of the sand has no facet to evaluate.
             let (centre, radius) = facets.block_sphere[start / BLOCK];
-            if fr.depth0 - (u[0] * centre[0] + u[1] * centre[1] + u[2] * centre[2]) + radius <= 0.0
-            {
+            let clear = match self.field {
+                None => {
+                    fr.depth0 - (u[0] * centre[0] + u[1] * centre[1] + u[2] * centre[2])
+                        + radius * fr.depth_dir_norm
+                        <= 0.0
+                }
+                Some(h) => field::sphere_clear(h, self.motion, centre, radius),
+            };
+            if clear {
                 start = end;
                 continue;
             }
@@ -354,8 +366,17 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
                     &cols[3 * k + 1][start..end],
                     &cols[3 * k + 2][start..end],
                 );
-                for (((d, x), y), z) in dk.iter_mut().zip(x).zip(y).zip(z) {
-                    *d = fr.depth0 - (u[0] * x + u[1] * y + u[2] * z);
+                match self.field {
+                    None => {
+                        for (((d, x), y), z) in dk.iter_mut().zip(x).zip(y).zip(z) {
+                            *d = fr.depth0 - (u[0] * x + u[1] * y + u[2] * z);
+                        }
+                    }
+                    Some(h) => {
+                        for (((d, x), y), z) in dk.iter_mut().zip(x).zip(y).zip(z) {
+                            *d = field::depth_at(h, self.motion, [*x, *y, *z]);
+                        }
+                    }
                 }
                 for d in dk.iter_mut().skip(end - start) {
                     *d = -1.0;

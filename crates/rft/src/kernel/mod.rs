@@ -6,11 +6,20 @@
 //! | reference point (COM in world) | `p_ref` | m |
 //! | velocity of the reference point, angular velocity | `v_ref`, `omega` | m/s, rad/s |
 //! | element velocity | `v = v_ref + omega x (p - p_ref)` | m/s |
-//! | depth | `surface_z_m - z`, positive below the surface | m |
+//! | depth | `s(x, y) - z`, vertical, positive below the surface ([`Terrain`]) | m |
+//!
+//! **Depth.** On a plane surface `s = z0 + g_x x + g_y y` (the flat bed is `g = 0`) the depth
+//! of a body point is affine in its body-frame position: `depth = depth0 - a . p` with
+//! `depth0 = z0 + g_x t_x + g_y t_y - t_z` and `a = R^T (-g_x, -g_y, 1)` (`a` is the world's
+//! `up` in the body frame when the plane is flat, and the same operations as before are done
+//! then). On a heightfield the corner depths come from the bilinear surface at the corners'
+//! world positions (`kernel/field.rs`) and the facet is clipped linearly between them. The law
+//! always gets the world's `up` (gravity): its angles are relative to gravity, not to the
+//! local surface (docs/physics/terrain.md).
 //!
 //! A facet crossing the surface is clipped to its submerged part (the small triangle at the
-//! lone corner, or the facet minus it: see `submerged`). Depth is linear on a triangle, so
-//! the integrals the quasi-static law needs are exact:
+//! lone corner, or the facet minus it: see `submerged`). Depth is linear on a triangle (on a
+//! plane surface), so the integrals the quasi-static law needs are exact:
 //! `D = integral(depth dA) = A (d0+d1+d2)/3` and the depth-weighted first moment
 //! `integral(depth r dA) = A/12 (sum d_i r_i + (sum d_i)(sum r_i))`, which places the force at
 //! the facet's centre of pressure. The element velocity (and so the direction-dependent stress)
@@ -53,12 +62,14 @@ mod chunk;
 mod clip;
 mod columns;
 mod facet_mesh;
+mod field;
 mod isa;
 mod kinematics;
 mod load;
 mod scratch;
 
 pub use crate::body::{BodyMotion, FacetLoad, Wrench};
+pub use crate::terrain::{Surface, Terrain};
 pub use facet_mesh::FacetMesh;
 pub use isa::Isa;
 pub use scratch::KernelScratch;
@@ -84,7 +95,7 @@ pub fn integrate<L: ElementLaw>(
     law: &L,
     facets: &FacetMesh,
     motion: &BodyMotion,
-    surface_z_m: f64,
+    terrain: &Terrain,
     scratch: &mut KernelScratch,
     per_facet: Option<&mut Vec<FacetLoad>>,
 ) -> Wrench {
@@ -95,9 +106,27 @@ pub fn integrate<L: ElementLaw>(
     let r = &motion.rotation;
     let up = [r[2][0], r[2][1], r[2][2]];
     let tr = motion.translation_m;
+    // depth = depth0 - depth_dir . p on a plane (module docs); the flat bed keeps the
+    // operations it always had.
+    let (depth0, depth_dir, depth_dir_norm, field) = match &terrain.surface {
+        Surface::Plane(p) if p.is_flat() => (p.z0_m - tr[2], up, 1.0, None),
+        Surface::Plane(p) => {
+            let g = p.gradient;
+            let a = [0, 1, 2].map(|k| r[2][k] - g[0] * r[0][k] - g[1] * r[1][k]);
+            (
+                p.z0_m + g[0] * tr[0] + g[1] * tr[1] - tr[2],
+                a,
+                norm3(a),
+                None,
+            )
+        }
+        Surface::Field(h) => (0.0, up, 1.0, Some(h.as_ref())),
+    };
     let fr = BodyKinematics {
         up,
-        depth0: surface_z_m - tr[2],
+        depth0,
+        depth_dir,
+        depth_dir_norm,
         v_ref: motion.rotate_to_body(motion.linear_velocity_m_per_s),
         omega: motion.rotate_to_body(motion.angular_velocity_rad_per_s),
         ref_point: motion.rotate_to_body(sub(motion.reference_point_m, tr)),
@@ -133,6 +162,7 @@ pub fn integrate<L: ElementLaw>(
         facets,
         fr: &fr,
         motion,
+        field,
         class_stress: translating.then_some(scratch.class_stress.as_slice()),
         lead_test,
     };
@@ -176,7 +206,10 @@ pub fn integrate<L: ElementLaw>(
         // whatever the split).
         let nv = facets.vertex_cols[0].len();
         let share = c * nv / chunks..(c + 1) * nv / chunks;
-        w.max_depth_m = fr.depth0 - lowest_along(&facets.vertex_cols, share, up);
+        w.max_depth_m = match field {
+            None => fr.depth0 - lowest_along(&facets.vertex_cols, share, depth_dir),
+            Some(h) => field::deepest(h, motion, &facets.vertex_cols, share),
+        };
     };
     let parallel = n >= PARALLEL_THRESHOLD;
     // Pass 1: the wrench (with the per-facet loads in the same pass unless per-class sums
@@ -234,7 +267,11 @@ pub fn integrate<L: ElementLaw>(
         total.add(w);
     }
     total.max_depth_m = if chunks == 0 {
-        fr.depth0 - lowest_along(&facets.vertex_cols, 0..facets.vertex_cols[0].len(), up)
+        let all = 0..facets.vertex_cols[0].len();
+        match field {
+            None => fr.depth0 - lowest_along(&facets.vertex_cols, all, depth_dir),
+            Some(h) => field::deepest(h, motion, &facets.vertex_cols, all),
+        }
     } else {
         scratch
             .partial

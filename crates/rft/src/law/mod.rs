@@ -19,6 +19,7 @@
 use crate::body::{BodyMotion, FacetLoad, Wrench};
 pub use crate::element::{BATCH, ElementLaw, ElementStress, LawBatch};
 use crate::kernel::{FacetMesh, KernelScratch};
+use crate::terrain::Terrain;
 
 /// A law that gives the whole wrench of the sand on a body.
 pub trait StressLaw: Send + Sync + std::fmt::Debug {
@@ -26,13 +27,14 @@ pub trait StressLaw: Send + Sync + std::fmt::Debug {
     fn name(&self) -> &'static str;
     /// Whether the law only resists motion (never does positive work on the body).
     fn is_resistive(&self) -> bool;
-    /// Wrench of the sand on the body (force, and torque about `motion.reference_point_m`).
+    /// Wrench of the sand on the body (force, and torque about `motion.reference_point_m`)
+    /// under the free surface `terrain` (depth measured vertically below it).
     /// With `per_facet`, also the load of every loaded facet, in facet order.
     fn wrench(
         &self,
         facets: &FacetMesh,
         motion: &BodyMotion,
-        surface_z_m: f64,
+        terrain: &Terrain,
         scratch: &mut KernelScratch,
         per_facet: Option<&mut Vec<FacetLoad>>,
     ) -> Wrench;
@@ -52,11 +54,11 @@ macro_rules! stress_law_via_kernel {
                 &self,
                 facets: &$crate::kernel::FacetMesh,
                 motion: &$crate::kernel::BodyMotion,
-                surface_z_m: f64,
+                terrain: &$crate::terrain::Terrain,
                 scratch: &mut $crate::kernel::KernelScratch,
                 per_facet: Option<&mut Vec<$crate::kernel::FacetLoad>>,
             ) -> $crate::kernel::Wrench {
-                $crate::kernel::integrate(self, facets, motion, surface_z_m, scratch, per_facet)
+                $crate::kernel::integrate(self, facets, motion, terrain, scratch, per_facet)
             }
         }
     };

@@ -11,7 +11,8 @@
 //! | depth of the stepper's reference point | `-z_j` | m |
 //! | force (vertical, up) | `F_RFT` | N |
 //!
-//! The reference point is the body's lowest vertex in its current pose. The force depends on
+//! The reference point is the body's lowest vertex in its current pose (on a sloped or uneven
+//! surface: its deepest vertex, depth measured vertically below the local surface). The force depends on
 //! depth alone, not on the direction of motion: read literally it is an elastic sand spring of
 //! stiffness `zeta * 1e6 * alpha_z * sin(phi) * A_s` (N/m), which pushes a stepper back out. It
 //! acts vertically through the reference point given to the kernel (the body's centre of
@@ -19,6 +20,7 @@
 
 use crate::body::{BodyMotion, FacetLoad, Wrench};
 use crate::kernel::{FacetMesh, KernelScratch};
+use crate::terrain::Terrain;
 use crate::{Coefficients, N_PER_CM3_TO_N_PER_M3};
 use std::f64::consts::FRAC_PI_2;
 
@@ -62,28 +64,45 @@ impl super::StressLaw for PaperLumped {
         &self,
         facets: &FacetMesh,
         motion: &BodyMotion,
-        surface_z_m: f64,
+        terrain: &Terrain,
         _scratch: &mut KernelScratch,
         per_facet: Option<&mut Vec<FacetLoad>>,
     ) -> Wrench {
-        // Lowest vertex of the body in its current pose.
         let r = &motion.rotation;
-        let mut lowest = f64::INFINITY;
-        let mut lowest_point = motion.translation_m;
-        {
+        let t = motion.translation_m;
+        let world = |p: [f64; 3]| {
+            [
+                r[0][0] * p[0] + r[0][1] * p[1] + r[0][2] * p[2] + t[0],
+                r[1][0] * p[0] + r[1][1] * p[1] + r[1][2] * p[2] + t[1],
+            ]
+        };
+        let mut lowest_point = t;
+        let depth = if let Some(surface_z_m) = terrain.flat_z() {
+            // Lowest vertex of the body in its current pose.
+            let mut lowest = f64::INFINITY;
             for &p in facets.vertices() {
-                let z = r[2][0] * p[0] + r[2][1] * p[1] + r[2][2] * p[2] + motion.translation_m[2];
+                let z = r[2][0] * p[0] + r[2][1] * p[1] + r[2][2] * p[2] + t[2];
                 if z < lowest {
                     lowest = z;
-                    lowest_point = [
-                        r[0][0] * p[0] + r[0][1] * p[1] + r[0][2] * p[2] + motion.translation_m[0],
-                        r[1][0] * p[0] + r[1][1] * p[1] + r[1][2] * p[2] + motion.translation_m[1],
-                        z,
-                    ];
+                    let [x, y] = world(p);
+                    lowest_point = [x, y, z];
                 }
             }
-        }
-        let depth = surface_z_m - lowest;
+            surface_z_m - lowest
+        } else {
+            // Deepest vertex below the local surface.
+            let mut deepest = f64::NEG_INFINITY;
+            for &p in facets.vertices() {
+                let z = r[2][0] * p[0] + r[2][1] * p[1] + r[2][2] * p[2] + t[2];
+                let [x, y] = world(p);
+                let d = terrain.height_m(x, y) - z;
+                if d > deepest {
+                    deepest = d;
+                    lowest_point = [x, y, z];
+                }
+            }
+            deepest
+        };
         let fz = self.force_at_depth_n(depth);
         let mut w = Wrench {
             max_depth_m: depth,

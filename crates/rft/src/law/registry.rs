@@ -201,7 +201,7 @@ mod tests {
     use super::*;
     use crate::CoefficientSet;
     use crate::body::BodyMotion;
-    use crate::kernel::{FacetMesh, KernelScratch};
+    use crate::kernel::{FacetMesh, KernelScratch, Terrain};
     use crate::mesh::TriMesh;
 
     fn inputs() -> LawInputs {
@@ -241,8 +241,14 @@ mod tests {
         let motion = motion.with_twist([0.0, 0.0, -0.3], [0.0; 3]);
         let f = |k: LawKind| {
             let law = k.build(&inputs()).unwrap();
-            law.wrench(&mesh, &motion, 0.0, &mut KernelScratch::default(), None)
-                .force_n[2]
+            law.wrench(
+                &mesh,
+                &motion,
+                &Terrain::flat(0.0),
+                &mut KernelScratch::default(),
+                None,
+            )
+            .force_n[2]
         };
         let (rft, rft3d) = (f(LawKind::Rft), f(LawKind::Rft3d));
         // Bottom face at depth 0.052 m, area 0.008 m^2: 2e6 * 0.052 * 0.008 = 832 N.

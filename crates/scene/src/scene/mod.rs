@@ -19,6 +19,7 @@
 //! | `overrides.rs` | `--set section.key=value` |
 //! | `validate.rs` | [`Scene::validate`]: each key's range, then the checks across keys |
 //! | `mass_keys.rs` | the stepper's given centre of mass and inertia, and when they are used |
+//! | `terrain.rs` | the `[terrain]` section (the free surface: hillside, heightfield) |
 
 mod declare;
 mod load;
@@ -27,11 +28,13 @@ mod message;
 mod overrides;
 pub mod schema;
 mod table;
+mod terrain;
 mod validate;
 
 pub use load::{load, parse};
 pub use mass_keys::{inertia_tensor, stepper_mass_from_scene};
 pub use schema::{MAX_SPEED_M_PER_S, SectionSpec, allowed_of, keys_of};
+pub use terrain::Terrain;
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -49,6 +52,9 @@ pub struct Scene {
     pub world: World,
     #[serde(default)]
     pub medium: Medium,
+    /// The sand's free surface (default: flat at `medium.surface_z_m`).
+    #[serde(default)]
+    pub terrain: Terrain,
     /// The hopper body (needs `[hopper]`).
     #[serde(default)]
     pub body: Option<Body>,
@@ -72,6 +78,7 @@ pub const SECTIONS: &[SectionSpec] = &[
     SceneInfo::SPEC,
     World::SPEC,
     Medium::SPEC,
+    Terrain::SPEC,
     Body::SPEC,
     Stepper::SPEC,
     Hopper::SPEC,

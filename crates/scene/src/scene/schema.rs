@@ -153,6 +153,8 @@ pub enum Allowed {
     Velocity,
     /// A path to a mesh file, with `shape = "mesh"`.
     MeshPath,
+    /// A path to a heightfield file (CSV of heights, or 16-bit grayscale PNG).
+    HeightfieldPath,
     /// Nine finite numbers of a Fourier coefficient set, with `coefficients = "custom"`.
     Coefficients,
     /// An inertia tensor: three principal moments, six or nine tensor entries.
@@ -214,6 +216,9 @@ impl Allowed {
             }
             Allowed::Velocity => "three finite numbers".into(),
             Allowed::MeshPath => "a path to an .stl or .obj file".into(),
+            Allowed::HeightfieldPath => {
+                "a path to a .csv file of heights or a 16-bit grayscale .png".into()
+            }
             Allowed::Coefficients => "nine finite numbers".into(),
             Allowed::Inertia => "three, six or nine finite numbers".into(),
         }
@@ -257,6 +262,7 @@ impl Allowed {
                 format!("finite, speed <= {MAX_SPEED_M_PER_S} (rapier clamps faster bodies)")
             }
             Allowed::MeshPath => "path to `.stl`/`.obj`".into(),
+            Allowed::HeightfieldPath => "path to `.csv`/`.png`".into(),
             Allowed::Coefficients => "nine numbers".into(),
             Allowed::Inertia => "3, 6 or 9 numbers (see meaning)".into(),
         }
@@ -264,7 +270,10 @@ impl Allowed {
 
     /// A `--set` value for this key is text as written (`scene.name=2024` is "2024").
     pub fn is_text(&self) -> bool {
-        matches!(self, Allowed::Text | Allowed::Choice(_) | Allowed::MeshPath)
+        matches!(
+            self,
+            Allowed::Text | Allowed::Choice(_) | Allowed::MeshPath | Allowed::HeightfieldPath
+        )
     }
 
     /// Arrays of a fixed length (serde would read the first elements of a longer one).

@@ -23,6 +23,10 @@ fn keys_of_match_the_structs_and_have_allowed_text() {
     ls.scene.stepper.inertia_kg_m2 = Some(vec![1.0; 3]);
     ls.scene.medium.custom_coefficients = Some(vec![0.0; 9]);
     ls.scene.medium.internal_friction = Some(0.5);
+    ls.scene.terrain.heightfield_file = Some("h.png".into());
+    ls.scene.terrain.cell_size_m = Some(0.01);
+    ls.scene.terrain.origin_m = Some([0.0; 2]);
+    ls.scene.terrain.png_height_scale_m = Some(0.1);
     ls.scene.motion = Some(Motion {
         velocity_m_per_s: [0.0; 3],
         average_from_s: 0.0,
@@ -198,7 +202,7 @@ fn defaults_are_unchanged() {
 #[test]
 fn declared_kinds_fit_the_fields_and_defaults_are_allowed() {
     use schema::{Allowed, KeyDefault};
-    let text = "[body]\nmass_kg = 1\n[stepper]\nmass_kg = 1\nshape = \"mesh\"\nmesh_file = \"x.stl\"\ncenter_of_mass_m = [0.0, 0, 0]\ninertia_kg_m2 = [1e-5, 1e-5, 1e-5]\n[hopper]\nspring_stiffness_n_per_m = 1\nprecompression_m = 0.01\n[medium]\ncoefficients = \"custom\"\ncustom_coefficients = [0.1, 0, 0, 0, 0, 0, 0, 0, 0]\ninternal_friction = 0.5\n";
+    let text = "[body]\nmass_kg = 1\n[stepper]\nmass_kg = 1\nshape = \"mesh\"\nmesh_file = \"x.stl\"\ncenter_of_mass_m = [0.0, 0, 0]\ninertia_kg_m2 = [1e-5, 1e-5, 1e-5]\n[hopper]\nspring_stiffness_n_per_m = 1\nprecompression_m = 0.01\n[medium]\ncoefficients = \"custom\"\ncustom_coefficients = [0.1, 0, 0, 0, 0, 0, 0, 0, 0]\ninternal_friction = 0.5\n[terrain]\nheightfield_file = \"h.png\"\ncell_size_m = 0.01\norigin_m = [0.0, 0.0]\npng_height_scale_m = 0.1\n";
     let plain = parse(text, Path::new("s.toml"), &[]).unwrap().scene;
     // Every default is allowed: the scene uses them for every key it does not set.
     plain.validate(Path::new("s.toml")).unwrap();
@@ -216,7 +220,10 @@ fn declared_kinds_fit_the_fields_and_defaults_are_allowed() {
                 .unwrap_or_else(|| panic!("{}.{} not in the scene", s.name, k.name));
             let len = v.as_array().map(Vec::len);
             let fits = match k.allowed {
-                Allowed::Text | Allowed::Choice(_) | Allowed::MeshPath => v.is_str(),
+                Allowed::Text
+                | Allowed::Choice(_)
+                | Allowed::MeshPath
+                | Allowed::HeightfieldPath => v.is_str(),
                 Allowed::Bool => v.is_bool(),
                 Allowed::Number(_) => v.is_float(),
                 Allowed::Whole { .. } => v.is_integer(),

@@ -19,6 +19,8 @@ impl Scene {
         self.world.check_keys(path)?;
         self.medium.check_keys(path)?;
         self.coefficients(path)?;
+        self.terrain.check_keys(path)?;
+        self.check_terrain_keys(path)?;
         if let Some(b) = &self.body {
             b.check_keys(path)?;
         }
@@ -90,6 +92,67 @@ impl Scene {
         self.stop.check_keys(path)?;
         self.output.check_keys(path)?;
         Ok(())
+    }
+
+    /// The heightfield's keys: given with a file, and only then; the PNG scale with a PNG.
+    fn check_terrain_keys(&self, path: &Path) -> Result<(), SceneError> {
+        let t = &self.terrain;
+        let err = |key: &str, value: String, allowed: &str| SceneError::SceneValue {
+            path: path.to_path_buf(),
+            key: format!("terrain.{key}"),
+            value,
+            allowed: allowed.to_string(),
+        };
+        let Some(file) = &t.heightfield_file else {
+            let extra = [
+                ("cell_size_m", t.cell_size_m.is_some()),
+                ("origin_m", t.origin_m.is_some()),
+                ("png_height_scale_m", t.png_height_scale_m.is_some()),
+            ];
+            if let Some((k, _)) = extra.iter().find(|(_, given)| *given) {
+                return Err(err(
+                    k,
+                    "(present)".into(),
+                    "only together with terrain.heightfield_file",
+                ));
+            }
+            return Ok(());
+        };
+        let ext = Path::new(file)
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        let png = match ext.as_deref() {
+            Some("png") => true,
+            Some("csv") => false,
+            _ => {
+                return Err(err(
+                    "heightfield_file",
+                    format!("{file:?}"),
+                    "a path ending in .csv (heights in metres) or .png (16-bit grayscale)",
+                ));
+            }
+        };
+        if t.cell_size_m.is_none() {
+            return Err(err(
+                "cell_size_m",
+                "(missing)".into(),
+                "the spacing of the heightfield's nodes, a finite number > 0 (m), with terrain.heightfield_file",
+            ));
+        }
+        match (png, t.png_height_scale_m) {
+            (true, None) => Err(err(
+                "png_height_scale_m",
+                "(missing)".into(),
+                "the height of the PNG value 65535 above 0, a finite number > 0 (m), with a .png heightfield_file",
+            )),
+            (false, Some(v)) => Err(err(
+                "png_height_scale_m",
+                v.to_string(),
+                "no png_height_scale_m with a .csv heightfield_file (its heights are in metres)",
+            )),
+            _ => Ok(()),
+        }
     }
 
     /// The coefficient set named by `medium.coefficients`.

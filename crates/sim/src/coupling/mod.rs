@@ -25,6 +25,9 @@
 //! | at rest along `i`, the motor held it last step | resistance to motion along `-sign(P_i)` (a probe of RFT for a unit motion along that axis) | 0 |
 //! | at rest along `i`, nothing held | 0 | `W_i` |
 //!
+//! Depth, `in sand` and the probes are measured against the scene's free surface
+//! ([`Terrain`]: flat, a hillside or a heightfield), vertically.
+//!
 //! `P_i` is the motor's impulse of the previous step: it tells which way the load pushes, so
 //! that a stepper held against sinking (penetration resistance, `alpha_z(0, pi/2)`) is held
 //! against extraction with the smaller extraction resistance (`alpha_z(0, -pi/2)`) one step
@@ -44,11 +47,15 @@ use crate::elastoplastic::Elastoplastic;
 
 mod geometry;
 use crate::world::{SAND_AXES, SimBody, SimWorld, a3, v3};
-pub use geometry::{body_motion, lowest_z, lowest_z_bound};
+pub use geometry::{
+    body_motion, box_corners, clearance_m, deepest_vertex_depth_m, inside_extent, lowest_z,
+    lowest_z_bound, within_of_surface,
+};
 use rapier3d_f64::glamx::DVec3;
 use rapier3d_f64::prelude::*;
 use sandhopper_rft::kernel::{BodyMotion, FacetLoad, KernelScratch, Wrench};
 use sandhopper_rft::law::StressLaw;
+use sandhopper_rft::terrain::Terrain;
 use std::sync::Arc;
 
 /// Below this speed (m/s) a linear axis counts as at rest; angular axes use it over the body's
@@ -167,7 +174,7 @@ impl Coupling {
         w: &mut SimWorld,
         mut per_facet: Option<&mut Vec<Vec<FacetLoad>>>,
     ) {
-        let surface = w.inputs.surface_z_m;
+        let terrain = &w.inputs.terrain;
         let Coupling {
             law,
             resistive,
@@ -184,7 +191,7 @@ impl Coupling {
             let sense = Sense {
                 law: law.as_ref(),
                 scratch,
-                surface_z_m: surface,
+                terrain,
             };
             sense.plan(st, rb, b, *resistive, loads);
             if let Some(ep) = ep.as_mut()
@@ -266,7 +273,8 @@ impl Coupling {
 struct Sense<'a> {
     law: &'a dyn StressLaw,
     scratch: &'a mut KernelScratch,
-    surface_z_m: f64,
+    /// The free surface (depth vertical below it).
+    terrain: &'a Terrain,
 }
 
 type PoseKey = ([f64; 3], [f64; 4]);
@@ -281,11 +289,13 @@ impl Sense<'_> {
         resistive: bool,
         mut loads: Option<&mut Vec<FacetLoad>>,
     ) {
-        let surface = self.surface_z_m;
+        let terrain = self.terrain;
         let (v0, w0) = (rb.linvel(), rb.angvel());
         st.start_twist = [v0.x, v0.y, v0.z, w0.x, w0.y, w0.z];
-        let low = lowest_z_bound(rb, b);
-        st.in_sand = low < surface;
+        // Height above the local surface (on the flat bed `lowest - surface`, whose sign is
+        // that of the old `lowest < surface`).
+        let clearance = clearance_m(rb, b, terrain, 0.0);
+        st.in_sand = clearance < 0.0;
         st.explicit = [0.0; 6];
         st.rft_force_n = [0.0; 3];
         st.caps = [0.0; 6];
@@ -293,7 +303,7 @@ impl Sense<'_> {
             l.clear();
         }
         if !st.in_sand {
-            st.depth_m = surface - low;
+            st.depth_m = -clearance;
             st.last_pose = None;
             st.prev_impulse = [0.0; 6];
             st.probe_pose = None;
@@ -314,11 +324,11 @@ impl Sense<'_> {
         } else {
             let wr = self
                 .law
-                .wrench(&b.facets, &motion, surface, self.scratch, loads);
+                .wrench(&b.facets, &motion, terrain, self.scratch, loads);
             st.depth_m = if wr.max_depth_m.is_finite() {
                 wr.max_depth_m
             } else {
-                surface - lowest_z(rb, b)
+                deepest_vertex_depth_m(rb, b, terrain)
             };
             st.last_pose = Some(pose);
             wr
@@ -433,7 +443,7 @@ impl Sense<'_> {
         let pw = self.law.wrench(
             &b.facets,
             &motion.with_twist(lin, ang),
-            self.surface_z_m,
+            self.terrain,
             self.scratch,
             None,
         );

@@ -36,7 +36,7 @@ pub use crate::world::com_of;
 pub use summary::{StopReason, Summary};
 
 use crate::SimError;
-use crate::coupling::{Coupling, SandLoad, lowest_z};
+use crate::coupling::{Coupling, SandLoad, deepest_vertex_depth_m};
 use crate::recorder::{BodyInfo, Recorder};
 use crate::world::{self, SimWorld};
 use books::Books;
@@ -168,7 +168,7 @@ impl Run {
             .phys
             .bodies
             .get(w.bodies.first()?.handle)
-            .map(|rb| w.inputs.surface_z_m - lowest_z(rb, &w.bodies[0]));
+            .map(|rb| deepest_vertex_depth_m(rb, &w.bodies[0], &w.inputs.terrain));
         if let Some(d) = depth0 {
             loads[0].depth_m = d;
         }
@@ -186,6 +186,21 @@ impl Run {
                 })
                 .collect();
             r.begin(w.inputs.surface_z_m, &infos);
+            // A hillside is drawn over a patch of a metre or four body sizes around the start.
+            let reach = w
+                .bodies
+                .iter()
+                .map(|b| b.facets.radius_m())
+                .fold(0.0f64, f64::max);
+            let start = tracker.start_com_m;
+            let patch = crate::terrain_mesh::terrain_mesh(
+                &w.inputs.terrain,
+                [start.x, start.y],
+                (4.0 * reach).max(1.0),
+            );
+            if let Some(m) = patch {
+                r.terrain(&m);
+            }
         }
         let sampler = Sampler::new(
             opts.record_history,

@@ -1,7 +1,8 @@
 //! Stage 1: choose the step.
 //!
 //! `dt_contact` while any body approaching the sand is within `flight_margin` (plus two flight
-//! steps of the vertical travel of its lowest-moving point) of the surface, while a body rising
+//! steps of the vertical travel of its lowest-moving point) of the surface (the local surface
+//! under its bounding box, vertically, on a hillside or heightfield), while a body rising
 //! clear of it is within one flight step's fall under gravity, while the spring is unlocked, or
 //! while a prescribed motion runs; `dt_flight` otherwise. In flight only gravity and the locked
 //! joint act: rapier's symplectic Euler is exact for the velocity and lags the position by
@@ -17,7 +18,7 @@
 //! | approach margin (`solver.flight_margin_m`) | `flight_margin` | m |
 //! | gravity | `g` | m/s^2 |
 
-use crate::coupling::lowest_z_bound;
+use crate::coupling::within_of_surface;
 use crate::inputs::StepSizes;
 use crate::world::{SimBody, SimWorld, v3};
 use rapier3d_f64::prelude::*;
@@ -37,8 +38,12 @@ pub fn choose(w: &SimWorld) -> StepChoice {
     let steps = &w.inputs.steps;
     for b in &w.bodies {
         if let Some(rb) = w.phys.bodies.get(b.handle)
-            && lowest_z_bound(rb, b)
-                < w.inputs.surface_z_m + approach_margin_m(rb, b, steps, w.inputs.gravity_m_per_s2)
+            && within_of_surface(
+                rb,
+                b,
+                &w.inputs.terrain,
+                approach_margin_m(rb, b, steps, w.inputs.gravity_m_per_s2),
+            )
         {
             near = true;
         }

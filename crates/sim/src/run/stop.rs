@@ -1,7 +1,8 @@
 //! Stage 7b: check the stop conditions and the guard.
 //!
 //! A run stops at `stop.t_max_s`, or at the event `stop.at` names (the apex; the first landing
-//! after it; 0.05 s at rest after landing), or when the guard found the state outside what a
+//! after it; 0.05 s at rest after landing), when a body's bounding box leaves the heightfield's
+//! extent (a clean stop: the surface beyond is unknown, the run up to there is valid), or when the guard found the state outside what a
 //! sensible run reaches: a number that is not finite, a body beyond [`MAX_DISTANCE_M`], faster
 //! than [`MAX_SPEED_M_PER_S`] or deeper than [`MAX_DEPTH_M`], energy beyond its books by more
 //! than a quarter of the run's energy scale, or a spring-damper that returned more than that.
@@ -29,6 +30,9 @@ pub const SETTLE_TIME_S: f64 = 0.05;
 pub fn check(rule: &StopRule, t_s: f64, tracker: &Tracker) -> Option<StopReason> {
     if t_s >= rule.t_max_s - 1e-12 {
         return Some(StopReason::TimeLimit);
+    }
+    if tracker.left_terrain {
+        return Some(StopReason::LeftTerrain);
     }
     match rule.at {
         StopAt::Apex => tracker.apex.map(|_| StopReason::Apex),

@@ -21,6 +21,10 @@ pub enum StopReason {
     NumericalError,
     /// The world lacks the scene's bodies (a bug): `"bodies missing from the world"`.
     BodiesMissing,
+    /// A body's bounding box left the heightfield's extent, where the surface is unknown:
+    /// `"left the terrain"`. The run up to there is valid (a clean stop, not an error: the
+    /// scene's grid was smaller than the way the hopper went).
+    LeftTerrain,
 }
 
 impl StopReason {
@@ -32,6 +36,7 @@ impl StopReason {
             StopReason::Settled => "settled",
             StopReason::NumericalError => "numerical error",
             StopReason::BodiesMissing => "bodies missing from the world",
+            StopReason::LeftTerrain => "left the terrain",
         }
     }
 }

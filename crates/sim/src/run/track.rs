@@ -1,5 +1,8 @@
 //! Stage 7a: follow the hop (rise, apex, landing, settling, the mean drag of a prescribed
-//! motion).
+//! motion, whether a body left the terrain's extent).
+//!
+//! Landing is a body's bounding box touching the local surface (`SandLoad::in_sand`, from the
+//! coupling, which measures against the scene's terrain).
 //!
 //! The tracked body is the body if there is one, else the stepper. The apex is the first step
 //! after the lock (or, without a lock, at any time) at which its centre of mass, having risen,
@@ -13,7 +16,7 @@
 //! | mean sand force over the averaging window of a prescribed motion | N |
 
 use super::books::com_world;
-use crate::coupling::SandLoad;
+use crate::coupling::{SandLoad, inside_extent};
 use crate::world::SimWorld;
 use rapier3d_f64::glamx::DVec3;
 
@@ -46,6 +49,8 @@ pub struct Tracker {
     /// `sum F dt` and `sum dt` over the averaging window, N s and s.
     pub drag_impulse_n_s: [f64; 3],
     pub drag_time_s: f64,
+    /// A body's bounding box is outside the terrain's extent (the run stops).
+    pub left_terrain: bool,
 }
 
 impl Tracker {
@@ -73,6 +78,7 @@ impl Tracker {
             prev_z_m: start.z,
             drag_impulse_n_s: [0.0; 3],
             drag_time_s: 0.0,
+            left_terrain: false,
         })
     }
 
@@ -137,6 +143,14 @@ impl Tracker {
         }
         self.prev_vz_m_per_s = vz;
         self.prev_z_m = com.z;
+        if w.inputs.terrain.extent_m.is_some() {
+            self.left_terrain = w.bodies.iter().any(|b| {
+                w.phys
+                    .bodies
+                    .get(b.handle)
+                    .is_some_and(|rb| !inside_extent(rb, b, &w.inputs.terrain))
+            });
+        }
         if let Some(m) = &w.inputs.motion
             && t_s > m.average_from_s
         {

@@ -1,0 +1,67 @@
+//! The `[terrain]` section: the sand's free surface (docs/physics/terrain.md). Without it, or
+//! with its defaults, the bed is flat at `medium.surface_z_m`, as always.
+
+use super::declare::section;
+use super::schema::{Allowed, Bound, Bounds};
+
+/// `[0, 90)`: a hillside steeper than vertical is no hillside.
+const SLOPE: Bounds = Bounds {
+    lo: Bound::Incl(0.0),
+    hi: Bound::Excl(90.0),
+};
+
+section! {
+    default:
+    /// The free surface of the sand: a plane hillside, a heightfield, or both (the hillside
+    /// added to the heights).
+    pub struct Terrain in "terrain" {
+        /// Slope of the plane hillside from horizontal, deg.
+        pub slope_deg: f64 = 0.0 {
+            unit: "deg",
+            allowed: Allowed::Number(SLOPE),
+            note: "0 = flat",
+            meaning: "slope of a plane hillside through `(0, 0, medium.surface_z_m)`; 0 is the flat bed. Depth is measured vertically below the local surface and the sand laws keep their angles relative to gravity (docs/physics/terrain.md); a slope near the sand's angle of repose (about 30-35 deg for dry sand) is outside what RFT was measured on",
+        }
+        /// Direction in which the hillside goes down, deg from `+x`.
+        pub downhill_azimuth_deg: f64 = 0.0 {
+            unit: "deg",
+            allowed: Allowed::Number(Bounds::within(-360.0, 360.0)),
+            meaning: "direction the hillside goes down to, from `+x` towards `+y`; at most one turn either way",
+        }
+        /// A grid of heights above `medium.surface_z_m`, relative to the scene file.
+        pub heightfield_file: Option<String> = none {
+            unit: "-",
+            allowed: Allowed::HeightfieldPath,
+            note: "relative to the scene file",
+            meaning: "a grid of heights (m) above `medium.surface_z_m`, bilinear between nodes: a `.csv` (one row of the grid per line, comma-separated, `#` comment lines) or a 16-bit grayscale `.png` (with `png_height_scale_m`); row `j`, column `i` is the node at `origin_m + (i, j) cell_size_m`; at least 2 x 2 nodes; the hillside (`slope_deg`) is added to it; a body that leaves its extent ends the run (stop reason `left the terrain`)",
+        }
+        /// Spacing of the heightfield's nodes, m.
+        pub cell_size_m: Option<f64> = none {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            note: "with terrain.heightfield_file",
+            meaning: "spacing of the heightfield's nodes along `x` and `y` (required with `heightfield_file`)",
+        }
+        /// World `(x, y)` of the heightfield's first node, m.
+        pub origin_m: Option<[f64; 2]> = none {
+            unit: "m",
+            allowed: Allowed::Numbers { len: 2, each: Bounds::FINITE },
+            note: "with terrain.heightfield_file",
+            meaning: "world `(x, y)` of the first node (first row, first column); unset: the grid is centred on `(0, 0)`, where the stepper starts",
+        }
+        /// 16-bit PNG only: the height of the value 65535 above the value 0, m.
+        pub png_height_scale_m: Option<f64> = none {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            note: "with a .png heightfield_file",
+            meaning: "a 16-bit PNG's pixel value `v` is the height `v / 65535 * png_height_scale_m` (required with a `.png`, refused with a `.csv`)",
+        }
+    }
+}
+
+impl Terrain {
+    /// Whether the section is all defaults: today's flat bed.
+    pub fn is_flat_bed(&self) -> bool {
+        self.slope_deg == 0.0 && self.heightfield_file.is_none()
+    }
+}
