@@ -13,7 +13,9 @@ fn table2() -> Vec<(f64, f64)> {
     let text =
         std::fs::read_to_string(repo_root().join("scenes/data/sakamoto_table2_hop_height.csv"))
             .unwrap();
-    let mut lines = text.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty());
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|c| c.trim() == name).unwrap();
     let (a, h) = (col("stepper_angle_deg"), col("hop_height_mean_m"));

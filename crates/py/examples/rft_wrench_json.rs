@@ -64,7 +64,7 @@ fn main() {
     let w = law.wrench(
         &mesh,
         &motion,
-        num("surface_z"),
+        &sandhopper_rft::terrain::Terrain::flat(num("surface_z")),
         &mut scratch,
         Some(&mut loads),
     );

@@ -362,13 +362,14 @@ pub fn rft_wrench<'py>(
         owned = m.unbind();
         owned.get()
     };
+    let terrain = sandhopper_rft::terrain::Terrain::flat(surface_z);
     let (w, loads) = py.detach(|| {
         let mut scratch = mesh.scratch.lock().unwrap_or_else(|e| e.into_inner());
         let mut loads = per_facet.then(Vec::new);
         let w = law.wrench(
             &mesh.facets,
             &motion,
-            surface_z,
+            &terrain,
             &mut scratch,
             loads.as_mut(),
         );

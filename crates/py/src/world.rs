@@ -296,10 +296,7 @@ impl World {
         &self,
         py: Python<'py>,
     ) -> PyResult<(Vec<&'static str>, Bound<'py, PyArray2<f64>>)> {
-        Ok((
-            history_columns(),
-            history_array(py, self.run.history())?,
-        ))
+        Ok((history_columns(), history_array(py, self.run.history())?))
     }
 
     fn __repr__(&self) -> String {

@@ -8,10 +8,12 @@
 //! | [`scene`] | TOML scenes: every key declared once ([`scene::schema`]), `--set` overrides, validation with file, key and allowed range |
 //! | [`mesh_io`] | STL/OBJ import with topology checks, mass properties, thin shells of open surfaces, writers |
 //! | [`shapes`] | the stepper's shape library: closed meshes from the scene's keys |
+//! | [`heightfield_io`] | `[terrain]` resolved into the free surface: hillside, heightfield from CSV or 16-bit PNG |
 //!
 //! World frame: `+z` up, sand below `medium.surface_z_m`; SI units throughout; degrees only
 //! in the keys people type (`*_deg`).
 
+pub mod heightfield_io;
 pub mod mesh_io;
 pub mod scene;
 pub mod shapes;
@@ -40,6 +42,13 @@ pub enum SceneError {
     },
     #[error("--set {spec}: {reason}")]
     Override { spec: String, reason: String },
+    #[error("{}: `{key}` = `{}`: {reason}", scene.display(), file.display())]
+    Terrain {
+        scene: PathBuf,
+        key: String,
+        file: PathBuf,
+        reason: String,
+    },
     #[error("{}: stepper.mesh_file: {source}", scene.display())]
     Mesh {
         scene: PathBuf,

@@ -184,7 +184,7 @@ impl FootLoads {
         };
         let locked = rb.locked_axes();
         let free: [bool; 6] = std::array::from_fn(|i| !locked.contains(LOCK_BITS[i]));
-        let surface = w.inputs.surface_z_m;
+        let terrain = &w.inputs.terrain;
         let applied = [
             load.force_n[0],
             load.force_n[1],
@@ -202,7 +202,7 @@ impl FootLoads {
             let mut wr = law.wrench(
                 &b.facets,
                 &st.motion,
-                surface,
+                terrain,
                 &mut self.scratch,
                 Some(&mut self.buf),
             );
@@ -222,7 +222,7 @@ impl FootLoads {
                 wr = law.wrench(
                     &b.facets,
                     &st.motion.with_twist(dir, [0.0; 3]),
-                    surface,
+                    terrain,
                     &mut self.scratch,
                     Some(&mut self.buf),
                 );

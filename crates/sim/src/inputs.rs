@@ -14,12 +14,14 @@
 //! | the medium's stress scale at gravity `g` | `zeta g / g_ref` | - | `medium.zeta`, `medium.reference_gravity_m_per_s2`, `medium.scale_with_gravity` ([`MediumGravity`]) |
 //! | flight step at gravity `g` | `dt_flight sqrt(9.81 / g)` | s | `solver.dt_flight_s` ([`flight_step_s`]) |
 //! | sand surface height | | m | `medium.surface_z_m` |
+//! | the free surface (flat, hillside, heightfield) | `s(x, y)` | m | `[terrain]`, `medium.surface_z_m` (`sandhopper_scene::heightfield_io::load_terrain`) |
 //! | the stress law (one object per run) | | | `medium.*`, built by the law registry (`sandhopper_rft::law::LawKind::build`) |
 //! | elasto-plastic recoverable fraction | `r` | - | `medium.recoverable_fraction` |
 
 use crate::SimError;
 use rapier3d_f64::glamx::DQuat;
 use sandhopper_rft::law::{LawInputs, PlateInputs, StressLaw};
+use sandhopper_rft::terrain::Terrain;
 use sandhopper_scene::SceneError;
 use sandhopper_scene::scene::{LoadedScene, Motion, Scene, Shape, StopAt};
 use std::sync::Arc;
@@ -136,7 +138,10 @@ pub struct PhysicsInputs {
     pub world_from_hopper: DQuat,
     /// Magnitude of gravity (it points along `-z`), m/s^2.
     pub gravity_m_per_s2: f64,
+    /// Height of the flat bed, or of the hillside at `x = y = 0`, m (`medium.surface_z_m`).
     pub surface_z_m: f64,
+    /// The free surface: depth is measured vertically below it.
+    pub terrain: Terrain,
     /// The stress law, built once and shared by the coupling.
     pub law: Arc<dyn StressLaw>,
     /// The law's limit at rest when it differs from `law` (`dynamic-rft`: `rft`), which holds
@@ -198,6 +203,7 @@ impl PhysicsInputs {
             world_from_hopper: hopper_rotation(ls),
             gravity_m_per_s2: sc.world.gravity_m_per_s2,
             surface_z_m: sc.medium.surface_z_m,
+            terrain: sandhopper_scene::heightfield_io::load_terrain(ls)?,
             law,
             holding_law,
             steps: StepSizes {

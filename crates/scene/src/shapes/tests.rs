@@ -368,7 +368,15 @@ fn pushed_down(mesh: &TriMesh, depth_m: f64) -> [f64; 3] {
         linear_velocity_m_per_s: [0.0, 0.0, -0.1],
         ..BodyMotion::at_rest()
     };
-    integrate(&law(), &fm, &m, 0.0, &mut KernelScratch::default(), None).force_n
+    integrate(
+        &law(),
+        &fm,
+        &m,
+        &sandhopper_rft::terrain::Terrain::flat(0.0),
+        &mut KernelScratch::default(),
+        None,
+    )
+    .force_n
 }
 
 /// A disk end-on is a horizontal plate: `F_z = zeta 1e6 d A` with the polygon's area (exact),
