@@ -47,6 +47,11 @@ pub fn run(a: &RunArgs) -> Result<()> {
     }
     let t0 = std::time::Instant::now();
     let mut recorder = crate::viz_args::recorder(&a.viz, &ls)?;
+    let mut bars = ls
+        .scene
+        .traverse
+        .as_ref()
+        .and_then(|_| crate::hop_progress::HopBars::on_terminal());
     let result = run::run_built(
         &ls,
         world,
@@ -56,6 +61,9 @@ pub fn run(a: &RunArgs) -> Result<()> {
             recorder: recorder
                 .as_deref_mut()
                 .map(|r| r as &mut dyn sandhopper_sim::recorder::Recorder),
+            progress: bars
+                .as_mut()
+                .map(|b| b as &mut dyn sandhopper_sim::recorder::Progress),
             ..Default::default()
         },
     )?;
@@ -169,6 +177,39 @@ pub fn print_summary(s: &Summary) {
             0.0
         }
     );
+    if let (Some(a), Some(b)) = (e.actuator_in_j, e.actuator_absorbed_j) {
+        let e_in = e.energy_in_j();
+        println!(
+            "actuators (J):  put in {a:.6}  taken back {b:.6}  energy in {e_in:.6}  residual {:.3} % of energy in",
+            if e_in > 0.0 {
+                100.0 * e.residual_j / e_in
+            } else {
+                0.0
+            }
+        );
+    }
+    if let Some(t) = &s.traverse {
+        println!("hop  rise (m)  distance (m)  max sinkage (m)  flight (s)  energy in (J)");
+        for (k, h) in t.hops.iter().enumerate() {
+            println!(
+                "{:>3}  {:>8.4}  {:>12.4}  {:>15.4}  {:>10.4}  {:>13.4}",
+                k + 1,
+                h.rise_m,
+                h.distance_m,
+                h.max_sinkage_m,
+                h.flight_time_s,
+                h.energy_in_j
+            );
+        }
+        println!("total distance             {:.6} m", t.total_distance_m);
+        println!(
+            "cost of transport          {}",
+            t.cost_of_transport
+                .map(|c| format!("{c:.4}"))
+                .unwrap_or_else(|| "-".into())
+        );
+        println!("stuck                      {}", t.stuck);
+    }
     for n in &s.notes {
         println!("note: {n}");
     }

@@ -7,6 +7,7 @@ mod cmd_paper;
 mod cmd_run;
 mod cmd_sweep;
 mod exit;
+mod hop_progress;
 mod viz_args;
 
 use clap::{Parser, Subcommand};

@@ -9,12 +9,14 @@
 //! | `damper_j` | `D` | dissipated by the spring-damper: `cs v_rel^2 dt` per step plus the implicit integration's own loss (see [`crate::run::books`]) |
 //! | `sand_work_j` | `W` | work done by the sand on the bodies, the kinetic energy its impulses add (<= 0 for a resistive law) |
 //! | `lock_loss_j` | `L` | kinetic energy lost in the lock's inelastic exchange (`mu v_rel^2 / 2`, see [`crate::run::lock`]) plus what the spring held past natural length |
-//! | `residual_j` | `R` | `T + V + E_s - E_s0 - T0 + D + L - W`: zero for exact books |
+//! | `residual_j` | `R` | `T + V + E_s - E_s0 - T0 + D + L - W - A + B`: zero for exact books |
 //! | `sand_stored_j` | `E` | elasto-plastic only: energy the sand holds now on its elastic branches, recoverable ([`crate::elastoplastic`]) |
 //! | `sand_returned_j` | `W_e` | elasto-plastic only: net work of the elastic force on the bodies (part of `W`) |
 //! | `sand_dissipated_j` | `D_s` | elasto-plastic only: `-W - E`, what the sand lost (plastic flow, forfeited stores) |
+//! | `actuator_in_j` | `A` | traverse only: positive work of the re-arm drive and the attitude actuator on the bodies, the energy put in ([`crate::run::traverse`]) |
+//! | `actuator_absorbed_j` | `B` | traverse only: their negative work, energy the actuators took back (>= 0; a drive that brakes) |
 //!
-//! The three elasto-plastic terms are absent (not serialised) with `recoverable_fraction = 0`.
+//! The two actuator terms are absent without `[traverse]`. The three elasto-plastic terms are absent (not serialised) with `recoverable_fraction = 0`.
 //!
 //! `T0` is the kinetic energy at t = 0 (zero for the shipped hops).
 
@@ -40,16 +42,29 @@ pub struct EnergyBooks {
     pub sand_returned_j: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sand_dissipated_j: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub actuator_in_j: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub actuator_absorbed_j: Option<f64>,
 }
 
 impl EnergyBooks {
-    /// `R = T + V + E_s - E_s0 - T0 + D + L - W` for the kinetic energy `kinetic0_j` at t = 0.
+    /// `R = T + V + E_s - E_s0 - T0 + D + L - W (- A + B)` for the kinetic energy `kinetic0_j`
+    /// at t = 0 (the actuator terms only when present, so runs without them keep their bits).
     pub fn close(&mut self, kinetic0_j: f64) {
         self.residual_j =
             self.kinetic_j + self.potential_j + self.spring_now_j - self.spring_j - kinetic0_j
                 + self.damper_j
                 + self.lock_loss_j
                 - self.sand_work_j;
+        if let (Some(a), Some(b)) = (self.actuator_in_j, self.actuator_absorbed_j) {
+            self.residual_j += b - a;
+        }
+    }
+
+    /// Energy put in so far: the spring's at t = 0 and the actuators' positive work, J.
+    pub fn energy_in_j(&self) -> f64 {
+        self.spring_j + self.actuator_in_j.unwrap_or(0.0)
     }
 }
 

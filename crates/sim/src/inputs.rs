@@ -14,12 +14,13 @@
 //! | sand surface height | | m | `medium.surface_z_m` |
 //! | the stress law (one object per run) | | | `medium.*`, built by the law registry (`sandhopper_rft::law::LawKind::build`) |
 //! | elasto-plastic recoverable fraction | `r` | - | `medium.recoverable_fraction` |
+//! | hop after hop: hops, re-arm, heading, attitude actuator | | SI, rad | `[traverse]`, `hopper.launch_tilt_deg` |
 
 use crate::SimError;
 use rapier3d_f64::glamx::DQuat;
 use sandhopper_rft::law::{LawInputs, PlateInputs, StressLaw};
 use sandhopper_scene::SceneError;
-use sandhopper_scene::scene::{LoadedScene, Motion, Shape, StopAt};
+use sandhopper_scene::scene::{LoadedScene, Motion, Shape, StopAt, Traverse};
 use std::sync::Arc;
 
 /// The stepper's tilt, in the seed paper's measure and as an attack angle.
@@ -83,6 +84,51 @@ pub struct PhysicsInputs {
     /// Elasto-plastic RFT's recoverable fraction `r` (0: quasi-static RFT exactly; see
     /// [`crate::elastoplastic`]).
     pub recoverable_fraction: f64,
+    /// Hop after hop (`[traverse]`), see [`crate::run::traverse`].
+    pub traverse: Option<TraverseInputs>,
+}
+
+/// The traverse's keys in SI units and radians.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TraverseInputs {
+    pub hops: usize,
+    pub max_distance_m: Option<f64>,
+    pub rearm_time_s: f64,
+    pub drive_stiffness_n_per_m: f64,
+    /// Spring compression the drive restores, m (`hopper.precompression_m`).
+    pub precompression_m: f64,
+    /// Tilt of every launch from the vertical, rad (`hopper.launch_tilt_deg`).
+    pub tilt_rad: f64,
+    /// Goal heading from `+x` towards `+y`, rad.
+    pub heading_rad: f64,
+    pub lookahead_m: f64,
+    pub attitude_stiffness_n_m_per_rad: f64,
+    pub attitude_damping_n_m_s_per_rad: f64,
+    pub attitude_max_torque_n_m: f64,
+    pub dt_rest_s: f64,
+    pub settle_max_s: f64,
+    pub topple_tilt_rad: f64,
+}
+
+impl TraverseInputs {
+    fn of(t: &Traverse, precompression_m: f64, tilt_deg: f64) -> Self {
+        TraverseInputs {
+            hops: t.hops,
+            max_distance_m: t.max_distance_m,
+            rearm_time_s: t.rearm_time_s,
+            drive_stiffness_n_per_m: t.drive_stiffness_n_per_m,
+            precompression_m,
+            tilt_rad: tilt_deg.to_radians(),
+            heading_rad: t.heading_deg.to_radians(),
+            lookahead_m: t.lookahead_m,
+            attitude_stiffness_n_m_per_rad: t.attitude_stiffness_n_m_per_rad,
+            attitude_damping_n_m_s_per_rad: t.attitude_damping_n_m_s_per_rad,
+            attitude_max_torque_n_m: t.attitude_max_torque_n_m,
+            dt_rest_s: t.dt_rest_s,
+            settle_max_s: t.settle_max_s,
+            topple_tilt_rad: t.topple_tilt_deg.to_radians(),
+        }
+    }
 }
 
 impl PhysicsInputs {
@@ -138,7 +184,21 @@ impl PhysicsInputs {
             },
             motion: sc.motion.clone(),
             recoverable_fraction: sc.medium.recoverable_fraction,
+            traverse: match (&sc.traverse, &sc.hopper) {
+                (Some(t), Some(h)) => {
+                    Some(TraverseInputs::of(t, h.precompression_m, h.launch_tilt_deg))
+                }
+                _ => None,
+            },
         })
+    }
+}
+
+impl PhysicsInputs {
+    /// Height of the sand's surface above the point `(x, y)`, m: the one place that says where
+    /// the surface is (a flat bed at `medium.surface_z_m` today).
+    pub fn surface_z_at(&self, _xy_m: [f64; 2]) -> f64 {
+        self.surface_z_m
     }
 }
 

@@ -2,6 +2,7 @@
 //! `sandhopper-viz` implements [`Recorder`] for Rerun.
 
 use crate::history::HistoryRow;
+pub use crate::run::traverse::HopRecord;
 use sandhopper_rft::kernel::FacetLoad;
 
 /// A body as drawn: its mesh once.
@@ -46,6 +47,16 @@ pub trait Recorder {
     fn begin(&mut self, surface_z_m: f64, bodies: &[BodyInfo]);
     /// Called for every logged snapshot.
     fn snapshot(&mut self, snapshot: &Snapshot<'_>);
+    /// Called when a traverse's hop has come to rest, with its record (launch, landing spot,
+    /// trajectory ends); the trajectory itself is the snapshots' centres of mass.
+    fn hop(&mut self, _hop: &HopRecord) {}
     /// Called once at the end (also after a failed run).
     fn end(&mut self) {}
+}
+
+/// Receives a traverse's progress (for a progress bar): the hop number (from 1), the number of
+/// hops asked for, the phase entered (`hop`, `settling`, `re-arm`, or `done`) and the hop just
+/// recorded, if one was.
+pub trait Progress {
+    fn phase(&mut self, hop: usize, of: usize, phase: &str, recorded: Option<&HopRecord>);
 }

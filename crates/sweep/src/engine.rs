@@ -108,6 +108,8 @@ pub fn metrics_of_hop(r: &HopResult) -> Metrics {
         energy_lock_loss_j: Some(e.lock_loss_j),
         energy_residual_j: Some(e.residual_j),
         mean_drag_force_n: None,
+        total_distance_m: None,
+        cost_of_transport: None,
         complete: true,
         stop_reason: match r.end {
             EndReason::Apex => "apex".into(),

@@ -321,12 +321,14 @@ mod tests {
         assert_eq!(
             r.to_json_line(),
             "{\"case\":3,\"failure\":null,\"metrics\":{\"apex_time_s\":\"20\",\
-             \"body_tilt_at_apex_deg\":null,\"complete\":true,\"energy_damper_j\":null,\
+             \"body_tilt_at_apex_deg\":null,\"complete\":true,\"cost_of_transport\":null,\
+             \"energy_damper_j\":null,\
              \"energy_kinetic_j\":null,\"energy_lock_loss_j\":null,\"energy_potential_j\":null,\
              \"energy_residual_j\":null,\"energy_sand_work_j\":null,\"energy_spring_j\":null,\
              \"energy_spring_now_j\":null,\"horizontal_displacement_m\":\"0.0000001\",\
              \"max_body_rise_m\":\"0.30000000000000004\",\"max_sinkage_m\":\"NaN\",\
-             \"mean_drag_force_n\":null,\"release_time_s\":null,\"stop_reason\":\"apex\"},\
+             \"mean_drag_force_n\":null,\"release_time_s\":null,\"stop_reason\":\"apex\",\
+             \"total_distance_m\":null},\
              \"values\":[\"20\",\"[4,3]\"]}"
         );
         let f = row(1).to_json_line();

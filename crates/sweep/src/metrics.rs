@@ -12,6 +12,8 @@
 //! | `body_tilt_at_apex_deg` | deg | body axis from the vertical at the apex | none (1-D model) |
 //! | `energy_*_j` | J | the run's energy books (`crates/sim/src/run.rs`) | the model's books (`spring_now` is its `spring_end`) |
 //! | `mean_drag_force_n` | N | prescribed motion only: mean force against the motion | none |
+//! | `total_distance_m` | m | `[traverse]` only: the body's horizontal travel from its start | none |
+//! | `cost_of_transport` | - | `[traverse]` only: energy put in over `m g total_distance_m` | none |
 //! | `complete` | | the run finished without error | the model finished |
 //! | `stop_reason` | | why it stopped (`apex`, `t_max_s reached`, `error: ...`) | same |
 
@@ -45,6 +47,8 @@ pub struct Metrics {
     pub energy_lock_loss_j: Option<f64>,
     pub energy_residual_j: Option<f64>,
     pub mean_drag_force_n: Option<f64>,
+    pub total_distance_m: Option<f64>,
+    pub cost_of_transport: Option<f64>,
     pub complete: bool,
     pub stop_reason: String,
 }
@@ -69,6 +73,8 @@ impl Metrics {
             energy_lock_loss_j: Some(e.lock_loss_j),
             energy_residual_j: Some(e.residual_j),
             mean_drag_force_n: s.mean_drag_force_n,
+            total_distance_m: s.traverse.as_ref().map(|t| t.total_distance_m),
+            cost_of_transport: s.traverse.as_ref().and_then(|t| t.cost_of_transport),
             complete: s.complete && !failed,
             stop_reason: s.stop_reason.to_string(),
         }
@@ -213,10 +219,12 @@ mod tests {
     #[test]
     fn names_are_the_fields_in_order() {
         let n = Metrics::names();
-        assert_eq!(n.len(), 17);
+        assert_eq!(n.len(), 19);
         assert_eq!(n[0], "max_body_rise_m");
         assert_eq!(n[14], "mean_drag_force_n");
-        assert_eq!(&n[15..], ["complete", "stop_reason"]);
+        assert_eq!(&n[15..17], ["total_distance_m", "cost_of_transport"]);
+        assert_eq!(&n[17..], ["complete", "stop_reason"]);
+        assert!(Metrics::is_numeric("total_distance_m"));
         assert!(Metrics::is_numeric("apex_time_s"));
         assert!(!Metrics::is_numeric("stop_reason"));
         assert!(!Metrics::is_numeric("complete"));
@@ -236,8 +244,8 @@ mod tests {
         assert!(matches!(c[0].1, Cell::Number(x) if x.is_nan()));
         assert_eq!(c[1].1, Cell::Number(0.25));
         assert_eq!(c[2].1, Cell::Missing);
-        assert_eq!(c[15].1, Cell::Bool(true));
-        assert_eq!(c[16].1, Cell::Text("apex".into()));
+        assert_eq!(c[17].1, Cell::Bool(true));
+        assert_eq!(c[18].1, Cell::Text("apex".into()));
         assert_eq!(m.get("apex_time_s"), Some(0.25));
         assert_eq!(m.get("release_time_s"), None);
         assert_eq!(m.get("stop_reason"), None);

@@ -59,6 +59,9 @@ pub struct Scene {
     /// Prescribed motion of the stepper (drag tests).
     #[serde(default)]
     pub motion: Option<Motion>,
+    /// Hop after hop (needs `[hopper]`): settle, re-arm, lean, hop again.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub traverse: Option<Traverse>,
     #[serde(default)]
     pub solver: Solver,
     #[serde(default)]
@@ -76,6 +79,7 @@ pub const SECTIONS: &[SectionSpec] = &[
     Stepper::SPEC,
     Hopper::SPEC,
     Motion::SPEC,
+    Traverse::SPEC,
     Solver::SPEC,
     Stop::SPEC,
     Output::SPEC,
@@ -364,6 +368,88 @@ section! {
             unit: "-",
             allowed: Allowed::Choice(&["vertical", "free"]),
             meaning: "`vertical`: both bodies translate along `z` only, no rotation (the paper's 1-D model; needs tilt 0); `free`: six degrees of freedom",
+        }
+    }
+}
+
+section! {
+    default:
+    /// Hop after hop: after each landing the hopper settles (`stop.settle_speed_m_per_s`), a
+    /// drive compresses the spring back to `hopper.precompression_m` over `rearm_time_s`, the
+    /// drive lets go; in flight an attitude actuator leans the axis by `hopper.launch_tilt_deg`
+    /// towards the azimuth the heading controller picked.
+    pub struct Traverse in "traverse" {
+        /// Number of hops (the first is the scene's precompressed launch).
+        pub hops: usize = 5 {
+            unit: "-",
+            allowed: Allowed::Whole { min: 1, max: 1000 },
+            meaning: "hops to make, the first from the scene's precompressed start; fewer if the distance is reached, the hopper is stuck or it topples",
+        }
+        /// Stop once the body's horizontal travel from its start reaches this, m.
+        pub max_distance_m: Option<f64> = none {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "stop after the hop whose landing takes the body's centre of mass this far (horizontally) from its start; unset: no limit",
+        }
+        /// Time over which the drive compresses the spring back to its precompression, s.
+        pub rearm_time_s: f64 = 0.2 {
+            unit: "s",
+            allowed: Allowed::Number(Bounds::within(1e-3, 100.0)),
+            meaning: "time over which the re-arm drive (a position servo between stepper and body, along the axis) compresses the spring from natural length back to `hopper.precompression_m`, at constant speed; then it lets go",
+        }
+        /// Stiffness of the re-arm drive's position servo, N/m.
+        pub drive_stiffness_n_per_m: f64 = 1e6 {
+            unit: "N/m",
+            allowed: Allowed::Number(Bounds::within(1.0, 1e9)),
+            meaning: "stiffness of the re-arm drive's servo (implicit, critically damped with the reduced mass); it lags its target by the spring force over this",
+        }
+        /// Goal heading of the traverse, deg from `+x` towards `+y`.
+        pub heading_deg: f64 = 0.0 {
+            unit: "deg",
+            allowed: Allowed::Number(Bounds::within(-360.0, 360.0)),
+            meaning: "goal heading from `+x` towards `+y`: the controller keeps the hopper on the line through its start along this heading",
+        }
+        /// Look-ahead distance of the heading controller (pure pursuit), m.
+        pub lookahead_m: f64 = 0.3 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "the controller leans each hop towards the point this far ahead along the goal line from the hopper's foot on it (pure pursuit): drift off the line is steered back",
+        }
+        /// Stiffness of the attitude actuator's PD law, N m/rad.
+        pub attitude_stiffness_n_m_per_rad: f64 = 0.5 {
+            unit: "N m/rad",
+            allowed: Allowed::Number(Bounds::within(0.0, 1e3)),
+            meaning: "attitude actuator (a torque on the body, e.g. a reaction wheel, on in flight): torque `kp (a x a*) - kd omega`, `a` the body axis, `a*` the commanded lean",
+        }
+        /// Damping of the attitude actuator's PD law, N m s/rad.
+        pub attitude_damping_n_m_s_per_rad: f64 = 0.02 {
+            unit: "N m s/rad",
+            allowed: Allowed::Number(Bounds::within(0.0, 1e3)),
+            meaning: "attitude actuator's damping `kd` on the body's angular velocity",
+        }
+        /// Largest torque of the attitude actuator, N m.
+        pub attitude_max_torque_n_m: f64 = 0.1 {
+            unit: "N m",
+            allowed: Allowed::Number(Bounds::within(0.0, 1e3)),
+            meaning: "the attitude actuator's torque is clipped to this magnitude (0: no actuator, the axis stays where landing left it)",
+        }
+        /// Step while the hopper re-arms at rest in the sand, s.
+        pub dt_rest_s: f64 = 1e-4 {
+            unit: "s",
+            allowed: Allowed::Number(Bounds::within(1e-8, 1e-2)),
+            meaning: "step while the hopper re-arms at rest in the sand; the sand, spring and drive are implicit motors there (BENCHMARKS.md, the convergence table)",
+        }
+        /// Longest wait for the hopper to settle after a landing, s.
+        pub settle_max_s: f64 = 0.15 {
+            unit: "s",
+            allowed: Allowed::Number(Bounds::within(0.0, 100.0)),
+            meaning: "after a landing the hopper re-arms once at rest (`stop.settle_speed_m_per_s` for 50 ms) or after this long, whichever comes first",
+        }
+        /// Tilt of the body axis from the vertical beyond which the hopper has toppled, deg.
+        pub topple_tilt_deg: f64 = 60.0 {
+            unit: "deg",
+            allowed: Allowed::Number(Bounds::within(1.0, 180.0)),
+            meaning: "the traverse stops (`toppled`) when the body's axis leans further than this from the vertical",
         }
     }
 }

@@ -27,6 +27,10 @@ fn keys_of_match_the_structs_and_have_allowed_text() {
         velocity_m_per_s: [0.0; 3],
         average_from_s: 0.0,
     });
+    ls.scene.traverse = Some(Traverse {
+        max_distance_m: Some(1.0),
+        ..Traverse::default()
+    });
     let v = toml::Value::try_from(&ls.scene).unwrap();
     let t = v.as_table().unwrap();
     let mut sections: Vec<&str> = t.keys().map(String::as_str).collect();
@@ -206,6 +210,10 @@ fn declared_kinds_fit_the_fields_and_defaults_are_allowed() {
     sc.motion = Some(Motion {
         velocity_m_per_s: [0.0; 3],
         average_from_s: 0.0,
+    });
+    sc.traverse = Some(Traverse {
+        max_distance_m: Some(1.0),
+        ..Traverse::default()
     });
     let t = toml::Value::try_from(&sc).unwrap();
     for s in SECTIONS {

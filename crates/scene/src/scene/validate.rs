@@ -86,6 +86,25 @@ impl Scene {
         if let Some(mo) = &self.motion {
             mo.check_keys(path)?;
         }
+        if let Some(tr) = &self.traverse {
+            tr.check_keys(path)?;
+            if self.hopper.is_none() {
+                return Err(err(
+                    "traverse",
+                    "(present)".into(),
+                    "a [traverse] only with a [hopper] (and [body]): it re-arms the hopper's spring",
+                ));
+            }
+            if self.stop.at != super::StopAt::Settle {
+                return Err(err(
+                    "stop.at",
+                    toml::Value::try_from(self.stop.at)
+                        .map(|v| v.to_string())
+                        .unwrap_or_default(),
+                    "\"settle\" with [traverse]: the traverse ends when its last hop has settled",
+                ));
+            }
+        }
         self.solver.check_keys(path)?;
         self.stop.check_keys(path)?;
         self.output.check_keys(path)?;

@@ -70,6 +70,10 @@ impl Books {
             spring_prev: spring_state(w).map(|ss| (ss.rel_velocity_m_per_s, spring_energy_j(w))),
             elastoplastic: w.inputs.recoverable_fraction > 0.0 && w.inputs.law.is_resistive(),
         };
+        if w.inputs.traverse.is_some() {
+            b.now.actuator_in_j = Some(0.0);
+            b.now.actuator_absorbed_j = Some(0.0);
+        }
         if b.elastoplastic {
             b.now.sand_stored_j = Some(0.0);
             b.now.sand_returned_j = Some(0.0);
@@ -136,6 +140,27 @@ impl Books {
             }
             self.spring_prev = Some((v1, e1));
         }
+    }
+
+    /// Book the work `w_j` an actuator did on the bodies over the last step (positive: energy
+    /// put in; negative: taken back).
+    pub fn book_actuator(&mut self, w_j: f64) {
+        let a = self.now.actuator_in_j.get_or_insert(0.0);
+        if w_j > 0.0 {
+            *a += w_j;
+        }
+        let b = self.now.actuator_absorbed_j.get_or_insert(0.0);
+        if w_j < 0.0 {
+            *b -= w_j;
+        }
+    }
+
+    /// The spring was unlocked (a re-arm): its flows are booked from now on, and the energy it
+    /// holds at once (`ks x^2 / 2` of the lock's overshoot, booked lost at the lock) is put in.
+    pub fn spring_unlocked(&mut self, w: &SimWorld) {
+        let e = spring_energy_j(w);
+        self.spring_prev = spring_state(w).map(|ss| (ss.rel_velocity_m_per_s, e));
+        self.book_actuator(e);
     }
 
     /// Book energy lost at the lock, J.

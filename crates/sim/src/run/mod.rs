@@ -17,27 +17,34 @@
 //! | 10 | track | [`track`] | state, loads | rise, apex, landing, settling, drag |
 //! | 11 | guard | [`stop::guard`] | state, books | an error for the next check |
 //!
+//! With `[traverse]` ([`traverse`]) the hop cycle runs beside them: the rest step at 1 while
+//! the hopper is at rest, its own end at 3, the attitude torque and the re-arm drive's target
+//! after 4, their work booked at 7, no lock watch while re-arming at 8, the cycle after 10.
+//!
 //! The scene is resolved once ([`crate::inputs::PhysicsInputs`], held by the world): stages
 //! read SI values and radians, never the scene's degrees. [`summary`] turns the final state into
 //! the [`Summary`].
 
+pub mod attitude;
 pub mod books;
 pub mod lock;
+pub mod rearm;
 pub mod sample;
 pub mod sand;
 pub mod step_size;
 pub mod stop;
 pub mod summary;
 pub mod track;
+pub mod traverse;
 
 pub use crate::energy::EnergyBooks;
 pub use crate::history::HistoryRow;
 pub use crate::world::com_of;
-pub use summary::{StopReason, Summary};
+pub use summary::{StopReason, Summary, TraverseSummary};
 
 use crate::SimError;
 use crate::coupling::{Coupling, SandLoad, lowest_z};
-use crate::recorder::{BodyInfo, Recorder};
+use crate::recorder::{BodyInfo, Progress, Recorder};
 use crate::world::{self, SimWorld};
 use books::Books;
 use sample::Sampler;
@@ -45,6 +52,7 @@ use sandhopper_scene::scene::LoadedScene;
 use std::ops::ControlFlow;
 use summary::RunLabel;
 use track::Tracker;
+use traverse::{Phase, Traverse};
 
 /// A run's result; with `error`, the summary and history stop where the run went wrong.
 #[derive(Debug)]
@@ -61,6 +69,8 @@ pub struct RunOptions<'a> {
     /// Snapshot interval near the sand and in flight, s.
     pub frame_dt_contact_s: f64,
     pub frame_dt_flight_s: f64,
+    /// A traverse's progress (phases and hops).
+    pub progress: Option<&'a mut dyn Progress>,
 }
 
 impl std::fmt::Debug for RunOptions<'_> {
@@ -79,6 +89,7 @@ impl Default for RunOptions<'_> {
             recorder: None,
             frame_dt_contact_s: 5e-4,
             frame_dt_flight_s: 1e-2,
+            progress: None,
         }
     }
 }
@@ -118,10 +129,15 @@ pub fn run_built(
         });
     };
     let reason = loop {
-        if let ControlFlow::Break(reason) = run.advance(opts.recorder.as_deref_mut()) {
+        if let ControlFlow::Break(reason) =
+            run.advance_with(opts.recorder.as_deref_mut(), opts.progress.as_deref_mut())
+        {
             break reason;
         }
     };
+    if let (Some(p), Some(tr)) = (opts.progress.as_deref_mut(), &run.traverse) {
+        p.phase(tr.hops.len(), tr.cfg.hops, "done", tr.hops.last());
+    }
     if let Some(r) = opts.recorder.as_deref_mut() {
         r.end();
     }
@@ -150,6 +166,8 @@ pub struct Run {
     error: Option<SimError>,
     /// Watches the spring for its lock.
     lock: lock::LockWatch,
+    /// Hop after hop (`[traverse]`).
+    pub traverse: Option<Traverse>,
 }
 
 impl Run {
@@ -175,6 +193,10 @@ impl Run {
         let tracker = Tracker::start(&w, depth0)?;
         let books = Books::open(&w);
         let lock = lock::LockWatch::new(&w);
+        let traverse = match w.inputs.traverse {
+            Some(_) => Some(Traverse::start(&w, &books)?),
+            None => None,
+        };
         if let Some(r) = opts.recorder.as_deref_mut() {
             let infos: Vec<BodyInfo> = w
                 .bodies
@@ -202,6 +224,7 @@ impl Run {
             loads,
             error: None,
             lock,
+            traverse,
         })
     }
 
@@ -211,8 +234,20 @@ impl Run {
         &mut self,
         recorder: Option<&mut (dyn Recorder + '_)>,
     ) -> ControlFlow<StopReason> {
-        // 1. Choose the step.
-        let choice = step_size::choose(&self.w);
+        self.advance_with(recorder, None)
+    }
+
+    /// [`Run::advance`], telling `progress` a traverse's phases.
+    pub fn advance_with(
+        &mut self,
+        mut recorder: Option<&mut (dyn Recorder + '_)>,
+        progress: Option<&mut (dyn Progress + '_)>,
+    ) -> ControlFlow<StopReason> {
+        // 1. Choose the step (the rest step while a traverse's hopper rests in the sand).
+        let mut choice = step_size::choose(&self.w);
+        if let Some(tr) = self.traverse.as_ref().filter(|t| t.resting()) {
+            choice.dt_s = tr.cfg.dt_rest_s;
+        }
         // 2. Sample.
         let drawn = self.sampler.sample(
             &self.w,
@@ -220,14 +255,28 @@ impl Run {
             choice,
             &self.loads,
             &self.books.now,
-            recorder,
+            recorder.as_deref_mut(),
         );
         // 3. Check stop (the guard's verdict first).
         if self.error.is_some() {
             return ControlFlow::Break(StopReason::NumericalError);
         }
-        if let Some(reason) = stop::check(&self.w.inputs.stop, self.clock.t_s, &self.tracker) {
-            return ControlFlow::Break(reason);
+        match &self.traverse {
+            Some(tr) => {
+                if let Some(reason) = tr.end {
+                    return ControlFlow::Break(reason);
+                }
+                if self.clock.t_s >= self.w.inputs.stop.t_max_s - 1e-12 {
+                    return ControlFlow::Break(StopReason::TimeLimit);
+                }
+            }
+            None => {
+                if let Some(reason) =
+                    stop::check(&self.w.inputs.stop, self.clock.t_s, &self.tracker)
+                {
+                    return ControlFlow::Break(reason);
+                }
+            }
         }
         // 4.-6. Apply the sand, step rapier, read the sand.
         let dt = choice.dt_s;
@@ -236,16 +285,26 @@ impl Run {
             &mut self.w,
             drawn.then_some(&mut self.sampler.facet_loads),
         );
+        if let Some(tr) = &mut self.traverse {
+            tr.before_step(&mut self.w, &self.loads, self.clock.t_s, dt);
+        }
         sand::step_rapier(&mut self.w, dt);
         self.clock.t_s += dt;
         self.clock.step += 1;
         self.loads = sand::read(&mut self.coupling, &self.w, dt);
         // 7. Book the flows.
         self.books.book_flows(&self.w, &self.loads);
-        // 8. Decide the lock.
-        if let Some(ev) = self.lock.decide(&mut self.w, self.clock.t_s, dt) {
+        if let Some(tr) = &self.traverse {
+            tr.book(&self.w, &mut self.books, dt);
+        }
+        // 8. Decide the lock (not while a re-arm compresses the spring).
+        let rearming = self
+            .traverse
+            .as_ref()
+            .is_some_and(|t| matches!(t.phase, Phase::Rearm(_)));
+        if !rearming && let Some(ev) = self.lock.decide(&mut self.w, self.clock.t_s, dt) {
             self.books.book_lock_loss(ev.loss_j);
-            self.tracker.release_time_s = Some(ev.t_s);
+            self.tracker.release_time_s.get_or_insert(ev.t_s);
         }
         // 9. Book the state.
         self.books.book_state(&self.w);
@@ -259,6 +318,26 @@ impl Run {
         {
             return ControlFlow::Break(StopReason::BodiesMissing);
         }
+        if let Some(tr) = &mut self.traverse {
+            let Some(entered) = tr.observe(&mut self.w, &mut self.books, t, &self.loads, settle)
+            else {
+                return ControlFlow::Break(StopReason::BodiesMissing);
+            };
+            if let Some(phase) = entered {
+                if matches!(phase, Phase::Hop) {
+                    self.lock = lock::LockWatch::new(&self.w);
+                }
+                let recorded = matches!(phase, Phase::Rearm(_))
+                    .then(|| tr.hops.last())
+                    .flatten();
+                if let (Some(r), Some(h)) = (recorder, recorded) {
+                    r.hop(h);
+                }
+                if let Some(p) = progress {
+                    p.phase(tr.hops.len() + 1, tr.cfg.hops, phase.name(), recorded);
+                }
+            }
+        }
         // 11. Guard (the lock is realised in its own step, so the books close at once).
         self.error = stop::guard(&self.w, t, &self.books.now, self.books.scale_j, &self.loads);
         ControlFlow::Continue(())
@@ -267,7 +346,7 @@ impl Run {
     /// The result of a run that stopped for `reason`.
     pub fn finish(self, label: &RunLabel<'_>, reason: StopReason) -> RunResult {
         let complete = self.error.is_none() && reason != StopReason::BodiesMissing;
-        let summary = summary::summarize(
+        let mut summary = summary::summarize(
             label,
             &self.w,
             &self.tracker,
@@ -275,6 +354,17 @@ impl Run {
             (reason, complete),
             (self.clock.t_s, self.clock.step),
         );
+        if let Some(tr) = &self.traverse {
+            let d = tr.travelled_m(&self.w);
+            let m: f64 = self.w.bodies.iter().map(|b| b.mass_kg).sum();
+            let mgd = m * self.w.inputs.gravity_m_per_s2 * d;
+            summary.traverse = Some(TraverseSummary {
+                hops: tr.hops.clone(),
+                total_distance_m: d,
+                cost_of_transport: (mgd > 0.0).then(|| self.books.now.energy_in_j() / mgd),
+                stuck: tr.stuck,
+            });
+        }
         RunResult {
             summary,
             history: self.sampler.history,

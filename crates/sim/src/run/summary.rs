@@ -1,6 +1,7 @@
 //! The summary of a run (`summary.json`), and why it stopped.
 
 use super::track::Tracker;
+use super::traverse::HopRecord;
 use crate::energy::EnergyBooks;
 use crate::world::{SimWorld, a3, com_of, v3};
 use rapier3d_f64::glamx::DVec3;
@@ -21,6 +22,14 @@ pub enum StopReason {
     NumericalError,
     /// The world lacks the scene's bodies (a bug): `"bodies missing from the world"`.
     BodiesMissing,
+    /// A traverse made its `traverse.hops` hops: `"hops done"`.
+    HopsDone,
+    /// A traverse reached `traverse.max_distance_m`: `"distance reached"`.
+    DistanceReached,
+    /// A traverse's hop came to rest without leaving the sand: `"stuck"`.
+    Stuck,
+    /// The body's axis leaned beyond `traverse.topple_tilt_deg`: `"toppled"`.
+    Toppled,
 }
 
 impl StopReason {
@@ -32,6 +41,10 @@ impl StopReason {
             StopReason::Settled => "settled",
             StopReason::NumericalError => "numerical error",
             StopReason::BodiesMissing => "bodies missing from the world",
+            StopReason::HopsDone => "hops done",
+            StopReason::DistanceReached => "distance reached",
+            StopReason::Stuck => "stuck",
+            StopReason::Toppled => "toppled",
         }
     }
 }
@@ -78,6 +91,22 @@ pub struct Summary {
     pub end_time_s: f64,
     pub steps: u64,
     pub notes: Vec<String>,
+    /// Hop after hop only (`[traverse]`): the hops and what they add up to.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub traverse: Option<TraverseSummary>,
+}
+
+/// What a traverse reports (keys of `summary.json` beside the single hop's).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TraverseSummary {
+    /// Per hop (see [`super::traverse`]).
+    pub hops: Vec<HopRecord>,
+    /// Horizontal distance of the body's centre of mass from its start at the end, m.
+    pub total_distance_m: f64,
+    /// Energy put in over `m g total_distance_m` (m: body and stepper); none without travel.
+    pub cost_of_transport: Option<f64>,
+    /// A hop came to rest without leaving the sand.
+    pub stuck: bool,
 }
 
 impl Summary {
@@ -102,6 +131,7 @@ impl Summary {
             end_time_s: 0.0,
             steps: 0,
             notes: notes.to_vec(),
+            traverse: None,
         }
     }
 }
@@ -169,6 +199,7 @@ pub fn summarize(
         end_time_s: end.0,
         steps: end.1,
         notes: label.notes.to_vec(),
+        traverse: None,
     }
 }
 
@@ -186,6 +217,10 @@ mod tests {
             (StopReason::Settled, "settled"),
             (StopReason::NumericalError, "numerical error"),
             (StopReason::BodiesMissing, "bodies missing from the world"),
+            (StopReason::HopsDone, "hops done"),
+            (StopReason::DistanceReached, "distance reached"),
+            (StopReason::Stuck, "stuck"),
+            (StopReason::Toppled, "toppled"),
         ] {
             assert_eq!(serde_json::to_string(&r).expect("json"), format!("\"{t}\""));
             assert_eq!(r.to_string(), t);

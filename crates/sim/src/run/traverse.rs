@@ -1,0 +1,370 @@
+//! Hop after hop (`[traverse]`): the hop cycle, its records and when the traverse ends.
+//!
+//! A hop runs from its launch (t = 0 for the first, precompressed by the scene; the drive's
+//! release for the others) through the lock, the flight and the landing, to rest in the sand:
+//!
+//! | phase | from | to |
+//! |---|---|---|
+//! | `hop` | launch | the first touch of the sand after the hopper left it |
+//! | `settling` | touchdown | at rest (`stop.settle_speed_m_per_s` for 50 ms) or `settle_max_s` later |
+//! | `rearm` | settled (the hop is recorded, the next lean chosen) | `rearm_time_s` later: the drive lets go, the next hop's launch |
+//!
+//! In flight (spring locked, no body in the sand) the attitude actuator ([`super::attitude`])
+//! turns the hopper to the commanded lean, which it lands with and launches the next hop along;
+//! the heading controller picks the lean when a hop has settled, so a correction acts one hop
+//! later. On the sand the actuator is off: turning a buried plate takes the sand's resistance
+//! to rotation (of order 1 N m for the paper's plate 1 cm deep, `zeta` 2 N/cm^3 times depth
+//! times `w h^2 / 4`), beyond a small reaction wheel, and the explicit torque against the
+//! implicit holding made the resting hopper creep (measured: the books drifted by 3 % of the
+//! energy put in over 10 hops). The re-arm drive is [`super::rearm`].
+//!
+//! The traverse ends (the stop reason) when `hops` hops have settled (`hops done`), when a
+//! settled hop took the body `max_distance_m` from its start (`distance reached`), when a hop
+//! came to rest without leaving the sand, or stayed in it `settle_max_s` after its lock
+//! (`stuck`), or when the body's axis leaned beyond
+//! `topple_tilt_deg` (`toppled`, at once, in any phase).
+//!
+//! While the hopper re-arms, at rest in the sand, the step is `traverse.dt_rest_s`: there the
+//! sand's resistance, the spring-damper and the drive are implicit motors (stable at any step),
+//! the attitude actuator is off, and the motion is the drive's slow stroke (0.19 m/s for 37 mm
+//! in 0.2 s); the convergence against the step is in BENCHMARKS.md. Settling stays at the
+//! contact step: a free hopper resting on the sand in this coupling is not quite at rest (it
+//! creeps, with speed spikes of ~0.02 m/s, and the books drift by ~1e-2 J per second of it;
+//! at 1e-4 s they drifted ten times faster), so settling is cut at `settle_max_s`.
+//!
+//! | record | unit | meaning |
+//! |---|---|---|
+//! | `rise_m` | m | highest body centre of mass in the hop minus at its launch |
+//! | `distance_m` | m | horizontal distance of the body's centre of mass from launch to touchdown |
+//! | `max_sinkage_m` | m | deepest the stepper's lowest point went below the surface in the hop (launch to rest) |
+//! | `flight_time_s` | s | from leaving the sand (no body in it, spring locked) to touchdown |
+//! | `energy_in_j` | J | energy put in for the hop: the spring's at t = 0 for the first, the drive's for the others, plus the attitude actuator's positive work (from the re-arm before it to its rest) |
+
+use super::attitude::{Attitude, leaning_axis, pursuit_azimuth};
+use super::books::Books;
+use super::rearm::Rearm;
+use super::stop::SETTLE_TIME_S;
+use super::summary::StopReason;
+use crate::coupling::SandLoad;
+use crate::inputs::TraverseInputs;
+use crate::world::{SimWorld, a3};
+use rapier3d_f64::glamx::DVec3;
+use serde::Serialize;
+
+/// One hop of a traverse (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HopRecord {
+    pub rise_m: f64,
+    pub distance_m: f64,
+    pub max_sinkage_m: f64,
+    pub flight_time_s: f64,
+    pub energy_in_j: f64,
+    /// The body's centre of mass at launch and at touchdown, m (world).
+    pub launch_m: [f64; 3],
+    pub landing_m: [f64; 3],
+    /// The stepper's centre of mass at touchdown, on the surface below it, m (the footprint).
+    pub landing_spot_m: [f64; 3],
+    pub launch_time_s: f64,
+    pub landing_time_s: Option<f64>,
+}
+
+/// The phase of the hop cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Phase {
+    Hop,
+    Settling { since_s: f64 },
+    Rearm(Rearm),
+}
+
+impl Phase {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Phase::Hop => "hop",
+            Phase::Settling { .. } => "settling",
+            Phase::Rearm(_) => "re-arm",
+        }
+    }
+}
+
+/// The hop in progress.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Current {
+    launch_t_s: f64,
+    launch_m: DVec3,
+    max_z_m: f64,
+    max_sinkage_m: f64,
+    left_sand_s: Option<f64>,
+    /// When the spring locked in this hop, s.
+    locked_s: Option<f64>,
+    landing: Option<(f64, DVec3, DVec3)>,
+    /// Actuator work booked in so far when the hop's energy count began, J.
+    actuator_in0_j: f64,
+    /// Energy put in for the hop besides the actuators' (the first hop's spring), J.
+    extra_in_j: f64,
+    moved: bool,
+}
+
+/// A traverse in progress.
+#[derive(Debug, Clone)]
+pub struct Traverse {
+    pub cfg: TraverseInputs,
+    pub phase: Phase,
+    pub attitude: Attitude,
+    pub hops: Vec<HopRecord>,
+    cur: Current,
+    start_m: DVec3,
+    rest_since_s: Option<f64>,
+    pub end: Option<StopReason>,
+    pub stuck: bool,
+}
+
+fn body_com(w: &SimWorld) -> Option<DVec3> {
+    let b = w.bodies.get(1)?;
+    w.phys
+        .bodies
+        .get(b.handle)
+        .map(|rb| rb.position() * crate::world::v3(b.local_com_m))
+}
+
+fn body_axis(w: &SimWorld) -> Option<DVec3> {
+    let b = w.bodies.get(1)?;
+    w.phys
+        .bodies
+        .get(b.handle)
+        .map(|rb| *rb.rotation() * DVec3::Z)
+}
+
+/// Fastest linear speed of the dynamic bodies, m/s.
+fn top_speed(w: &SimWorld) -> f64 {
+    w.bodies
+        .iter()
+        .filter(|b| !b.kinematic)
+        .filter_map(|b| w.phys.bodies.get(b.handle))
+        .map(|rb| rb.linvel().length())
+        .fold(0.0, f64::max)
+}
+
+impl Traverse {
+    /// Start at t = 0 with the scene's launch (`None` without a traverse or a body).
+    pub fn start(w: &SimWorld, books: &Books) -> Option<Traverse> {
+        let cfg = w.inputs.traverse?;
+        let com = body_com(w)?;
+        let axis = body_axis(w)?;
+        Some(Traverse {
+            cfg,
+            phase: Phase::Hop,
+            attitude: Attitude::new(
+                cfg.attitude_stiffness_n_m_per_rad,
+                cfg.attitude_damping_n_m_s_per_rad,
+                cfg.attitude_max_torque_n_m,
+                axis,
+            ),
+            hops: Vec::new(),
+            cur: Current {
+                launch_t_s: 0.0,
+                launch_m: com,
+                max_z_m: com.z,
+                max_sinkage_m: f64::NEG_INFINITY,
+                left_sand_s: None,
+                locked_s: None,
+                landing: None,
+                actuator_in0_j: books.now.actuator_in_j.unwrap_or(0.0),
+                extra_in_j: books.now.spring_j,
+                moved: false,
+            },
+            start_m: com,
+            rest_since_s: None,
+            end: None,
+            stuck: false,
+        })
+    }
+
+    /// Whether the coming step is the rest step: while re-arming.
+    pub fn resting(&self) -> bool {
+        matches!(self.phase, Phase::Rearm(_))
+    }
+
+    /// Before rapier's step from `t_s` (after the sand hook set its forces, `loads` those of
+    /// the last step): the attitude torque in flight and the drive's target.
+    pub fn before_step(&mut self, w: &mut SimWorld, loads: &[SandLoad], t_s: f64, dt_s: f64) {
+        let locked = w.spring.as_ref().is_some_and(|s| s.locked);
+        let flying = matches!(self.phase, Phase::Hop) && locked && !loads.iter().any(|l| l.in_sand);
+        if flying {
+            self.attitude.apply(w);
+        } else {
+            self.attitude.idle();
+        }
+        if let Phase::Rearm(r) = &mut self.phase {
+            r.before_step(w, t_s, dt_s);
+        }
+    }
+
+    /// Book the actuators' work over the step that just ended.
+    pub fn book(&self, w: &SimWorld, books: &mut Books, dt_s: f64) {
+        books.book_actuator(self.attitude.work_j(w, dt_s));
+        if let Phase::Rearm(r) = &self.phase {
+            books.book_actuator(r.work_j(w));
+        }
+    }
+
+    /// Follow the cycle after the step that ended at `t_s`. Returns the phase it entered, if
+    /// it changed. `None` in the outer option: the bodies are gone.
+    pub fn observe(
+        &mut self,
+        w: &mut SimWorld,
+        books: &mut Books,
+        t_s: f64,
+        loads: &[SandLoad],
+        settle_speed_m_per_s: f64,
+    ) -> Option<Option<Phase>> {
+        let com = body_com(w)?;
+        let axis = body_axis(w)?;
+        if axis.z.clamp(-1.0, 1.0).acos() > self.cfg.topple_tilt_rad {
+            self.end.get_or_insert(StopReason::Toppled);
+            return Some(None);
+        }
+        let c = &mut self.cur;
+        c.max_z_m = c.max_z_m.max(com.z);
+        c.max_sinkage_m = c.max_sinkage_m.max(loads[0].depth_m);
+        let speed = top_speed(w);
+        if speed >= settle_speed_m_per_s {
+            c.moved = true;
+            self.rest_since_s = None;
+        } else if c.moved {
+            self.rest_since_s.get_or_insert(t_s);
+        }
+        let at_rest = self
+            .rest_since_s
+            .is_some_and(|s0| t_s - s0 >= SETTLE_TIME_S);
+        let in_sand = loads.iter().any(|l| l.in_sand);
+        let locked = w.spring.as_ref().is_some_and(|s| s.locked);
+        match self.phase {
+            Phase::Hop => {
+                if c.left_sand_s.is_none() && locked && !in_sand {
+                    c.left_sand_s = Some(t_s);
+                }
+                if c.left_sand_s.is_some() && in_sand {
+                    let step = w.phys.bodies.get(w.bodies[0].handle)?;
+                    let spot = step.position() * crate::world::v3(w.bodies[0].local_com_m);
+                    let spot = DVec3::new(spot.x, spot.y, w.inputs.surface_z_at([spot.x, spot.y]));
+                    c.landing = Some((t_s, com, spot));
+                    self.phase = Phase::Settling { since_s: t_s };
+                    return Some(Some(self.phase));
+                }
+                if locked {
+                    c.locked_s.get_or_insert(t_s);
+                }
+                // Locked for `settle_max_s` (a hop that leaves the sand does so within ms of
+                // its lock), or at rest, and never out of the sand: the hop failed.
+                let held = c
+                    .locked_s
+                    .is_some_and(|t0| t_s - t0 >= self.cfg.settle_max_s);
+                if c.left_sand_s.is_none() && (at_rest || held) {
+                    self.stuck = true;
+                    self.record(books);
+                    self.end = Some(StopReason::Stuck);
+                }
+                Some(None)
+            }
+            Phase::Settling { since_s } => {
+                if at_rest || t_s - since_s >= self.cfg.settle_max_s {
+                    self.record(books);
+                    if let Some(r) = self.finished(com) {
+                        self.end = Some(r);
+                        return Some(None);
+                    }
+                    let az = pursuit_azimuth(
+                        [self.start_m.x, self.start_m.y],
+                        [com.x, com.y],
+                        self.cfg.heading_rad,
+                        self.cfg.lookahead_m,
+                    );
+                    self.attitude.target_axis = leaning_axis(self.cfg.tilt_rad, az);
+                    let cfg = self.cfg;
+                    let r = Rearm::start(
+                        w,
+                        books,
+                        t_s,
+                        cfg.precompression_m,
+                        cfg.rearm_time_s,
+                        cfg.drive_stiffness_n_per_m,
+                    )?;
+                    self.phase = Phase::Rearm(r);
+                    return Some(Some(self.phase));
+                }
+                Some(None)
+            }
+            Phase::Rearm(r) => {
+                if r.done(t_s) {
+                    r.release(w);
+                    self.cur = Current {
+                        launch_t_s: t_s,
+                        launch_m: com,
+                        max_z_m: com.z,
+                        max_sinkage_m: loads[0].depth_m,
+                        left_sand_s: None,
+                        locked_s: None,
+                        landing: None,
+                        actuator_in0_j: self.cur.actuator_in0_j,
+                        extra_in_j: 0.0,
+                        moved: false,
+                    };
+                    self.rest_since_s = None;
+                    self.phase = Phase::Hop;
+                    return Some(Some(self.phase));
+                }
+                Some(None)
+            }
+        }
+    }
+
+    /// Record the hop in progress (at its rest), and start the energy count of the next.
+    fn record(&mut self, books: &Books) {
+        let c = self.cur;
+        let a_in = books.now.actuator_in_j.unwrap_or(0.0);
+        let (landing_t, landing, spot) = match c.landing {
+            Some((t, l, s)) => (Some(t), l, s),
+            None => (None, c.launch_m, c.launch_m),
+        };
+        let dx = landing - c.launch_m;
+        self.hops.push(HopRecord {
+            rise_m: c.max_z_m - c.launch_m.z,
+            distance_m: (dx.x * dx.x + dx.y * dx.y).sqrt(),
+            max_sinkage_m: c.max_sinkage_m,
+            flight_time_s: match (c.left_sand_s, landing_t) {
+                (Some(a), Some(b)) => b - a,
+                _ => 0.0,
+            },
+            energy_in_j: a_in - c.actuator_in0_j + c.extra_in_j,
+            launch_m: a3(c.launch_m),
+            landing_m: a3(landing),
+            landing_spot_m: [spot.x, spot.y, spot.z],
+            launch_time_s: c.launch_t_s,
+            landing_time_s: landing_t,
+        });
+        self.cur.actuator_in0_j = a_in;
+    }
+
+    /// Whether the traverse is over after a recorded hop, with the body at `com`.
+    fn finished(&self, com: DVec3) -> Option<StopReason> {
+        if self.hops.len() >= self.cfg.hops {
+            return Some(StopReason::HopsDone);
+        }
+        let d = com - self.start_m;
+        let travelled = (d.x * d.x + d.y * d.y).sqrt();
+        if self.cfg.max_distance_m.is_some_and(|m| travelled >= m) {
+            return Some(StopReason::DistanceReached);
+        }
+        None
+    }
+
+    /// Horizontal distance of the body's centre of mass from its start, m.
+    pub fn travelled_m(&self, w: &SimWorld) -> f64 {
+        body_com(w)
+            .map(|c| {
+                let d = c - self.start_m;
+                (d.x * d.x + d.y * d.y).sqrt()
+            })
+            .unwrap_or(0.0)
+    }
+}
