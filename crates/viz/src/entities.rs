@@ -16,7 +16,7 @@ pub(crate) const PLOT_FORCE: &str = "/plots/sand_force_n";
 pub(crate) const PLOT_ENERGY: &str = "/plots/energy_j";
 
 /// Entity names under `world/<prefix>` that are not bodies.
-pub(crate) const RESERVED: [&str; 4] = ["sand", "stress", "submerged", "trajectory"];
+pub(crate) const RESERVED: [&str; 5] = ["sand", "stress", "submerged", "trajectory", "landings"];
 
 /// A safe entity name for body `k`.
 pub(crate) fn entity_name(name: &str, k: usize) -> String {

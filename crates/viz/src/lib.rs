@@ -36,7 +36,8 @@
 //! | `W/<name>/mesh` | `Mesh3D` | static | the body's mesh in its own frame, with vertex normals |
 //! | `W/stress/<name>` | `Arrows3D` | every frame with loads; empty once when the loads stop | one arrow per loaded facet, in world coordinates: vector `force * arrow_scale_m_per_n`, its head at the facet's centre of pressure (the arrow pushes on the facet from outside), colour by stress `|F| / submerged area` on a blue-cyan-green-yellow-red ramp up to [`VizOptions::stress_colour_max_pa`] (default: the largest seen so far on that body) |
 //! | `W/submerged/<name>` | `Mesh3D` | with the arrows; `Clear` when the loads stop | the loaded facets, in world coordinates, dark wet-sand colour, lifted by 0.5 % of the body's size along their outward normal so they show over the body's mesh |
-//! | `W/trajectory/<name>` | `LineStrips3D` | when the centre of mass moved [`VizOptions::trajectory_step_m`] | the growing path of the centre of mass |
+//! | `W/trajectory/<name>` | `LineStrips3D` | when the centre of mass moved [`VizOptions::trajectory_step_m`] | the growing path of the centre of mass (a traverse's whole path) |
+//! | `W/landings` | `Points3D` | when a traverse's hop has come to rest | the landing spots so far (the stepper's centre at touchdown, on the surface) |
 //! | `plots/height_m/<prefix>/body` | `Scalars` | every frame | body centre of mass height `body_com_m[2]`, m |
 //! | `plots/stepper_m/<prefix>/depth` | `Scalars` | every frame | stepper sinkage `stepper_depth_m` (> 0 below the surface), m |
 //! | `plots/stepper_m/<prefix>/spring_deflection` | `Scalars` | every frame | `spring_deflection_m` (< 0 compressed), m |

@@ -6,11 +6,11 @@ use crate::geometry::{bounding_radius, f32x3, grid_spacing, rotate, vertex_norma
 use crate::stream::{RrdStream, Sink};
 use crate::style::{SAND, SAND_GRID, WET_SAND, body_colour, ramp};
 use rerun::{
-    Arrows3D, Clear, EntityPath, EntityPathPart, LineStrips3D, Mesh3D, Quaternion, RecordingStream,
-    Rotation3D, Scalars, SeriesLines, Transform3D, ViewCoordinates,
+    Arrows3D, Clear, EntityPath, EntityPathPart, LineStrips3D, Mesh3D, Points3D, Quaternion,
+    RecordingStream, Rotation3D, Scalars, SeriesLines, Transform3D, ViewCoordinates,
 };
 use sandhopper_rft::vec3::{add, cross, dist, norm, sub};
-use sandhopper_sim::recorder::{BodyInfo, BodyPose, Recorder, Snapshot};
+use sandhopper_sim::recorder::{BodyInfo, BodyPose, HopRecord, Recorder, Snapshot};
 
 /// What to log and how.
 #[derive(Debug, Clone, PartialEq)]
@@ -120,6 +120,8 @@ pub struct RerunRecorder {
     bodies: Vec<BodyState>,
     sand_logged: bool,
     series_logged: bool,
+    /// A traverse's landing spots so far (the stepper at touchdown, on the surface).
+    landings: Vec<[f32; 3]>,
     error: Option<VizError>,
 }
 
@@ -176,6 +178,7 @@ impl RerunRecorder {
             bodies: Vec::new(),
             sand_logged: false,
             series_logged: false,
+            landings: Vec::new(),
             error,
         }
     }
@@ -498,6 +501,18 @@ impl Recorder for RerunRecorder {
             self.log_body_frame(k, &frame.poses[k], &loads);
         }
         self.log_scalars(frame.row);
+    }
+
+    fn hop(&mut self, hop: &HopRecord) {
+        if !self.ok() || hop.landing_time_s.is_none() {
+            return;
+        }
+        self.landings.push(f32x3(hop.landing_spot_m));
+        let points = Points3D::new(self.landings.clone())
+            .with_colors([WET_SAND])
+            .with_radii([rerun::Radius::new_ui_points(6.0)]);
+        let path = self.world_path(&["landings"]);
+        self.log(&path, &points);
     }
 
     fn end(&mut self) {
