@@ -134,6 +134,20 @@ fn a_hop_that_cannot_leave_the_sand_is_stuck() {
     assert!(t.hops[0].landing_time_s.is_none());
 }
 
+/// Leaning 30 deg, the hopper lands with so much forward momentum on a foot so far behind its
+/// body that it falls over on the first landing: the traverse stops, toppled, with that hop
+/// recorded (it flew and landed) and not stuck.
+#[test]
+fn a_hopper_that_falls_over_is_reported_toppled() {
+    let s = run_flat(&["hopper.launch_tilt_deg=30", "traverse.hops=3"]);
+    let t = s.traverse.as_ref().unwrap();
+    assert_eq!(s.stop_reason, StopReason::Toppled);
+    assert!(!t.stuck);
+    assert_eq!(t.hops.len(), 1);
+    assert!(t.hops[0].flight_time_s > 0.1, "{:?}", t.hops[0]);
+    assert!(s.complete);
+}
+
 /// Traverse keys are checked like every key: out of range, or the traverse without what it
 /// needs, is refused naming the key.
 #[test]

@@ -220,6 +220,10 @@ impl Traverse {
         let com = body_com(w)?;
         let axis = body_axis(w)?;
         if axis.z.clamp(-1.0, 1.0).acos() > self.cfg.topple_tilt_rad {
+            if self.end.is_none() && !matches!(self.phase, Phase::Rearm(_)) {
+                // The hop it toppled in is recorded as far as it got.
+                self.record(books);
+            }
             self.end.get_or_insert(StopReason::Toppled);
             return Some(None);
         }
