@@ -10,6 +10,7 @@ mod cmd_paper;
 mod cmd_run;
 mod cmd_sweep;
 mod exit;
+mod hop_progress;
 mod viz_args;
 
 use clap::{Parser, Subcommand};

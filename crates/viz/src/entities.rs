@@ -20,7 +20,7 @@ pub(crate) const PLOT_MOUNT_FORCE: &str = "/plots/mount_n";
 pub(crate) const PLOT_MOUNT_MOMENT: &str = "/plots/mount_n_m";
 
 /// Entity names under `world/<prefix>` that are not bodies.
-pub(crate) const RESERVED: [&str; 4] = ["sand", "stress", "submerged", "trajectory"];
+pub(crate) const RESERVED: [&str; 5] = ["sand", "stress", "submerged", "trajectory", "landings"];
 
 /// A safe entity name for body `k`.
 pub(crate) fn entity_name(name: &str, k: usize) -> String {

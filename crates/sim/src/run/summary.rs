@@ -1,6 +1,7 @@
 //! The summary of a run (`summary.json`), and why it stopped.
 
 use super::track::Tracker;
+use super::traverse::HopRecord;
 use crate::energy::EnergyBooks;
 use crate::world::{SimWorld, a3, com_of, v3};
 use rapier3d_f64::glamx::DVec3;
@@ -25,6 +26,14 @@ pub enum StopReason {
     /// `"left the terrain"`. The run up to there is valid (a clean stop, not an error: the
     /// scene's grid was smaller than the way the hopper went).
     LeftTerrain,
+    /// A traverse made its `traverse.hops` hops: `"hops done"`.
+    HopsDone,
+    /// A traverse reached `traverse.max_distance_m`: `"distance reached"`.
+    DistanceReached,
+    /// A traverse's hop came to rest without leaving the sand: `"stuck"`.
+    Stuck,
+    /// The body's axis leaned beyond `traverse.topple_tilt_deg`: `"toppled"`.
+    Toppled,
 }
 
 impl StopReason {
@@ -37,6 +46,10 @@ impl StopReason {
             StopReason::NumericalError => "numerical error",
             StopReason::BodiesMissing => "bodies missing from the world",
             StopReason::LeftTerrain => "left the terrain",
+            StopReason::HopsDone => "hops done",
+            StopReason::DistanceReached => "distance reached",
+            StopReason::Stuck => "stuck",
+            StopReason::Toppled => "toppled",
         }
     }
 }
@@ -92,6 +105,22 @@ pub struct Summary {
     /// With `output.foot_loads`: largest mount moment magnitude (about the mount), N m.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_mount_moment_n_m: Option<f64>,
+    /// Hop after hop only (`[traverse]`): the hops and what they add up to.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub traverse: Option<TraverseSummary>,
+}
+
+/// What a traverse reports (keys of `summary.json` beside the single hop's).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TraverseSummary {
+    /// Per hop (see [`super::traverse`]).
+    pub hops: Vec<HopRecord>,
+    /// Horizontal distance of the body's centre of mass from its start at the end, m.
+    pub total_distance_m: f64,
+    /// Energy put in over `m g total_distance_m` (m: body and stepper); none without travel.
+    pub cost_of_transport: Option<f64>,
+    /// A hop came to rest without leaving the sand.
+    pub stuck: bool,
 }
 
 impl Summary {
@@ -119,6 +148,7 @@ impl Summary {
             peak_pressure_pa: None,
             peak_mount_force_n: None,
             peak_mount_moment_n_m: None,
+            traverse: None,
         }
     }
 }
@@ -189,6 +219,7 @@ pub fn summarize(
         peak_pressure_pa: None,
         peak_mount_force_n: None,
         peak_mount_moment_n_m: None,
+        traverse: None,
     }
 }
 
@@ -206,6 +237,10 @@ mod tests {
             (StopReason::Settled, "settled"),
             (StopReason::NumericalError, "numerical error"),
             (StopReason::BodiesMissing, "bodies missing from the world"),
+            (StopReason::HopsDone, "hops done"),
+            (StopReason::DistanceReached, "distance reached"),
+            (StopReason::Stuck, "stuck"),
+            (StopReason::Toppled, "toppled"),
         ] {
             assert_eq!(serde_json::to_string(&r).expect("json"), format!("\"{t}\""));
             assert_eq!(r.to_string(), t);
