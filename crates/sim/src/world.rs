@@ -518,8 +518,8 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
             let Some(rb) = phys.bodies.get(b.handle) else {
                 continue;
             };
-            if !crate::coupling::inside_extent(rb, b, &inputs.terrain) {
-                let c = crate::coupling::box_corners(rb, b);
+            if !inside_extent(rb, b, &inputs.terrain) {
+                let c = box_corners(rb, b);
                 let span = |k: usize| {
                     let v = c.iter().map(|p| p[k]);
                     let (a, z) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, z), x| {
@@ -563,4 +563,30 @@ pub fn lock_spring(phys: &mut PhysicsWorld, spring: Option<&mut Spring>, x_m: f6
         }
         s.locked = true;
     }
+}
+
+/// The eight corners of a body's bounding box in the world, m.
+pub fn box_corners(rb: &RigidBody, b: &SimBody) -> [[f64; 3]; 8] {
+    let (lo, hi) = b.facets.bounding_box();
+    let pos = rb.position();
+    std::array::from_fn(|i| {
+        let p = DVec3::new(
+            if i & 1 == 0 { lo[0] } else { hi[0] },
+            if i & 2 == 0 { lo[1] } else { hi[1] },
+            if i & 4 == 0 { lo[2] } else { hi[2] },
+        );
+        a3(pos * p)
+    })
+}
+
+/// Whether a body's bounding box is inside the terrain's horizontal extent (always, without one).
+pub fn inside_extent(
+    rb: &RigidBody,
+    b: &SimBody,
+    terrain: &sandhopper_rft::terrain::Terrain,
+) -> bool {
+    terrain.extent_m.is_none()
+        || box_corners(rb, b)
+            .iter()
+            .all(|p| terrain.contains_xy(p[0], p[1]))
 }

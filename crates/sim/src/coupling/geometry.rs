@@ -1,7 +1,7 @@
 //! Where a rapier body is, in the kernel's terms: its motion, its lowest point, and how far it
 //! is above the free surface.
 
-use crate::world::{SimBody, a3, v3};
+use crate::world::{SimBody, a3, box_corners, v3};
 use rapier3d_f64::glamx::{DMat3, DVec3};
 use rapier3d_f64::prelude::*;
 use sandhopper_rft::kernel::BodyMotion;
@@ -40,20 +40,6 @@ pub fn lowest_z_bound(rb: &RigidBody, b: &SimBody) -> f64 {
         z = z.min((pos * p).z);
     }
     z
-}
-
-/// The eight corners of a body's bounding box in the world, m.
-pub fn box_corners(rb: &RigidBody, b: &SimBody) -> [[f64; 3]; 8] {
-    let (lo, hi) = b.facets.bounding_box();
-    let pos = rb.position();
-    std::array::from_fn(|i| {
-        let p = DVec3::new(
-            if i & 1 == 0 { lo[0] } else { hi[0] },
-            if i & 2 == 0 { lo[1] } else { hi[1] },
-            if i & 4 == 0 { lo[2] } else { hi[2] },
-        );
-        a3(pos * p)
-    })
 }
 
 /// Height of a body above the surface, m (negative: in the sand), good enough to decide
@@ -110,14 +96,6 @@ pub fn deepest_vertex_depth_m(rb: &RigidBody, b: &SimBody, terrain: &Terrain) ->
         .iter()
         .map(|p| terrain.depth_m(a3(pos * v3(*p))))
         .fold(f64::NEG_INFINITY, f64::max)
-}
-
-/// Whether a body's bounding box is inside the terrain's horizontal extent (always, without one).
-pub fn inside_extent(rb: &RigidBody, b: &SimBody, terrain: &Terrain) -> bool {
-    terrain.extent_m.is_none()
-        || box_corners(rb, b)
-            .iter()
-            .all(|p| terrain.contains_xy(p[0], p[1]))
 }
 
 /// Exact lowest world `z` of the mesh vertices.

@@ -47,9 +47,9 @@ use crate::elastoplastic::Elastoplastic;
 
 mod geometry;
 use crate::world::{SAND_AXES, SimBody, SimWorld, a3, v3};
+pub use crate::world::{box_corners, inside_extent};
 pub use geometry::{
-    body_motion, box_corners, clearance_m, deepest_vertex_depth_m, inside_extent, lowest_z,
-    lowest_z_bound, within_of_surface,
+    body_motion, clearance_m, deepest_vertex_depth_m, lowest_z, lowest_z_bound, within_of_surface,
 };
 use rapier3d_f64::glamx::DVec3;
 use rapier3d_f64::prelude::*;
