@@ -156,6 +156,8 @@ pub struct PhysicsInputs {
     /// Elasto-plastic RFT's recoverable fraction `r` (0: quasi-static RFT exactly; see
     /// [`crate::elastoplastic`]).
     pub recoverable_fraction: f64,
+    /// `hopper.settle_before_fire`: the longest hold before firing, s (`None`: fire at t = 0).
+    pub settle_before_fire_max_s: Option<f64>,
     /// Hop after hop (`[traverse]`), see [`crate::run::traverse`].
     pub traverse: Option<TraverseInputs>,
 }
@@ -268,6 +270,11 @@ impl PhysicsInputs {
             },
             motion: sc.motion.clone(),
             recoverable_fraction: sc.medium.recoverable_fraction,
+            settle_before_fire_max_s: sc
+                .hopper
+                .as_ref()
+                .filter(|h| h.settle_before_fire)
+                .map(|h| h.settle_max_s),
             traverse: match (&sc.traverse, &sc.hopper) {
                 (Some(t), Some(h)) => {
                     Some(TraverseInputs::of(t, h.precompression_m, h.launch_tilt_deg))

@@ -500,6 +500,19 @@ section! {
             allowed: Allowed::Bool,
             meaning: "lock the spring at natural length (momentum conserved), as the paper",
         }
+        /// Hold the spring at its precompression while both bodies sink to rest in the sand
+        /// under their own weight, then fire.
+        pub settle_before_fire: bool = false {
+            unit: "-",
+            allowed: Allowed::Bool,
+            meaning: "before firing, hold the spring locked at its precompression until the hopper rests in the sand (`stop.settle_speed_m_per_s` for 50 ms) or `settle_max_s` passed, then release it; the rise is counted from there",
+        }
+        /// Longest hold of `settle_before_fire`, s.
+        pub settle_max_s: f64 = 1.0 {
+            unit: "s",
+            allowed: Allowed::Number(Bounds::within(0.0, 100.0)),
+            meaning: "with `settle_before_fire`: release after this long even if not at rest",
+        }
         /// Tilt of the hopper axis from the vertical at launch, deg.
         pub launch_tilt_deg: f64 = 0.0 {
             unit: "deg",

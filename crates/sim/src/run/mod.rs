@@ -22,6 +22,10 @@
 //! the hopper is at rest, its own end at 3, the attitude torque and the re-arm drive's target
 //! after 4, their work booked at 7, no lock watch while re-arming at 8, the cycle after 10.
 //!
+//! With `hopper.settle_before_fire` ([`hold`]) the spring is held at its precompression until
+//! the hopper rests in the sand: the lock watch (8) and the tracker (10) wait for the release,
+//! then restart from the settled state.
+//!
 //! The scene is resolved once ([`crate::inputs::PhysicsInputs`], held by the world): stages
 //! read SI values and radians, never the scene's degrees. [`summary`] turns the final state into
 //! the [`Summary`].
@@ -29,6 +33,7 @@
 pub mod attitude;
 pub mod books;
 pub mod drive;
+pub mod hold;
 pub mod lock;
 pub mod rearm;
 pub mod sample;
@@ -192,6 +197,8 @@ pub struct Run {
     drive: drive::Drive,
     /// Hop after hop (`[traverse]`).
     pub traverse: Option<Traverse>,
+    /// Settle before firing (`hopper.settle_before_fire`).
+    pub hold: Option<hold::Hold>,
 }
 
 impl Run {
@@ -202,7 +209,11 @@ impl Run {
 
     /// Open the books and the tracker at t = 0 and tell the recorder the bodies. `None` if the
     /// world lacks its bodies.
-    pub fn start(w: SimWorld, coupling: Coupling, opts: &mut RunOptions<'_>) -> Option<Run> {
+    pub fn start(mut w: SimWorld, coupling: Coupling, opts: &mut RunOptions<'_>) -> Option<Run> {
+        let hold = match w.inputs.settle_before_fire_max_s {
+            Some(max_s) => hold::Hold::start(&mut w, max_s),
+            None => None,
+        };
         let n = w.bodies.len();
         let mut loads = vec![SandLoad::default(); n];
         // Depth at t = 0 for the first row.
@@ -266,6 +277,7 @@ impl Run {
             foot: None,
             drive: drive::Drive::new(n),
             traverse,
+            hold,
         })
     }
 
@@ -358,7 +370,11 @@ impl Run {
             .traverse
             .as_ref()
             .is_some_and(|t| matches!(t.phase, Phase::Rearm(_)));
-        if !rearming && let Some(ev) = self.lock.decide(&mut self.w, self.clock.t_s, dt) {
+        let holding = self.hold.as_ref().is_some_and(|h| h.holding());
+        if !rearming
+            && !holding
+            && let Some(ev) = self.lock.decide(&mut self.w, self.clock.t_s, dt)
+        {
             self.books.book_lock_loss(ev.loss_j);
             self.tracker.release_time_s.get_or_insert(ev.t_s);
         }
@@ -367,14 +383,25 @@ impl Run {
         // 10. Track.
         let settle = self.w.inputs.stop.settle_speed_m_per_s;
         let (t, step) = (self.clock.t_s, self.clock.step);
-        if self
+        if holding {
+            if let Some(h) = self.hold.as_mut()
+                && h.observe(&mut self.w, t, settle)
+            {
+                let depth = Some(h.depth_m);
+                let Some(tracker) = Tracker::start(&self.w, depth) else {
+                    return ControlFlow::Break(StopReason::BodiesMissing);
+                };
+                self.tracker = tracker;
+                self.lock = lock::LockWatch::new(&self.w);
+            }
+        } else if self
             .tracker
             .observe(&self.w, t, step, dt, &self.loads, settle)
             .is_none()
         {
             return ControlFlow::Break(StopReason::BodiesMissing);
         }
-        if let Some(tr) = &mut self.traverse {
+        if let Some(tr) = self.traverse.as_mut().filter(|_| !holding) {
             let Some(entered) = tr.observe(&mut self.w, &mut self.books, t, &self.loads, settle)
             else {
                 return ControlFlow::Break(StopReason::BodiesMissing);
@@ -443,6 +470,15 @@ impl Run {
             summary.peak_pressure_pa = Some(pressure);
             summary.peak_mount_force_n = Some(force);
             summary.peak_mount_moment_n_m = Some(moment);
+        }
+        if let Some(h) = &self.hold
+            && let Some(released_s) = h.released_s
+        {
+            summary.settle_hold = Some(summary::SettleHold {
+                released_s,
+                at_rest: h.at_rest,
+                depth_m: h.depth_m,
+            });
         }
         if let Some(tr) = &self.traverse {
             let d = tr.travelled_m(&self.w);

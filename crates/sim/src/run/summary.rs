@@ -108,6 +108,20 @@ pub struct Summary {
     /// Hop after hop only (`[traverse]`): the hops and what they add up to.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub traverse: Option<TraverseSummary>,
+    /// With `hopper.settle_before_fire` ([`super::hold`]): the hold before firing.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub settle_hold: Option<SettleHold>,
+}
+
+/// The hold before firing (`hopper.settle_before_fire`).
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct SettleHold {
+    /// When the spring was released, s (the rise is counted from the state then).
+    pub released_s: f64,
+    /// Whether the hopper came to rest (false: released at `hopper.settle_max_s`).
+    pub at_rest: bool,
+    /// Depth of the stepper's lowest point below the local surface at the release, m.
+    pub depth_m: f64,
 }
 
 /// What a traverse reports (keys of `summary.json` beside the single hop's).
@@ -149,6 +163,7 @@ impl Summary {
             peak_mount_force_n: None,
             peak_mount_moment_n_m: None,
             traverse: None,
+            settle_hold: None,
         }
     }
 }
@@ -220,6 +235,7 @@ pub fn summarize(
         peak_mount_force_n: None,
         peak_mount_moment_n_m: None,
         traverse: None,
+        settle_hold: None,
     }
 }
 
