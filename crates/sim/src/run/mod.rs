@@ -379,6 +379,9 @@ impl Run {
             else {
                 return ControlFlow::Break(StopReason::BodiesMissing);
             };
+            if self.tracker.left_terrain {
+                tr.left_terrain(&self.books);
+            }
             if let Some(phase) = entered {
                 if matches!(phase, Phase::Hop) {
                     self.lock = lock::LockWatch::new(&self.w);

@@ -22,7 +22,9 @@
 //! settled hop took the body `max_distance_m` from its start (`distance reached`), when a hop
 //! came to rest without leaving the sand, or stayed in it `settle_max_s` after its lock
 //! (`stuck`), or when the body's axis leaned beyond
-//! `topple_tilt_deg` (`toppled`, at once, in any phase).
+//! `topple_tilt_deg` (`toppled`, at once, in any phase), or when a body's bounding box left a
+//! heightfield's extent (`left the terrain`, at once, as without a traverse: the surface beyond
+//! is unknown; the hop in progress is recorded as far as it got).
 //!
 //! While the hopper re-arms, at rest in the sand, the step is `traverse.dt_rest_s`: there the
 //! sand's resistance, the spring-damper and the drive are implicit motors (stable at any step),
@@ -320,6 +322,19 @@ impl Traverse {
                 Some(None)
             }
         }
+    }
+
+    /// A body left the heightfield's extent (the tracker saw it): end the traverse there,
+    /// `left the terrain`, with the hop in progress recorded as far as it got (as a topple's;
+    /// one that had not landed has no landing: its distance is 0). Once only.
+    pub fn left_terrain(&mut self, books: &Books) {
+        if self.end.is_some() {
+            return;
+        }
+        if !matches!(self.phase, Phase::Rearm(_)) {
+            self.record(books);
+        }
+        self.end = Some(StopReason::LeftTerrain);
     }
 
     /// Record the hop in progress (at its rest), and start the energy count of the next.
