@@ -34,6 +34,7 @@ pub mod attitude;
 pub mod books;
 pub mod drive;
 pub mod hold;
+pub mod hop;
 pub mod lock;
 pub mod rearm;
 pub mod sample;

@@ -1,7 +1,7 @@
 //! The summary of a run (`summary.json`), and why it stopped.
 
+use super::hop::HopRecord;
 use super::track::Tracker;
-use super::traverse::HopRecord;
 use crate::energy::EnergyBooks;
 use crate::world::{SimWorld, a3, com_of, v3};
 use rapier3d_f64::glamx::DVec3;

@@ -51,24 +51,8 @@ use crate::coupling::SandLoad;
 use crate::inputs::TraverseInputs;
 use crate::world::{SimWorld, a3};
 use rapier3d_f64::glamx::DVec3;
-use serde::Serialize;
 
-/// One hop of a traverse (module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct HopRecord {
-    pub rise_m: f64,
-    pub distance_m: f64,
-    pub max_sinkage_m: f64,
-    pub flight_time_s: f64,
-    pub energy_in_j: f64,
-    /// The body's centre of mass at launch and at touchdown, m (world).
-    pub launch_m: [f64; 3],
-    pub landing_m: [f64; 3],
-    /// The stepper's centre of mass at touchdown, on the surface below it, m (the footprint).
-    pub landing_spot_m: [f64; 3],
-    pub launch_time_s: f64,
-    pub landing_time_s: Option<f64>,
-}
+pub use super::hop::HopRecord;
 
 /// The phase of the hop cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
