@@ -73,11 +73,10 @@ fn results_identical_for_one_and_two_jobs() {
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 7, "{csv}");
     assert!(lines[0].starts_with("case,stepper.slope_deg,medium.zeta,max_body_rise_m,"));
-    assert!(
-        lines[0].ends_with(
-            ",mean_drag_force_n,total_distance_m,cost_of_transport,complete,stop_reason"
-        )
-    );
+    assert!(lines[0].ends_with(
+        ",mean_drag_force_n,total_distance_m,cost_of_transport,footprint_area_m2,\
+             peak_pressure_pa,peak_mount_force_n,peak_mount_moment_n_m,complete,stop_reason"
+    ));
     // Case order: first key slowest.
     assert!(lines[1].starts_with("0,70,2,"));
     assert!(lines[2].starts_with("1,70,4,"));

@@ -6,9 +6,10 @@
 //! (`stepper.slope_deg` set per angle, as `sandhopper paper --engine 3d`), all cases in one
 //! parallel batch through the sweep crate's `evaluate`, in order.
 //!
-//! The columns are the metrics that exist: rise (`max_body_rise_m`), sinkage
-//! (`max_sinkage_m`), drift (`horizontal_displacement_m`) and, once the sweep crate's metrics
-//! have them, the peak mount load (`peak_mount_force_n`, `peak_mount_moment_n_m`).
+//! The columns: rise (`max_body_rise_m`), sinkage (`max_sinkage_m`), drift
+//! (`horizontal_displacement_m`), the footprint at that angle (`footprint_area_m2`) and the
+//! peak mount load (`peak_mount_force_n`, `peak_mount_moment_n_m`; with
+//! `--set output.foot_loads=true`, else empty).
 
 use crate::error::OptimizeError;
 use sandhopper_paper::{Measurement, experiment_table2};
@@ -24,6 +25,7 @@ pub fn columns() -> Vec<&'static str> {
         "max_body_rise_m",
         "max_sinkage_m",
         "horizontal_displacement_m",
+        "footprint_area_m2",
         "peak_mount_force_n",
         "peak_mount_moment_n_m",
     ]

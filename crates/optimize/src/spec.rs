@@ -5,7 +5,8 @@
 //! **Impossible by definition.** Some metrics cannot be negative by their definition: times
 //! (`apex_time_s`, `release_time_s`), the tilt from the vertical (`body_tilt_at_apex_deg`),
 //! the energies that are stored, moved or dissipated (`energy_spring_j`, `energy_kinetic_j`,
-//! `energy_damper_j`, `energy_lock_loss_j`) and every peak of a magnitude (`peak_*`). A
+//! `energy_damper_j`, `energy_lock_loss_j`), an area (`footprint_area_m2`) and every peak of a
+//! magnitude (`peak_*`). A
 //! constraint `METRIC<=VALUE` with `VALUE < 0` on one of these, or two constraints on one
 //! metric that no value meets (`M<=1` and `M>=2`), is refused before anything runs.
 
@@ -166,7 +167,7 @@ pub fn parse_constraint(spec: &str) -> Result<Constraint, OptimizeError> {
 
 /// The least value a metric can take by its definition (see the module docs).
 pub fn lower_bound(metric: &str) -> Option<f64> {
-    const NON_NEGATIVE: [&str; 7] = [
+    const NON_NEGATIVE: [&str; 8] = [
         "apex_time_s",
         "release_time_s",
         "body_tilt_at_apex_deg",
@@ -174,6 +175,7 @@ pub fn lower_bound(metric: &str) -> Option<f64> {
         "energy_kinetic_j",
         "energy_damper_j",
         "energy_lock_loss_j",
+        "footprint_area_m2",
     ];
     (NON_NEGATIVE.contains(&metric) || metric.starts_with("peak_")).then_some(0.0)
 }

@@ -11,6 +11,7 @@
 //! | [`run`] | the step as a pipeline of named stages (step size, sand, rapier, books, sampling, lock, stop and guard), the summary |
 //! | [`energy`] | the energy books |
 //! | [`foot_loads`], [`foot_loads_files`] | loads on the foot (`output.foot_loads`): per-facet pressure and impulses, the mount's force and moment; their PLY and CSV files |
+//! | [`footprint`] | the stepper's footprint: its shadow on the hopper frame's horizontal plane at the slope |
 //! | [`history`] | one row of the time series |
 //! | [`output`] | CSV/JSON outputs written atomically |
 //! | [`recorder`] | the interface a viewer implements to watch a run |
@@ -28,6 +29,7 @@ pub mod elastoplastic;
 pub mod energy;
 pub mod foot_loads;
 pub mod foot_loads_files;
+pub mod footprint;
 pub mod history;
 pub mod inputs;
 pub mod output;

@@ -112,6 +112,10 @@ pub fn metrics_of_hop(r: &HopResult) -> Metrics {
         mean_drag_force_n: None,
         total_distance_m: None,
         cost_of_transport: None,
+        footprint_area_m2: None,
+        peak_pressure_pa: None,
+        peak_mount_force_n: None,
+        peak_mount_moment_n_m: None,
         complete: true,
         stop_reason: match r.end {
             EndReason::Apex => "apex".into(),
@@ -162,6 +166,24 @@ fn run_reduced(ls: &LoadedScene) -> Result<Metrics, CaseError> {
     Ok(metrics_of_hop(&r))
 }
 
+/// The metrics with the stepper's footprint (of the scene, at its slope) filled in; a failed
+/// case keeps its partial metrics' footprint too.
+fn with_footprint(ls: &LoadedScene, outcome: Outcome) -> Outcome {
+    let area = sandhopper_sim::footprint::stepper_footprint_area_m2(ls).ok();
+    match outcome {
+        Ok(mut m) => {
+            m.footprint_area_m2 = area;
+            Ok(m)
+        }
+        Err(mut e) => {
+            if let Some(m) = e.partial.as_mut() {
+                m.footprint_area_m2 = area;
+            }
+            Err(e)
+        }
+    }
+}
+
 /// The 3-D sandbox on a case's scene; a run that went wrong midway keeps its partial metrics.
 fn run_sandbox(
     ls: &LoadedScene,
@@ -194,8 +216,8 @@ pub fn evaluate_scene(
     recorder: Option<&mut (dyn Recorder + Send + 'static)>,
 ) -> Outcome {
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match engine {
-        Engine::Sandbox => run_sandbox(ls, recorder),
-        Engine::Reduced => run_reduced(ls),
+        Engine::Sandbox => with_footprint(ls, run_sandbox(ls, recorder)),
+        Engine::Reduced => with_footprint(ls, run_reduced(ls)),
     }));
     outcome.unwrap_or_else(|p| {
         let msg = p

@@ -325,9 +325,11 @@ mod tests {
              \"energy_damper_j\":null,\
              \"energy_kinetic_j\":null,\"energy_lock_loss_j\":null,\"energy_potential_j\":null,\
              \"energy_residual_j\":null,\"energy_sand_work_j\":null,\"energy_spring_j\":null,\
-             \"energy_spring_now_j\":null,\"horizontal_displacement_m\":\"0.0000001\",\
+             \"energy_spring_now_j\":null,\"footprint_area_m2\":null,\
+             \"horizontal_displacement_m\":\"0.0000001\",\
              \"max_body_rise_m\":\"0.30000000000000004\",\"max_sinkage_m\":\"NaN\",\
-             \"mean_drag_force_n\":null,\"release_time_s\":null,\"stop_reason\":\"apex\",\
+             \"mean_drag_force_n\":null,\"peak_mount_force_n\":null,\
+             \"peak_mount_moment_n_m\":null,\"peak_pressure_pa\":null,\"release_time_s\":null,\"stop_reason\":\"apex\",\
              \"total_distance_m\":null},\
              \"values\":[\"20\",\"[4,3]\"]}"
         );

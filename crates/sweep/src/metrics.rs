@@ -14,6 +14,10 @@
 //! | `mean_drag_force_n` | N | prescribed motion only: mean force against the motion | none |
 //! | `total_distance_m` | m | `[traverse]` only: the body's horizontal travel from its start | none |
 //! | `cost_of_transport` | - | `[traverse]` only: energy put in over `m g total_distance_m` | none |
+//! | `footprint_area_m2` | m^2 | the stepper's shadow on the horizontal plane of the hopper frame, mounted at the slope (`sandhopper_sim::footprint`; the plate: `w (h sin(phi) + t cos(phi))`) | the same, of its plate |
+//! | `peak_pressure_pa` | Pa | `output.foot_loads` only: highest compressive pressure on a facet | none |
+//! | `peak_mount_force_n` | N | `output.foot_loads` only: largest force the mount carries | none |
+//! | `peak_mount_moment_n_m` | N m | `output.foot_loads` only: largest moment about the mount | none |
 //! | `complete` | | the run finished without error | the model finished |
 //! | `stop_reason` | | why it stopped (`apex`, `t_max_s reached`, `error: ...`) | same |
 
@@ -49,12 +53,18 @@ pub struct Metrics {
     pub mean_drag_force_n: Option<f64>,
     pub total_distance_m: Option<f64>,
     pub cost_of_transport: Option<f64>,
+    /// The stepper's footprint, m^2 (filled by the engine from the scene; see the table).
+    pub footprint_area_m2: Option<f64>,
+    pub peak_pressure_pa: Option<f64>,
+    pub peak_mount_force_n: Option<f64>,
+    pub peak_mount_moment_n_m: Option<f64>,
     pub complete: bool,
     pub stop_reason: String,
 }
 
 impl Metrics {
     /// The metrics of a 3-D run's summary; `complete` only when the run also had no error.
+    /// The footprint is not in the summary: the engine adds it from the scene.
     pub fn from_summary(s: &Summary, failed: bool) -> Metrics {
         let e = &s.energy;
         Metrics {
@@ -75,6 +85,10 @@ impl Metrics {
             mean_drag_force_n: s.mean_drag_force_n,
             total_distance_m: s.traverse.as_ref().map(|t| t.total_distance_m),
             cost_of_transport: s.traverse.as_ref().and_then(|t| t.cost_of_transport),
+            footprint_area_m2: None,
+            peak_pressure_pa: s.peak_pressure_pa,
+            peak_mount_force_n: s.peak_mount_force_n,
+            peak_mount_moment_n_m: s.peak_mount_moment_n_m,
             complete: s.complete && !failed,
             stop_reason: s.stop_reason.to_string(),
         }
@@ -219,11 +233,22 @@ mod tests {
     #[test]
     fn names_are_the_fields_in_order() {
         let n = Metrics::names();
-        assert_eq!(n.len(), 19);
+        assert_eq!(n.len(), 23);
         assert_eq!(n[0], "max_body_rise_m");
         assert_eq!(n[14], "mean_drag_force_n");
         assert_eq!(&n[15..17], ["total_distance_m", "cost_of_transport"]);
-        assert_eq!(&n[17..], ["complete", "stop_reason"]);
+        assert_eq!(
+            &n[17..21],
+            [
+                "footprint_area_m2",
+                "peak_pressure_pa",
+                "peak_mount_force_n",
+                "peak_mount_moment_n_m"
+            ]
+        );
+        assert_eq!(&n[21..], ["complete", "stop_reason"]);
+        assert!(Metrics::is_numeric("footprint_area_m2"));
+        assert!(Metrics::is_numeric("peak_mount_moment_n_m"));
         assert!(Metrics::is_numeric("total_distance_m"));
         assert!(Metrics::is_numeric("apex_time_s"));
         assert!(!Metrics::is_numeric("stop_reason"));
@@ -244,8 +269,8 @@ mod tests {
         assert!(matches!(c[0].1, Cell::Number(x) if x.is_nan()));
         assert_eq!(c[1].1, Cell::Number(0.25));
         assert_eq!(c[2].1, Cell::Missing);
-        assert_eq!(c[17].1, Cell::Bool(true));
-        assert_eq!(c[18].1, Cell::Text("apex".into()));
+        assert_eq!(c[21].1, Cell::Bool(true));
+        assert_eq!(c[22].1, Cell::Text("apex".into()));
         assert_eq!(m.get("apex_time_s"), Some(0.25));
         assert_eq!(m.get("release_time_s"), None);
         assert_eq!(m.get("stop_reason"), None);

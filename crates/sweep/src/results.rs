@@ -221,8 +221,9 @@ mod tests {
              release_time_s,max_sinkage_m,horizontal_displacement_m,body_tilt_at_apex_deg,\
              energy_spring_j,energy_kinetic_j,energy_potential_j,energy_spring_now_j,\
              energy_damper_j,energy_sand_work_j,energy_lock_loss_j,energy_residual_j,\
-             mean_drag_force_n,total_distance_m,cost_of_transport,complete,stop_reason\n\
-             0,20,\"[4,3]\",0.30000000000000004,,,NaN,0.0000001,,,,,,,,,,,,,false,\
+             mean_drag_force_n,total_distance_m,cost_of_transport,footprint_area_m2,\
+             peak_pressure_pa,peak_mount_force_n,peak_mount_moment_n_m,complete,stop_reason\n\
+             0,20,\"[4,3]\",0.30000000000000004,,,NaN,0.0000001,,,,,,,,,,,,,,,,,false,\
              \"error: boom, \"\"quoted\"\"\"\n"
         );
         assert_eq!(
