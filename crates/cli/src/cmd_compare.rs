@@ -2,7 +2,7 @@
 //! hopper, sand and Table 2 angles; a table, `--plot FIG.png`, `--out DIR` (compare.csv).
 //! Thin: parse, call `sandhopper_optimize::compare`, print.
 
-use crate::cmd_optimize::lift;
+use crate::exit::lift;
 use anyhow::Result;
 use clap::Args;
 use sandhopper_optimize::compare;

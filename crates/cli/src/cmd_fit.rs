@@ -2,12 +2,10 @@
 //! (default: the seed paper's Table 2). Thin: parse, call `sandhopper_fit`, print.
 
 use crate::cmd_sweep::EngineArg;
-use crate::exit::{NumericalError, input};
+use crate::exit::{input, lift};
 use anyhow::Result;
 use clap::{Args, ValueEnum};
-use sandhopper_fit::{
-    self as fit, FitError, FitOptions, FitReport, Method, Problem, ProblemSpec, Progress,
-};
+use sandhopper_fit::{self as fit, FitOptions, FitReport, Method, Problem, ProblemSpec, Progress};
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -89,16 +87,6 @@ pub struct FitArgs {
     /// Draw the fit (measured with error bars, fitted model) to FIG.png or FIG.svg.
     #[arg(long, value_name = "FIG.png")]
     pub plot: Option<PathBuf>,
-}
-
-fn lift(e: FitError) -> anyhow::Error {
-    if e.is_input() {
-        input(e.to_string())
-    } else if e.is_numerical() {
-        anyhow::Error::new(NumericalError(e.to_string()))
-    } else {
-        anyhow::Error::new(e)
-    }
 }
 
 pub fn run(a: &FitArgs) -> Result<()> {

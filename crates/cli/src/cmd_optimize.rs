@@ -3,12 +3,10 @@
 //! for two objectives, the Pareto front. Thin: parse, call `sandhopper_optimize`, print.
 
 use crate::cmd_sweep::EngineArg;
-use crate::exit::{NumericalError, input};
+use crate::exit::{input, lift};
 use anyhow::Result;
 use clap::Args;
-use sandhopper_optimize::{
-    self as opt, OptimizeError, OptimizeOptions, Problem, ProblemSpec, Report,
-};
+use sandhopper_optimize::{self as opt, OptimizeOptions, Problem, ProblemSpec, Report};
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -54,16 +52,6 @@ pub struct OptimizeArgs {
     /// search.png in DIR.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-}
-
-pub(crate) fn lift(e: OptimizeError) -> anyhow::Error {
-    if e.is_input() {
-        input(e.to_string())
-    } else if e.is_numerical() {
-        anyhow::Error::new(NumericalError(e.to_string()))
-    } else {
-        anyhow::Error::new(e)
-    }
 }
 
 pub fn run(a: &OptimizeArgs) -> Result<()> {

@@ -1,7 +1,7 @@
 //! `sandhopper paper`: the seed paper's reduced model beside its experiment (Table 2, Fig. 11).
 
-use crate::cmd_sweep::lift;
 use crate::exit::input;
+use crate::exit::lift;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use sandhopper_paper::{

@@ -2,14 +2,14 @@
 //! thin wrappers around `sandhopper_sweep` (case expansion, ordering, resume, merge), plus
 //! the progress bar and the plots.
 
-use crate::exit::{NumericalError, input};
+use crate::exit::{NumericalError, input, lift};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use sandhopper_plot::{Line, LinePlot};
 use sandhopper_sweep::{
-    self as sweep, CaseRow, Engine, FailureKind, Shard, Sweep, SweepError, SweepOptions,
-    SweepOutcome, SweepPlan, Vary,
+    self as sweep, CaseRow, Engine, FailureKind, Shard, Sweep, SweepOptions, SweepOutcome,
+    SweepPlan, Vary,
 };
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -98,18 +98,6 @@ pub struct SweepMergeArgs {
     /// Plot as `sweep --plot`.
     #[arg(long, value_name = "FILE.png|FILE.svg")]
     pub plot: Option<PathBuf>,
-}
-
-/// A sweep error with its exit code: 2 for the user's input, 3 for a case that went
-/// numerically wrong, 1 otherwise.
-pub(crate) fn lift(e: SweepError) -> anyhow::Error {
-    if e.is_input() {
-        input(e.to_string())
-    } else if e.is_numerical() {
-        anyhow::Error::new(NumericalError(e.to_string()))
-    } else {
-        anyhow::Error::new(e)
-    }
 }
 
 /// Refuse a plot file of another format before anything runs (`sweep`, `fit`).

@@ -36,6 +36,42 @@ pub fn input(msg: impl Into<String>) -> anyhow::Error {
     anyhow::Error::new(InputError(msg.into()))
 }
 
+/// A library error that says whether it is the user's input (exit 2) or a run that went
+/// numerically wrong (exit 3); everything else exits 1.
+pub trait Classified: std::error::Error + Send + Sync + 'static {
+    fn input_error(&self) -> bool;
+    fn numerical_error(&self) -> bool;
+}
+
+macro_rules! classified {
+    ($($t:ty),*) => {$(
+        impl Classified for $t {
+            fn input_error(&self) -> bool {
+                self.is_input()
+            }
+            fn numerical_error(&self) -> bool {
+                self.is_numerical()
+            }
+        }
+    )*};
+}
+classified!(
+    sandhopper_sweep::SweepError,
+    sandhopper_fit::FitError,
+    sandhopper_optimize::OptimizeError
+);
+
+/// A library error as `anyhow::Error`, carrying its exit code.
+pub fn lift<E: Classified>(e: E) -> anyhow::Error {
+    if e.input_error() {
+        input(e.to_string())
+    } else if e.numerical_error() {
+        anyhow::Error::new(NumericalError(e.to_string()))
+    } else {
+        anyhow::Error::new(e)
+    }
+}
+
 /// Print the error once and map it to the exit code.
 pub fn finish(result: anyhow::Result<()>) -> ExitCode {
     match result {
