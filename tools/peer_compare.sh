@@ -48,6 +48,7 @@ use sandhopper_rft::Coefficients;
 use sandhopper_rft::kernel::{FacetMesh, KernelScratch, integrate};
 use sandhopper_rft::law::li2013::Li2013;
 use sandhopper_rft::mesh::TriMesh;
+use sandhopper_rft::terrain::Terrain;
 use std::fmt::Write as _;
 
 #[allow(dead_code)]
@@ -78,7 +79,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write(&mesh_path, out)?;
     let law = Li2013::new(Coefficients::GENERIC, 2.0);
     let mut scratch = KernelScratch::default();
-    let w = integrate(&law, &fm, &motion, 0.0, &mut scratch, None);
+    let w = integrate(&law, &fm, &motion, &Terrain::flat(0.0), &mut scratch, None);
     println!(
         "{{\"facets\": {}, \"loaded_facets\": {}, \"force_n\": [{}, {}, {}], \"torque_n_m\": [{}, {}, {}], \"power_w\": {}}}",
         fm.len(),
