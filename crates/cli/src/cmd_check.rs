@@ -5,8 +5,8 @@ use clap::Args;
 use sandhopper_scene::scene;
 use sandhopper_scene::scene::schema::{value_with_unit, values_not_default};
 use sandhopper_scene::scene::{LawName, LoadedScene, Shape};
-use sandhopper_sim::world;
 use sandhopper_sim::world::SimWorld;
+use sandhopper_sim::{cost, world};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
@@ -37,6 +37,21 @@ pub fn load_and_build(
             )
         })
         .collect();
+    // A large generated stepper takes seconds and gigabytes to build: say so first.
+    if let Some(e) = cost::estimate(&ls)
+        && e.stepper_facets > cost::LARGE_FACETS
+    {
+        eprintln!("note: large stepper: {}; building it ...", e.describe());
+        if let Some(avail) = available_memory_bytes()
+            && e.memory_bytes > avail
+        {
+            eprintln!(
+                "warning: the stepper needs about {:.1} GB, more than the {:.1} GB of memory available; reduce stepper.subdivisions or stepper.segments",
+                e.memory_bytes / 1e9,
+                avail / 1e9
+            );
+        }
+    }
     let built = world::build(&ls);
     let (w, notes) = if mesh_sets.is_empty() {
         built?
@@ -57,6 +72,14 @@ pub fn print_notes(notes: &[String], to_stdout: bool) {
             eprintln!("note: {n}");
         }
     }
+}
+
+/// `MemAvailable` of `/proc/meminfo`, bytes (Linux; `None` elsewhere).
+fn available_memory_bytes() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
 }
 
 pub fn law_name(l: LawName) -> &'static str {
@@ -144,6 +167,10 @@ pub fn run(a: &CheckArgs) -> Result<()> {
             shown("hopper", "damping_n_s_per_m"),
             s.lock_at_natural_length
         );
+    }
+    if let Some(b) = w.bodies.first() {
+        let e = cost::estimate_for(&ls, b.mesh.triangles.len() as u64);
+        println!("estimate: {}", e.describe());
     }
     print_notes(&notes, true);
     Ok(())

@@ -47,11 +47,8 @@ pub fn run(a: &RunArgs) -> Result<()> {
     }
     let t0 = std::time::Instant::now();
     let mut recorder = crate::viz_args::recorder(&a.viz, &ls)?;
-    let mut bars = ls
-        .scene
-        .traverse
-        .as_ref()
-        .and_then(|_| crate::hop_progress::HopBars::on_terminal());
+    // A bar per hop of a traverse; a bar of simulated time for any other run that lasts.
+    let mut bars = crate::run_progress::Bars::on_terminal(&ls.scene);
     let result = run::run_built(
         &ls,
         world,
@@ -67,6 +64,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
             ..Default::default()
         },
     )?;
+    drop(bars);
     crate::viz_args::finish(recorder)?;
     let wall = t0.elapsed();
     let written = report(a, &result);

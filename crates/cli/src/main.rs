@@ -11,6 +11,7 @@ mod cmd_run;
 mod cmd_sweep;
 mod exit;
 mod hop_progress;
+mod run_progress;
 mod viz_args;
 
 use clap::{Parser, Subcommand};

@@ -9,6 +9,7 @@
 //! | [`world`] | building the rapier world from the inputs: bodies, spring joint, guide, sand joints |
 //! | [`coupling`] | the RFT force hook: explicit elastic law, implicit resistive law |
 //! | [`run`] | the step as a pipeline of named stages (step size, sand, rapier, books, sampling, lock, stop and guard), the summary |
+//! | [`cost`] | what a run will cost, estimated before it is built: facets, memory, kernel time per step |
 //! | [`energy`] | the energy books |
 //! | [`foot_loads`], [`foot_loads_files`] | loads on the foot (`output.foot_loads`): per-facet pressure and impulses, the mount's force and moment; their PLY and CSV files |
 //! | [`footprint`] | the stepper's footprint: its shadow on the hopper frame's horizontal plane at the slope |
@@ -24,6 +25,7 @@
 //! by default; depth measured vertically); SI units throughout.
 
 pub mod cells;
+pub mod cost;
 pub mod coupling;
 pub mod elastoplastic;
 pub mod energy;

@@ -65,6 +65,11 @@ pub trait Recorder {
 /// Receives a traverse's progress (for a progress bar): the hop number (from 1), the number of
 /// hops asked for, the phase entered (`hop`, `settling`, `re-arm`, or `done`) and the hop just
 /// recorded, if one was.
+///
+/// Every run (a traverse or not) also reports each step: the simulated time reached and the
+/// steps taken (for a bar of a long run).
 pub trait Progress {
     fn phase(&mut self, hop: usize, of: usize, phase: &str, recorded: Option<&HopRecord>);
+    /// Called after every step with the simulated time `t_s` and the steps taken so far.
+    fn step(&mut self, _t_s: f64, _steps: u64) {}
 }

@@ -62,29 +62,133 @@ fn bad(key: &str, value: f64, allowed: String) -> ShapeError {
     }
 }
 
+/// How a generated shape is made: the solid's construction from its keys, before any vertex is
+/// placed. [`stepper_shape_mesh`] builds it; [`stepper_facet_count`] counts its triangles
+/// without building it (for the memory and time estimate of a large mesh).
+enum Form {
+    /// `TriMesh::subdivided_box(size, n)`.
+    Plate {
+        size_m: [f64; 3],
+        n: [usize; 3],
+    },
+    /// A prism of `profile` (simplified: no repeated or collinear corners).
+    Extrude {
+        profile: Vec<[f64; 2]>,
+        width_m: f64,
+        layers: usize,
+    },
+    /// A solid of revolution of `profile`.
+    Revolve {
+        profile: Vec<[f64; 2]>,
+        segments: usize,
+    },
+    Prongs(prongs::Prongs),
+}
+
+impl Form {
+    fn build(self) -> Result<TriMesh, ShapeError> {
+        let mut b = Builder::default();
+        match self {
+            Form::Plate { size_m, n } => {
+                return TriMesh::subdivided_box(size_m, n).map_err(|e| {
+                    let [h, w, t] = size_m;
+                    ShapeError {
+                        key: "stepper".into(),
+                        value: format!(
+                            "a plate {w:?} x {h:?} x {t:?} m (width x height x thickness)"
+                        ),
+                        allowed: format!("a plate whose vertices are finite: {e}"),
+                    }
+                });
+            }
+            Form::Extrude {
+                profile,
+                width_m,
+                layers,
+            } => extrude(&mut b, &profile, width_m, layers),
+            Form::Revolve { profile, segments } => revolve(&mut b, &profile, segments),
+            Form::Prongs(p) => prongs::build(&mut b, &p),
+        }
+        Ok(b.finish_centred())
+    }
+
+    /// The triangles [`Form::build`] makes, counted from the construction (a test checks it
+    /// against the built mesh for every shape).
+    fn facet_count(&self) -> u64 {
+        match self {
+            // Each of the six faces is an `n_i x n_j` grid of quads (`subdivided_box`).
+            Form::Plate { n, .. } => {
+                let [a, b, c] = n.map(|k| k.max(1) as u64);
+                4 * (a * b + b * c + c * a)
+            }
+            // The walls: a quad per profile edge and layer; the caps: `corners - 2` each.
+            Form::Extrude {
+                profile, layers, ..
+            } => {
+                let n = profile.len() as u64;
+                2 * n * (*layers).max(1) as u64 + 2 * n.saturating_sub(2)
+            }
+            // A quad per edge and sector; an edge with one corner on the axis sweeps
+            // triangles, one on the axis sweeps nothing.
+            Form::Revolve { profile, segments } => {
+                let n = profile.len();
+                let per_sector: u64 = (0..n)
+                    .map(|i| {
+                        let on_axis = [profile[i], profile[(i + 1) % n]]
+                            .iter()
+                            .filter(|q| q[0] == 0.0)
+                            .count();
+                        [2, 1, 0][on_axis]
+                    })
+                    .sum();
+                per_sector * (*segments).max(3) as u64
+            }
+            Form::Prongs(p) => p.facet_count(),
+        }
+    }
+}
+
 /// The generated stepper in its own frame (module docs), or `None` for `shape = "mesh"`.
 pub fn stepper_shape_mesh(s: &Stepper) -> Result<Option<TriMesh>, ShapeError> {
-    let mut b = Builder::default();
+    form(s)?.map(Form::build).transpose()
+}
+
+/// The number of triangles of the generated stepper, counted without building it (`None` for
+/// `shape = "mesh"`): `check` and `run` estimate a large mesh's memory and time from it before
+/// they allocate anything.
+pub fn stepper_facet_count(s: &Stepper) -> Result<Option<u64>, ShapeError> {
+    Ok(form(s)?.map(|f| f.facet_count()))
+}
+
+/// The construction of a generated shape from its keys, checked against each other.
+fn form(s: &Stepper) -> Result<Option<Form>, ShapeError> {
     let layers = s.subdivisions[0];
     let (h, w, t) = (s.height_m, s.width_m, s.thickness_m);
     let r = s.radius_m;
-    match s.shape {
+    let extruded = |profile: Vec<[f64; 2]>| Form::Extrude {
+        profile,
+        width_m: w,
+        layers,
+    };
+    let revolved = |profile: Vec<[f64; 2]>| Form::Revolve {
+        profile,
+        segments: s.segments,
+    };
+    Ok(Some(match s.shape {
         Shape::Mesh => return Ok(None),
         Shape::Plate => {
             let [nw, nh] = s.subdivisions;
-            return TriMesh::subdivided_box([h, w, t], [nh, nw, 1])
-                .map(Some)
-                .map_err(|e| ShapeError {
-                    key: "stepper".into(),
-                    value: format!("a plate {w:?} x {h:?} x {t:?} m (width x height x thickness)"),
-                    allowed: format!("a plate whose vertices are finite: {e}"),
-                });
+            Form::Plate {
+                size_m: [h, w, t],
+                n: [nh, nw, 1],
+            }
         }
-        Shape::Disk => revolve(
-            &mut b,
-            &[[0.0, -0.5 * t], [r, -0.5 * t], [r, 0.5 * t], [0.0, 0.5 * t]],
-            s.segments,
-        ),
+        Shape::Disk => revolved(vec![
+            [0.0, -0.5 * t],
+            [r, -0.5 * t],
+            [r, 0.5 * t],
+            [0.0, 0.5 * t],
+        ]),
         Shape::Cylinder => {
             let n = s.segments;
             let p: Vec<[f64; 2]> = (0..n)
@@ -93,24 +197,19 @@ pub fn stepper_shape_mesh(s: &Stepper) -> Result<Option<TriMesh>, ShapeError> {
                     [r * a.cos(), r * a.sin()]
                 })
                 .collect();
-            extrude(&mut b, &p, w, layers);
+            extruded(p)
         }
         Shape::Cone => {
             let l = s.length_m;
-            revolve(
-                &mut b,
-                &[[0.0, -0.5 * l], [r, 0.5 * l], [0.0, 0.5 * l]],
-                s.segments,
-            );
+            revolved(vec![[0.0, -0.5 * l], [r, 0.5 * l], [0.0, 0.5 * l]])
         }
         Shape::Wedge => {
             let l = s.length_m;
-            extrude(
-                &mut b,
-                &[[0.0, -0.5 * l], [0.5 * h, 0.5 * l], [-0.5 * h, 0.5 * l]],
-                w,
-                layers,
-            );
+            extruded(vec![
+                [0.0, -0.5 * l],
+                [0.5 * h, 0.5 * l],
+                [-0.5 * h, 0.5 * l],
+            ])
         }
         Shape::Shell => {
             wall_fits(s)?;
@@ -128,7 +227,7 @@ pub fn stepper_shape_mesh(s: &Stepper) -> Result<Option<TriMesh>, ShapeError> {
                     .rev()
                     .map(|k| [ri * angle(k).sin(), -ri * angle(k).cos()]),
             );
-            extrude(&mut b, &opened(p, s.opening), w, layers);
+            extruded(opened(p, s.opening))
         }
         Shape::Cup => {
             wall_fits(s)?;
@@ -149,7 +248,7 @@ pub fn stepper_shape_mesh(s: &Stepper) -> Result<Option<TriMesh>, ShapeError> {
             if let Some(last) = p.last_mut() {
                 last[0] = 0.0;
             }
-            revolve(&mut b, &opened(p, s.opening), s.segments);
+            revolved(opened(p, s.opening))
         }
         Shape::RibbedPlate => {
             let n = s.rib_count;
@@ -172,7 +271,7 @@ pub fn stepper_shape_mesh(s: &Stepper) -> Result<Option<TriMesh>, ShapeError> {
                 p.extend([[l, zb], [l, zb - rh], [rr, zb - rh], [rr, zb]]);
             }
             p.extend([[0.5 * h, zb], [0.5 * h, zt], [-0.5 * h, zt]]);
-            extrude(&mut b, &simplify(&p), w, layers);
+            extruded(simplify(&p))
         }
         Shape::Prongs => {
             let pw = s.prong_width_m;
@@ -191,19 +290,15 @@ pub fn stepper_shape_mesh(s: &Stepper) -> Result<Option<TriMesh>, ShapeError> {
                     ));
                 }
             }
-            prongs::build(
-                &mut b,
-                &prongs::Prongs {
-                    plate_m: [h, w, t],
-                    count: s.prong_count,
-                    width_m: pw,
-                    length_m: s.length_m,
-                    tip_m: s.prong_tip_m,
-                },
-            );
+            Form::Prongs(prongs::Prongs {
+                plate_m: [h, w, t],
+                count: s.prong_count,
+                width_m: pw,
+                length_m: s.length_m,
+                tip_m: s.prong_tip_m,
+            })
         }
-    }
-    Ok(Some(b.finish_centred()))
+    }))
 }
 
 /// Segments of an arc of `arc_deg` when a full circle gets `segments`.

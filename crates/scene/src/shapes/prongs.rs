@@ -33,6 +33,23 @@ fn lines(extent: f64, count: usize, width: f64) -> (Vec<f64>, Vec<[usize; 2]>) {
     (xs, feet)
 }
 
+impl Prongs {
+    /// The triangles [`build`] makes: a quad per top cell and per bottom cell off the prongs'
+    /// feet (the grid of [`lines`] has `2 c + 1` cells along an axis with `c` prongs), four per
+    /// side strip cell, four walls per prong and its end (a quad, or a fan of four).
+    pub(crate) fn facet_count(&self) -> u64 {
+        let [cx, cy] = self.count.map(|c| c as u64);
+        let cells = (2 * cx + 1) * (2 * cy + 1);
+        let prongs = cx * cy;
+        let quads = 2 * cells - prongs + 2 * (2 * cy + 1) + 2 * (2 * cx + 1) + 4 * prongs;
+        if self.tip_m > 0.0 {
+            2 * quads + 4 * prongs
+        } else {
+            2 * (quads + prongs)
+        }
+    }
+}
+
 pub(crate) fn build(b: &mut Builder, p: &Prongs) {
     let [h, w, t] = p.plate_m;
     let (xs, fx) = lines(h, p.count[0], p.width_m);

@@ -458,3 +458,47 @@ fn keys_that_do_not_fit_are_refused_with_the_key() {
         "stepper.prong_width_m"
     );
 }
+
+/// The counted triangles equal the built ones, for every generated shape over its resolution
+/// keys (both openings, flat and pointed prongs): the estimate of a large mesh counts what
+/// would be built.
+#[test]
+fn facet_count_is_the_built_count() {
+    let sets: &[&[&str]] = &[
+        &[],
+        &["stepper.subdivisions=[1,1]"],
+        &["stepper.subdivisions=[7,3]", "stepper.segments=5"],
+        &[
+            "stepper.subdivisions=[2,9]",
+            "stepper.segments=61",
+            "stepper.opening=\"down\"",
+        ],
+        &[
+            "stepper.segments=3",
+            "stepper.arc_deg=30",
+            "stepper.prong_tip_m=0",
+        ],
+        &[
+            "stepper.prong_count=[1,4]",
+            "stepper.rib_count=1",
+            "stepper.arc_deg=350",
+        ],
+    ];
+    let mut checked = 0;
+    for name in Shape::NAMES {
+        if name == "mesh" {
+            continue;
+        }
+        for set in sets {
+            let text = format!("[stepper]\nmass_kg = 0.016\nshape = {name:?}\n");
+            let set: Vec<String> = set.iter().map(|x| x.to_string()).collect();
+            let sc = crate::scene::parse(&text, std::path::Path::new("t.toml"), &set).unwrap();
+            let s = &sc.scene.stepper;
+            let built = mesh_of(s).triangles.len() as u64;
+            let counted = stepper_facet_count(s).unwrap().unwrap();
+            assert_eq!(counted, built, "{name} with {set:?}");
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 9 * sets.len());
+}

@@ -148,6 +148,9 @@ pub fn run_built(
         {
             break reason;
         }
+        if let Some(p) = opts.progress.as_deref_mut() {
+            p.step(run.clock.t_s, run.clock.step);
+        }
     };
     if let (Some(p), Some(tr)) = (opts.progress.as_deref_mut(), &run.traverse) {
         p.phase(tr.hops.len(), tr.cfg.hops, "done", tr.hops.last());
