@@ -299,3 +299,59 @@ fn leaving_the_heightfield_stops_cleanly() {
     // It got past its apex (7 cm out) before the edge at 15 cm (body box half-size 5 cm).
     assert!(s["apex_time_s"].is_number(), "{s}");
 }
+
+/// The footprint keys (`terrain.footprints` and the grid it carries over a plane).
+#[test]
+fn footprint_keys_are_checked() {
+    refused(
+        "footprints = true",
+        &[],
+        &["terrain.footprints", "[traverse]"],
+    );
+    refused(
+        "footprint_cell_m = 0.01",
+        &[],
+        &[
+            "terrain.footprint_cell_m",
+            "only together with terrain.footprints = true",
+        ],
+    );
+    let traverse = "\n[traverse]\nhops = 1";
+    refused(
+        &format!(
+            "footprints = true\nfootprint_cell_m = 0.0001\nfootprint_half_size_m = 1.0{traverse}"
+        ),
+        &[],
+        &["terrain.footprint_cell_m", "4096 x 4096", "20001"],
+    );
+    refused(
+        &format!("{HF}\nfootprints = true\nfootprint_half_size_m = 1.0{traverse}"),
+        &[("h.csv", csv(&["0,0", "0,0"]))],
+        &["terrain.footprint_half_size_m", "heightfield_file"],
+    );
+    for bad in ["0", "90", "-5"] {
+        refused(
+            &format!("footprints = true\nfootprint_repose_deg = {bad}{traverse}"),
+            &[],
+            &["terrain.footprint_repose_deg"],
+        );
+    }
+    // A grid smaller than the plate: refused when the world is built, naming the key.
+    let dir = setup(
+        &format!("footprints = true\nfootprint_half_size_m = 0.01{traverse}"),
+        &[],
+    );
+    for cmd in [&["check"][..], &["run"][..]] {
+        let args: Vec<&str> = cmd
+            .iter()
+            .copied()
+            .chain(["scene.toml", "--set", "stop.at=settle"])
+            .collect();
+        let o = sandhopper(&args, dir.path());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        for w in ["terrain.footprint_half_size_m", "holds the stepper"] {
+            assert!(err.contains(w), "`{w}` not in: {err}");
+        }
+    }
+}

@@ -26,6 +26,7 @@
 pub mod alpha;
 pub mod body;
 pub mod coefficients;
+pub mod crater;
 pub mod element;
 pub mod kernel;
 pub mod law;

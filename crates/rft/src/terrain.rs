@@ -129,6 +129,10 @@ impl Heightfield {
     pub fn origin_m(&self) -> [f64; 2] {
         self.origin_m
     }
+    /// The heights, row-major (`nx` per row), m.
+    pub fn heights_m(&self) -> &[f64] {
+        &self.heights_m
+    }
     /// Height of node `(i, j)`, m.
     pub fn node_m(&self, i: usize, j: usize) -> f64 {
         self.heights_m[j * self.nx + i]

@@ -22,27 +22,43 @@ pub const MAX_NODES: usize = 4096 * 4096;
 
 /// The free surface of a loaded scene.
 pub fn load_terrain(ls: &LoadedScene) -> Result<Terrain, SceneError> {
-    let sc = &ls.scene;
-    let t: &TerrainKeys = &sc.terrain;
-    let z0 = sc.medium.surface_z_m;
-    if t.is_flat_bed() {
-        return Ok(Terrain::flat(z0));
+    if ls.scene.terrain.is_flat_bed() {
+        return Ok(Terrain::flat(ls.scene.medium.surface_z_m));
     }
-    let plane = Plane::hillside(
+    Ok(match load_heightfield(ls)? {
+        Some(hf) => Terrain::heightfield(hf),
+        None => Terrain::plane(plane_of(ls)),
+    })
+}
+
+/// The plane of `[terrain]`: the hillside through `(0, 0, medium.surface_z_m)`, or the flat bed.
+fn plane_of(ls: &LoadedScene) -> Plane {
+    let (t, z0) = (&ls.scene.terrain, ls.scene.medium.surface_z_m);
+    if t.slope_deg == 0.0 {
+        return Plane {
+            z0_m: z0,
+            gradient: [0.0; 2],
+        };
+    }
+    Plane::hillside(
         z0,
         t.slope_deg.to_radians(),
         t.downhill_azimuth_deg.to_radians(),
-    );
-    let plane = if t.slope_deg == 0.0 {
-        Plane {
-            z0_m: z0,
-            gradient: [0.0; 2],
-        }
-    } else {
-        plane
-    };
+    )
+}
+
+/// The scene's heightfield as a grid: the file's with the hillside added, or, with
+/// `terrain.footprints` on a plane, the grid the run carries; `None`: the surface is a plane.
+/// (A grid of one height is kept as a grid here; [`Terrain::heightfield`] makes it the plane.)
+pub fn load_heightfield(ls: &LoadedScene) -> Result<Option<Heightfield>, SceneError> {
+    let sc = &ls.scene;
+    let t: &TerrainKeys = &sc.terrain;
+    let plane = plane_of(ls);
     let Some(file) = &t.heightfield_file else {
-        return Ok(Terrain::plane(plane));
+        if t.footprints {
+            return carried_grid(ls, plane).map(Some);
+        }
+        return Ok(None);
     };
     let path = ls.base_dir().join(file);
     let err = |key: &str, reason: String| SceneError::Terrain {
@@ -77,7 +93,27 @@ pub fn load_terrain(ls: &LoadedScene) -> Result<Terrain, SceneError> {
         .collect();
     let hf = Heightfield::new(nx, ny, cell, origin, heights)
         .map_err(|e| err("heightfield_file", e.to_string()))?;
-    Ok(Terrain::heightfield(hf))
+    Ok(Some(hf))
+}
+
+/// The heightfield a run with footprints carries over a plane: `terrain.footprint_cell_m`
+/// spacing, a square of half-side `terrain.footprint_half_size_m` centred on `(0, 0)` (a node
+/// there), each node at the plane's height (a plane is bilinear: the surface is the plane, to
+/// round-off, until a crater changes it).
+fn carried_grid(ls: &LoadedScene, plane: Plane) -> Result<Heightfield, SceneError> {
+    let t = &ls.scene.terrain;
+    let cell = t.footprint_cell();
+    let n = t.footprint_nodes() as usize;
+    let o = -0.5 * (n - 1) as f64 * cell;
+    let heights: Vec<f64> = (0..n * n)
+        .map(|k| plane.height_m(o + (k % n) as f64 * cell, o + (k / n) as f64 * cell))
+        .collect();
+    Heightfield::new(n, n, cell, [o, o], heights).map_err(|e| SceneError::SceneValue {
+        path: ls.path.clone(),
+        key: "terrain.footprint_cell_m".into(),
+        value: cell.to_string(),
+        allowed: format!("a grid the terrain accepts: {e}"),
+    })
 }
 
 fn is_png(p: &Path) -> bool {

@@ -22,7 +22,7 @@
 use crate::SimError;
 use rapier3d_f64::glamx::DQuat;
 use sandhopper_rft::law::{LawInputs, PlateInputs, StressLaw};
-use sandhopper_rft::terrain::Terrain;
+use sandhopper_rft::terrain::{Heightfield, Terrain};
 use sandhopper_scene::SceneError;
 use sandhopper_scene::scene::{LoadedScene, Motion, Scene, Shape, StopAt, Traverse};
 use std::sync::Arc;
@@ -160,6 +160,17 @@ pub struct PhysicsInputs {
     pub settle_before_fire_max_s: Option<f64>,
     /// Hop after hop (`[traverse]`), see [`crate::run::traverse`].
     pub traverse: Option<TraverseInputs>,
+    /// Footprints that persist between hops (`terrain.footprints`), see [`crate::run::crater`].
+    pub footprints: Option<FootprintInputs>,
+}
+
+/// `terrain.footprints = true`: the grid the craters are dug in and the sand's repose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FootprintInputs {
+    /// The surface at the start as a grid (the terrain is this grid's surface).
+    pub grid: Arc<Heightfield>,
+    /// The steepest a rim stands, rad (`terrain.footprint_repose_deg`).
+    pub repose_rad: f64,
 }
 
 /// The traverse's keys in SI units and radians.
@@ -280,6 +291,15 @@ impl PhysicsInputs {
                     Some(TraverseInputs::of(t, h.precompression_m, h.launch_tilt_deg))
                 }
                 _ => None,
+            },
+            footprints: match sc.terrain.footprints {
+                true => sandhopper_scene::heightfield_io::load_heightfield(ls)?.map(|g| {
+                    FootprintInputs {
+                        grid: Arc::new(g),
+                        repose_rad: sc.terrain.footprint_repose_deg.to_radians(),
+                    }
+                }),
+                false => None,
             },
         })
     }

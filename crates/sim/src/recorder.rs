@@ -49,6 +49,11 @@ pub trait Recorder {
     /// Called once after [`Recorder::begin`] when the surface is not the flat bed (a hillside
     /// or a heightfield), with its mesh to draw instead of the flat surface at `surface_z_m`.
     fn terrain(&mut self, _mesh: &crate::terrain_mesh::TerrainMesh) {}
+    /// Instead of [`Recorder::terrain`] when the surface changes during the run
+    /// (`terrain.footprints`): called after [`Recorder::begin`] with the surface at the start,
+    /// and again whenever a hop's crater changed it (each mesh replaces the last from the time
+    /// of the latest snapshot on).
+    fn terrain_update(&mut self, _mesh: &crate::terrain_mesh::TerrainMesh) {}
     /// Called for every logged snapshot.
     fn snapshot(&mut self, snapshot: &Snapshot<'_>);
     /// Called once after the last snapshot, before [`Recorder::end`], with the loads on the

@@ -527,6 +527,23 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
                     });
                     format!("[{a:.4}, {z:.4}]")
                 };
+                let carried = ls.scene.terrain.heightfield_file.is_none();
+                if carried {
+                    return Err(SceneError::SceneValue {
+                        path: ls.path.clone(),
+                        key: "terrain.footprint_half_size_m".into(),
+                        value: ls.scene.terrain.footprint_half_size().to_string(),
+                        allowed: format!(
+                            "a square that holds the {} at its start (x in {}, y in {} m): the footprints' grid covers x, y in [{:.4}, {:.4}] m",
+                            b.role.name(),
+                            span(0),
+                            span(1),
+                            lo[0],
+                            hi[0]
+                        ),
+                    }
+                    .into());
+                }
                 return Err(SceneError::Terrain {
                     scene: ls.path.clone(),
                     key: "terrain.heightfield_file".into(),

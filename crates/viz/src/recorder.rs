@@ -122,6 +122,8 @@ pub struct RerunRecorder {
     surface_z_m: f64,
     /// The terrain to draw instead of the flat surface (a hillside or a heightfield).
     terrain: Option<TerrainMesh>,
+    /// The terrain changes during the run (footprints): logged on the timeline, not static.
+    terrain_changes: bool,
     bodies: Vec<BodyState>,
     sand_logged: bool,
     series_logged: bool,
@@ -181,6 +183,7 @@ impl RerunRecorder {
             label,
             surface_z_m: 0.0,
             terrain: None,
+            terrain_changes: false,
             bodies: Vec::new(),
             sand_logged: false,
             series_logged: false,
@@ -293,7 +296,11 @@ impl RerunRecorder {
         });
         if let Some(mesh) = terrain {
             let surface = self.world_path(&["sand", "surface"]);
-            self.log_static(&surface, &mesh);
+            if self.terrain_changes {
+                self.log(&surface, &mesh);
+            } else {
+                self.log_static(&surface, &mesh);
+            }
             self.sand_logged = true;
             return;
         }
@@ -447,6 +454,16 @@ impl RerunRecorder {
 impl Recorder for RerunRecorder {
     fn terrain(&mut self, mesh: &TerrainMesh) {
         self.terrain = Some(mesh.clone());
+    }
+
+    fn terrain_update(&mut self, mesh: &TerrainMesh) {
+        self.terrain = Some(mesh.clone());
+        self.terrain_changes = true;
+        // Before the first snapshot the sand is logged with it; after, the new surface replaces
+        // the old from the latest snapshot's time on.
+        if self.ok() && self.sand_logged {
+            self.log_sand([0.0; 3]);
+        }
     }
 
     fn begin(&mut self, surface_z_m: f64, bodies: &[BodyInfo]) {

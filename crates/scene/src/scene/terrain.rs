@@ -10,6 +10,17 @@ const SLOPE: Bounds = Bounds {
     hi: Bound::Excl(90.0),
 };
 
+/// `(0, 90)`: a heap stands at some angle, short of vertical.
+const REPOSE: Bounds = Bounds {
+    lo: Bound::Excl(0.0),
+    hi: Bound::Excl(90.0),
+};
+
+/// `terrain.footprint_cell_m` unset, m.
+pub const DEFAULT_FOOTPRINT_CELL_M: f64 = 0.005;
+/// `terrain.footprint_half_size_m` unset, m.
+pub const DEFAULT_FOOTPRINT_HALF_SIZE_M: f64 = 2.0;
+
 section! {
     default:
     /// The free surface of the sand: a plane hillside, a heightfield, or both (the hillside
@@ -56,12 +67,56 @@ section! {
             note: "with a .png heightfield_file",
             meaning: "a 16-bit PNG's pixel value `v` is the height `v / 65535 * png_height_scale_m` (required with a `.png`, refused with a `.csv`)",
         }
+        /// Footprints persist between the hops of a traverse.
+        pub footprints: bool = false {
+            unit: "-",
+            allowed: Allowed::Bool,
+            note: "with [traverse]",
+            meaning: "when a traverse's hop has settled, the sand its bodies displaced (the lower envelope of where they went below the surface, launch to rest) is taken out of the surface and heaped into a rim around the crater, volume conserved, no steeper than `footprint_repose_deg`; the next hop starts in its crater (docs/physics/terrain.md, section 5). On a plane the run carries its own heightfield (`footprint_cell_m`, `footprint_half_size_m`) with the plane's heights at its nodes; with `heightfield_file`, that grid",
+        }
+        /// Node spacing of the heightfield a run with footprints carries over a plane, m.
+        pub footprint_cell_m: Option<f64> = none {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::within(1e-4, 1.0)),
+            note: "with footprints, no heightfield_file; unset: 0.005",
+            meaning: "node spacing of the heightfield a run with `footprints` carries over the flat bed or hillside (the crater is resolved to it); unset: 5 mm; with `heightfield_file` the file's grid carries them",
+        }
+        /// Half the side of that heightfield, m, centred on `(0, 0)`.
+        pub footprint_half_size_m: Option<f64> = none {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::within(1e-3, 1000.0)),
+            note: "with footprints, no heightfield_file; unset: 2",
+            meaning: "half the side of the square that heightfield covers, centred on `(0, 0)` where the stepper starts; unset: 2 m; a body that leaves it ends the run (`left the terrain`); at most 4096 x 4096 nodes",
+        }
+        /// The sand's angle of repose, deg: the steepest the rim of a crater stands.
+        pub footprint_repose_deg: f64 = 32.0 {
+            unit: "deg",
+            allowed: Allowed::Number(REPOSE),
+            note: "with footprints",
+            meaning: "the sand's angle of repose: the rim's outer flank is no steeper (dry sand about 30-35 deg)",
+        }
     }
 }
 
 impl Terrain {
     /// Whether the section is all defaults: today's flat bed.
     pub fn is_flat_bed(&self) -> bool {
-        self.slope_deg == 0.0 && self.heightfield_file.is_none()
+        self.slope_deg == 0.0 && self.heightfield_file.is_none() && !self.footprints
+    }
+
+    /// Node spacing of the heightfield carried over a plane with footprints, m.
+    pub fn footprint_cell(&self) -> f64 {
+        self.footprint_cell_m.unwrap_or(DEFAULT_FOOTPRINT_CELL_M)
+    }
+
+    /// Half the side of that heightfield, m.
+    pub fn footprint_half_size(&self) -> f64 {
+        self.footprint_half_size_m
+            .unwrap_or(DEFAULT_FOOTPRINT_HALF_SIZE_M)
+    }
+
+    /// Nodes along a side of that heightfield (odd: a node at the centre).
+    pub fn footprint_nodes(&self) -> f64 {
+        2.0 * (self.footprint_half_size() / self.footprint_cell()).round() + 1.0
     }
 }

@@ -27,6 +27,8 @@ fn keys_of_match_the_structs_and_have_allowed_text() {
     ls.scene.terrain.cell_size_m = Some(0.01);
     ls.scene.terrain.origin_m = Some([0.0; 2]);
     ls.scene.terrain.png_height_scale_m = Some(0.1);
+    ls.scene.terrain.footprint_cell_m = Some(0.005);
+    ls.scene.terrain.footprint_half_size_m = Some(2.0);
     ls.scene.motion = Some(Motion {
         velocity_m_per_s: [0.0; 3],
         average_from_s: 0.0,
@@ -211,6 +213,8 @@ fn declared_kinds_fit_the_fields_and_defaults_are_allowed() {
     // Every default is allowed: the scene uses them for every key it does not set.
     plain.validate(Path::new("s.toml")).unwrap();
     let mut sc = plain.clone();
+    sc.terrain.footprint_cell_m = Some(0.005);
+    sc.terrain.footprint_half_size_m = Some(2.0);
     sc.motion = Some(Motion {
         velocity_m_per_s: [0.0; 3],
         average_from_s: 0.0,

@@ -130,6 +130,7 @@ impl Scene {
             value,
             allowed: allowed.to_string(),
         };
+        self.check_footprint_keys(path)?;
         let Some(file) = &t.heightfield_file else {
             let extra = [
                 ("cell_size_m", t.cell_size_m.is_some()),
@@ -180,6 +181,65 @@ impl Scene {
             )),
             _ => Ok(()),
         }
+    }
+
+    /// The footprint keys: `footprints` only with a traverse; the carried grid's keys only with
+    /// footprints on a plane, and a grid of at most [`crate::heightfield_io::MAX_NODES`].
+    fn check_footprint_keys(&self, path: &Path) -> Result<(), SceneError> {
+        let t = &self.terrain;
+        let err = |key: &str, value: String, allowed: &str| SceneError::SceneValue {
+            path: path.to_path_buf(),
+            key: format!("terrain.{key}"),
+            value,
+            allowed: allowed.to_string(),
+        };
+        let grid_keys = [
+            ("footprint_cell_m", t.footprint_cell_m),
+            ("footprint_half_size_m", t.footprint_half_size_m),
+        ];
+        let given = grid_keys.iter().find(|(_, v)| v.is_some());
+        if !t.footprints {
+            if let Some((k, Some(v))) = given {
+                return Err(err(
+                    k,
+                    v.to_string(),
+                    "only together with terrain.footprints = true",
+                ));
+            }
+            return Ok(());
+        }
+        if self.traverse.is_none() {
+            return Err(err(
+                "footprints",
+                "true".into(),
+                "true only with a [traverse]: a crater is left when a hop has settled, for the next hop to start in (false without one)",
+            ));
+        }
+        if t.heightfield_file.is_some() {
+            if let Some((k, Some(v))) = given {
+                return Err(err(
+                    k,
+                    v.to_string(),
+                    "not with terrain.heightfield_file: the file's grid carries the footprints (this key sizes the grid carried over a plane)",
+                ));
+            }
+            return Ok(());
+        }
+        let n = t.footprint_nodes();
+        if n * n > crate::heightfield_io::MAX_NODES as f64 {
+            return Err(err(
+                "footprint_cell_m",
+                format!(
+                    "{} (with footprint_half_size_m = {})",
+                    t.footprint_cell(),
+                    t.footprint_half_size()
+                ),
+                &format!(
+                    "a grid of at most 4096 x 4096 nodes: footprint_half_size_m / footprint_cell_m at most 2047 (this is {n} nodes a side)"
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The coefficient set named by `medium.coefficients`.

@@ -19,4 +19,8 @@ pub struct HopRecord {
     pub landing_spot_m: [f64; 3],
     pub launch_time_s: f64,
     pub landing_time_s: Option<f64>,
+    /// With `terrain.footprints`: the depth of the crater the hop left, below the surface it
+    /// started from, m (`super::crater`); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crater_depth_m: Option<f64>,
 }

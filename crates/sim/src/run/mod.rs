@@ -21,6 +21,9 @@
 //! With `[traverse]` ([`traverse`]) the hop cycle runs beside them: the rest step at 1 while
 //! the hopper is at rest, its own end at 3, the attitude torque and the re-arm drive's target
 //! after 4, their work booked at 7, no lock watch while re-arming at 8, the cycle after 10.
+//! With `terrain.footprints` ([`crater`]) the bodies in the sand are pressed onto the carried
+//! grid after 10, and when the cycle has recorded a hop its crater is dug there (the world's
+//! terrain replaced before the next step).
 //!
 //! With `hopper.settle_before_fire` ([`hold`]) the spring is held at its precompression until
 //! the hopper rests in the sand: the lock watch (8) and the tracker (10) wait for the release,
@@ -32,6 +35,7 @@
 
 pub mod attitude;
 pub mod books;
+pub mod crater;
 pub mod drive;
 pub mod hold;
 pub mod hop;
@@ -200,6 +204,8 @@ pub struct Run {
     pub traverse: Option<Traverse>,
     /// Settle before firing (`hopper.settle_before_fire`).
     pub hold: Option<hold::Hold>,
+    /// Footprints that persist between hops (`terrain.footprints`).
+    pub footprints: Option<crater::Footprints>,
 }
 
 impl Run {
@@ -256,10 +262,13 @@ impl Run {
                 [start.x, start.y],
                 (4.0 * reach).max(1.0),
             );
-            if let Some(m) = patch {
-                r.terrain(&m);
+            match (patch, w.inputs.footprints.is_some()) {
+                (Some(m), false) => r.terrain(&m),
+                (Some(m), true) => r.terrain_update(&m),
+                (None, _) => {}
             }
         }
+        let footprints = crater::Footprints::start(&w);
         let sampler = Sampler::new(
             opts.record_history,
             [opts.frame_dt_contact_s, opts.frame_dt_flight_s],
@@ -277,6 +286,7 @@ impl Run {
             lock,
             foot: None,
             drive: drive::Drive::new(n),
+            footprints,
             traverse,
             hold,
         })
@@ -410,6 +420,36 @@ impl Run {
             if self.tracker.left_terrain {
                 tr.left_terrain(&self.books);
             }
+            if let Some(fp) = self.footprints.as_mut() {
+                fp.press(&self.w, &self.loads);
+                if tr.hops.len() > fp.dug {
+                    match fp.dig(&mut self.w) {
+                        Ok(c) => {
+                            if let Some(h) = tr.hops.last_mut() {
+                                h.crater_depth_m = Some(c.depth_m);
+                            }
+                            if let (Some(r), true) = (recorder.as_deref_mut(), c.depth_m > 0.0) {
+                                let m = crate::terrain_mesh::terrain_mesh(
+                                    &self.w.inputs.terrain,
+                                    [0.0; 2],
+                                    1.0,
+                                );
+                                if let Some(m) = m {
+                                    r.terrain_update(&m);
+                                }
+                            }
+                        }
+                        Err(e) => {
+                            self.error = Some(SimError::Numerical {
+                                t_s: t,
+                                body: "terrain".into(),
+                                quantity: format!("footprint: {e}"),
+                                hint: "report this scene as a bug".into(),
+                            });
+                        }
+                    }
+                }
+            }
             if let Some(phase) = entered {
                 if matches!(phase, Phase::Hop) {
                     self.lock = lock::LockWatch::new(&self.w);
@@ -426,7 +466,8 @@ impl Run {
             }
         }
         // 11. Guard (the lock is realised in its own step, so the books close at once).
-        self.error = stop::guard(&self.w, t, &self.books.now, self.books.scale_j, &self.loads);
+        let verdict = stop::guard(&self.w, t, &self.books.now, self.books.scale_j, &self.loads);
+        self.error = self.error.take().or(verdict);
         ControlFlow::Continue(())
     }
 

@@ -344,6 +344,7 @@ impl Traverse {
             landing_spot_m: [spot.x, spot.y, spot.z],
             launch_time_s: c.launch_t_s,
             landing_time_s: landing_t,
+            crater_depth_m: None,
         });
         self.cur.actuator_in0_j = a_in;
     }
