@@ -208,10 +208,20 @@ pub fn print_summary(s: &Summary) {
         );
     }
     if let Some(t) = &s.traverse {
-        println!("hop  rise (m)  distance (m)  max sinkage (m)  flight (s)  energy in (J)");
+        // With footprints, the depth of each hop's crater as a last column.
+        let craters = t.hops.iter().any(|h| h.crater_depth_m.is_some());
+        println!(
+            "hop  rise (m)  distance (m)  max sinkage (m)  flight (s)  energy in (J){}",
+            if craters { "  crater (m)" } else { "" }
+        );
         for (k, h) in t.hops.iter().enumerate() {
+            let crater = match (craters, h.crater_depth_m) {
+                (true, Some(d)) => format!("  {d:>10.4}"),
+                (true, None) => format!("  {:>10}", "-"),
+                (false, _) => String::new(),
+            };
             println!(
-                "{:>3}  {:>8.4}  {:>12.4}  {:>15.4}  {:>10.4}  {:>13.4}",
+                "{:>3}  {:>8.4}  {:>12.4}  {:>15.4}  {:>10.4}  {:>13.4}{crater}",
                 k + 1,
                 h.rise_m,
                 h.distance_m,

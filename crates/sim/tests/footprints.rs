@@ -242,3 +242,52 @@ fn a_hop_from_its_crater_sinks_deeper_and_rises_less() {
     let crater = b[0].crater_depth_m.unwrap();
     assert!(b[1].max_sinkage_m + crater > a[1].max_sinkage_m);
 }
+
+/// A viewer is told the surface at the start and after each hop's crater (as an update, so it
+/// draws it on the timeline), and the last surface has the crater and its rim.
+#[test]
+fn the_recorder_gets_the_surface_after_each_crater() {
+    use sandhopper_sim::recorder::{BodyInfo, Recorder, Snapshot};
+    use sandhopper_sim::terrain_mesh::TerrainMesh;
+    #[derive(Default)]
+    struct Surfaces {
+        fixed: usize,
+        updates: Vec<TerrainMesh>,
+    }
+    impl Recorder for Surfaces {
+        fn begin(&mut self, _surface_z_m: f64, _bodies: &[BodyInfo]) {}
+        fn snapshot(&mut self, _snapshot: &Snapshot<'_>) {}
+        fn terrain(&mut self, _mesh: &TerrainMesh) {
+            self.fixed += 1;
+        }
+        fn terrain_update(&mut self, mesh: &TerrainMesh) {
+            self.updates.push(mesh.clone());
+        }
+    }
+    let ls = load(
+        "traverse_flat.toml",
+        &with(&ON, &["traverse.hops=2", "hopper.launch_tilt_deg=0"]),
+    );
+    let mut rec = Surfaces::default();
+    let r = run(
+        &ls,
+        RunOptions {
+            recorder: Some(&mut rec),
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(r.error.is_none());
+    assert_eq!(rec.fixed, 0);
+    assert_eq!(rec.updates.len(), 3);
+    let z = |m: &TerrainMesh| {
+        m.vertices
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v[2]), b.max(v[2]))
+            })
+    };
+    assert_eq!(z(&rec.updates[0]), (0.0, 0.0));
+    let (lo, hi) = z(&rec.updates[2]);
+    assert!(lo < -0.005 && hi > 0.002, "{lo} {hi}");
+}
