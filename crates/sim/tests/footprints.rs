@@ -291,3 +291,21 @@ fn the_recorder_gets_the_surface_after_each_crater() {
     let (lo, hi) = z(&rec.updates[2]);
     assert!(lo < -0.005 && hi > 0.002, "{lo} {hi}");
 }
+
+/// A traverse that outgrows the carried grid ends cleanly, `left the terrain`, with the hops it
+/// made recorded (the 5-hop `traverse_flat` goes about 1.3 m; the grid here is 0.3 m a side).
+#[test]
+fn a_traverse_that_leaves_the_grid_stops_cleanly() {
+    let r = go(&load(
+        "traverse_flat.toml",
+        &[
+            "terrain.footprints=true",
+            "terrain.footprint_half_size_m=0.3",
+        ],
+    ));
+    assert_eq!(r.summary.stop_reason, StopReason::LeftTerrain);
+    assert!(r.summary.complete);
+    let hops = &r.summary.traverse.as_ref().unwrap().hops;
+    assert!(!hops.is_empty() && hops.len() < 5, "{} hops", hops.len());
+    assert!(hops[0].crater_depth_m.unwrap() > 0.0);
+}

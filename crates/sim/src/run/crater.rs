@@ -18,7 +18,11 @@
 //! mesh the lowest surface over any point is one of them) pressed onto the grid's interior
 //! nodes. The floor is thus the lower envelope of the swept bodies to within that distance.
 
+use super::hop::HopRecord;
+use crate::SimError;
 use crate::coupling::SandLoad;
+use crate::recorder::Recorder;
+use crate::terrain_mesh::terrain_mesh;
 use crate::world::{SimWorld, a3, v3};
 use rapier3d_f64::glamx::DQuat;
 use rapier3d_f64::glamx::DVec3;
@@ -107,6 +111,38 @@ impl Footprints {
                 }
             }
         }
+    }
+
+    /// After a step ending at `t_s`, with the traverse's `hops` recorded so far: press the
+    /// bodies; if a hop was recorded since the last dig, dig its crater, note its depth on the
+    /// hop and show the recorder the new surface. An error (a bug) ends the run as numerical.
+    pub fn after_step(
+        &mut self,
+        w: &mut SimWorld,
+        loads: &[SandLoad],
+        hops: &mut [HopRecord],
+        t_s: f64,
+        recorder: Option<&mut (dyn Recorder + '_)>,
+    ) -> Result<(), SimError> {
+        self.press(w, loads);
+        if hops.len() <= self.dug {
+            return Ok(());
+        }
+        let c = self.dig(w).map_err(|e| SimError::Numerical {
+            t_s,
+            body: "terrain".into(),
+            quantity: format!("footprint: {e}"),
+            hint: "report this scene as a bug".into(),
+        })?;
+        if let Some(h) = hops.last_mut() {
+            h.crater_depth_m = Some(c.depth_m);
+        }
+        if let (Some(r), true) = (recorder, c.depth_m > 0.0)
+            && let Some(m) = terrain_mesh(&w.inputs.terrain, [0.0; 2], 1.0)
+        {
+            r.terrain_update(&m);
+        }
+        Ok(())
     }
 
     /// A hop has been recorded: dig its crater, put the new surface into the world, and start

@@ -420,35 +420,16 @@ impl Run {
             if self.tracker.left_terrain {
                 tr.left_terrain(&self.books);
             }
-            if let Some(fp) = self.footprints.as_mut() {
-                fp.press(&self.w, &self.loads);
-                if tr.hops.len() > fp.dug {
-                    match fp.dig(&mut self.w) {
-                        Ok(c) => {
-                            if let Some(h) = tr.hops.last_mut() {
-                                h.crater_depth_m = Some(c.depth_m);
-                            }
-                            if let (Some(r), true) = (recorder.as_deref_mut(), c.depth_m > 0.0) {
-                                let m = crate::terrain_mesh::terrain_mesh(
-                                    &self.w.inputs.terrain,
-                                    [0.0; 2],
-                                    1.0,
-                                );
-                                if let Some(m) = m {
-                                    r.terrain_update(&m);
-                                }
-                            }
-                        }
-                        Err(e) => {
-                            self.error = Some(SimError::Numerical {
-                                t_s: t,
-                                body: "terrain".into(),
-                                quantity: format!("footprint: {e}"),
-                                hint: "report this scene as a bug".into(),
-                            });
-                        }
-                    }
-                }
+            if let Some(fp) = self.footprints.as_mut()
+                && let Err(e) = fp.after_step(
+                    &mut self.w,
+                    &self.loads,
+                    &mut tr.hops,
+                    t,
+                    recorder.as_deref_mut(),
+                )
+            {
+                self.error = Some(e);
             }
             if let Some(phase) = entered {
                 if matches!(phase, Phase::Hop) {
