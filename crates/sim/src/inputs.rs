@@ -110,6 +110,8 @@ pub struct StepSizes {
     pub flight_s: f64,
     /// Distance above the surface within which an approaching body counts as near, m.
     pub flight_margin_m: f64,
+    /// Longest step while every body rests held by the sand, s ([`crate::run::step_size`]).
+    pub held_s: f64,
 }
 
 /// Intervals between history rows.
@@ -258,6 +260,7 @@ impl PhysicsInputs {
                 contact_s: sc.solver.dt_contact_s,
                 flight_s: flight_step_s(sc.solver.dt_flight_s, sc.world.gravity_m_per_s2),
                 flight_margin_m: sc.solver.flight_margin_m,
+                held_s: sc.solver.dt_held_s,
             },
             sampling: Sampling {
                 contact_s: sc.output.history_dt_s,

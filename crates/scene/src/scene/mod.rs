@@ -654,6 +654,12 @@ section! {
             allowed: Allowed::Number(Bounds::NON_NEGATIVE),
             meaning: "height above the surface below which a body approaching the sand counts as near it (gets `dt_contact_s`); a body rising clear of the sand gets `dt_flight_s` once it is clear",
         }
+        /// Longest step while every body rests held by the sand, s.
+        pub dt_held_s: f64 = 1e-3 {
+            unit: "s",
+            allowed: Allowed::Number(Bounds::within(1e-8, 1e-1)),
+            meaning: "while every dynamic body is at rest (below 1e-5 m/s) and the sand's implicit resistance holds it with no motor at its cap (the spring locked or absent, no drive), the step doubles each step up to this; it drops back to the contact step at once when anything moves (docs in `crates/sim/src/run/step_size.rs`)",
+        }
         /// Rapier solver iterations per step (1: the sand force is recomputed every step).
         pub iterations: usize = 1 {
             unit: "-",

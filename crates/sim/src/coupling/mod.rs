@@ -66,6 +66,10 @@ pub const REST_SPEED_M_PER_S: f64 = 1e-5;
 /// `resting_stepper` tests).
 const MOTOR_IMPULSE_SIGN: f64 = -1.0;
 
+/// A motor holds with room to spare while its impulse is below this fraction of its cap times
+/// the step ([`Coupling::held`]).
+pub const HELD_FRACTION: f64 = 0.9;
+
 /// Probe resistances are recomputed when the body has moved more than this since, m.
 pub const PROBE_TOLERANCE_M: f64 = 1e-6;
 
@@ -224,6 +228,47 @@ impl Coupling {
             }
             apply(&mut w.phys, b, st);
         }
+    }
+
+    /// Whether the step of length `dt_s` that just ended left every dynamic body at rest, held
+    /// by the sand: a resistive law, at least one body in the sand, every body's speed (linear
+    /// plus angular times its radius) at most [`REST_SPEED_M_PER_S`], and on every axis of a
+    /// body in the sand the motor's impulse below `HELD_FRACTION` of its cap times `dt_s` (the
+    /// resistance holds the load with room to spare, so a larger step holds it the same way).
+    pub fn held(&self, w: &SimWorld, dt_s: f64) -> bool {
+        if !self.resistive || self.ep.is_some() {
+            return false;
+        }
+        let mut any_in_sand = false;
+        for (k, b) in w.bodies.iter().enumerate() {
+            if b.kinematic {
+                return false;
+            }
+            let Some(rb) = w.phys.bodies.get(b.handle) else {
+                return false;
+            };
+            let speed = rb.linvel().length() + rb.angvel().length() * b.facets.radius_m();
+            if speed > REST_SPEED_M_PER_S {
+                return false;
+            }
+            let st = &self.state[k];
+            if !st.in_sand {
+                continue;
+            }
+            any_in_sand = true;
+            let locked = rb.locked_axes();
+            for i in 0..6 {
+                if locked.contains(LOCK_BITS[i]) {
+                    continue;
+                }
+                if st.explicit[i] != 0.0
+                    || st.prev_impulse[i].abs() > HELD_FRACTION * st.caps[i] * dt_s
+                {
+                    return false;
+                }
+            }
+        }
+        any_in_sand
     }
 
     /// After the step: what the sand did (explicit part plus motor impulses).

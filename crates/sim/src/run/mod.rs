@@ -200,6 +200,8 @@ pub struct Run {
     pub traverse: Option<Traverse>,
     /// Settle before firing (`hopper.settle_before_fire`).
     pub hold: Option<hold::Hold>,
+    /// The last step, when it left every body held at rest by the sand (the next may double).
+    held_dt_s: Option<f64>,
 }
 
 impl Run {
@@ -279,6 +281,7 @@ impl Run {
             drive: drive::Drive::new(n),
             traverse,
             hold,
+            held_dt_s: None,
         })
     }
 
@@ -301,6 +304,8 @@ impl Run {
         let mut choice = step_size::choose(&self.w);
         if let Some(tr) = self.traverse.as_ref().filter(|t| t.resting()) {
             choice.dt_s = tr.cfg.dt_rest_s;
+        } else if let Some(prev) = self.held_dt_s {
+            choice.dt_s = step_size::held_step_s(&self.w, choice, prev, self.clock.t_s);
         }
         // 2. Sample.
         let drawn = self.sampler.sample(
@@ -354,6 +359,8 @@ impl Run {
         self.clock.t_s += dt;
         self.clock.step += 1;
         self.loads = sand::read(&mut self.coupling, &self.w, dt);
+        let quiet = !driven && self.w.spring.as_ref().is_none_or(|s| s.locked);
+        self.held_dt_s = (quiet && self.coupling.held(&self.w, dt)).then_some(dt);
         if let (Some(f), Some(l)) = (self.foot.as_mut(), self.loads.first()) {
             f.after(&self.w, l, self.clock.t_s, dt);
         }
@@ -438,6 +445,7 @@ impl Run {
         force_n: [f64; 3],
         torque_n_m: [f64; 3],
     ) -> Result<(), drive::DriveError> {
+        self.held_dt_s = None;
         self.drive.set_wrench(&self.w, k, force_n, torque_n_m)
     }
 
@@ -450,6 +458,7 @@ impl Run {
     /// compressed) from the next step on; the change of the spring's energy is booked as the
     /// drive's work.
     pub fn set_spring_target(&mut self, x0_m: f64) -> Result<(), drive::DriveError> {
+        self.held_dt_s = None;
         let x = lock::spring_state(&self.w).map_or(0.0, |s| s.deflection_m);
         let work = drive::set_spring_target(&mut self.w, x0_m, x)?;
         self.books.book_drive_work(&self.w, work);

@@ -11,11 +11,29 @@
 //! stepper in sand oscillates with periods of a few ms) and the implicit motor resistance, though
 //! unconditionally stable, is first order: they get the small step.
 //!
+//! Two events shorten or lengthen it:
+//!
+//! * **The lock.** While the spring extends towards natural length (`x < 0`, `v_rel > 0`,
+//!   [`super::lock`]) the step is at most `-x / v_rel` (at least `1e-3 dt_contact`), so a step
+//!   ends at the lock instead of up to one step past it. Locking a fraction of a step late
+//!   changed the launch by a sawtooth in `dt` (the rise of the 45-deg paper hop moved by up to
+//!   0.12 % between neighbouring steps); with the step ending there the rise converges smoothly,
+//!   first order (BENCHMARKS.md, the convergence table).
+//! * **Held at rest.** After a step that left every dynamic body at rest and held by the sand's
+//!   implicit resistance with room to spare ([`crate::coupling::Coupling::held`]: speeds below
+//!   1e-5 m/s, every motor's impulse below 0.9 of its cap times the step, nothing explicit, the
+//!   spring locked or absent, no drive), the next step is twice the last, up to
+//!   `solver.dt_held_s`, and ends no later than `stop.t_max_s`. Nothing moves, so the step
+//!   makes no error: gravity's impulse `m g dt` and the motor's opposite impulse scale
+//!   together. The first step after anything changes (a body moving, a motor at its cap, the
+//!   spring freed, a drive or an external wrench set) is the contact step again.
+//!
 //! | quantity | symbol | unit |
 //! |---|---|---|
 //! | contact step (`solver.dt_contact_s`) | `dt_contact` | s |
 //! | flight step (`solver.dt_flight_s` times `sqrt(9.81 / g)`, [`crate::inputs::flight_step_s`]) | `dt_flight` | s |
 //! | approach margin (`solver.flight_margin_m`) | `flight_margin` | m |
+//! | longest step held at rest (`solver.dt_held_s`) | `dt_held` | s |
 //! | gravity | `g` | m/s^2 |
 
 use crate::coupling::within_of_surface;
@@ -48,15 +66,43 @@ pub fn choose(w: &SimWorld) -> StepChoice {
             near = true;
         }
     }
-    StepChoice {
-        dt_s: if near {
-            steps.contact_s
-        } else {
-            steps.flight_s
-        },
-        near,
+    let mut dt_s = if near {
+        steps.contact_s
+    } else {
+        steps.flight_s
+    };
+    if let Some(t) = time_to_lock_s(w, steps.contact_s) {
+        dt_s = dt_s.min(t);
     }
+    StepChoice { dt_s, near }
 }
+
+/// The step after a step of `prev_s` that left every body held at rest by the sand
+/// ([`crate::coupling::Coupling::held`]): twice `prev_s`, at most `solver.dt_held_s`, at least
+/// the step [`choose`] gave, and ending no later than `stop.t_max_s`.
+pub fn held_step_s(w: &SimWorld, choice: StepChoice, prev_s: f64, t_s: f64) -> f64 {
+    let left = w.inputs.stop.t_max_s - t_s;
+    let grown = (2.0 * prev_s).min(w.inputs.steps.held_s).max(choice.dt_s);
+    if left > 0.0 { grown.min(left) } else { grown }
+}
+
+/// The step that ends at the spring's lock.
+pub fn time_to_lock_s(w: &SimWorld, dt_contact_s: f64) -> Option<f64> {
+    let s = w.spring.as_ref()?;
+    if s.locked || !s.lock_at_natural_length {
+        return None;
+    }
+    let st = super::lock::spring_state(w)?;
+    let (x, v) = (st.deflection_m, st.rel_velocity_m_per_s);
+    if !(x < 0.0 && v > 0.0) {
+        return None;
+    }
+    let t = -x / v;
+    Some(t.max(LOCK_STEP_FLOOR * dt_contact_s))
+}
+
+/// Shortest step that approaches the lock, in contact steps.
+pub const LOCK_STEP_FLOOR: f64 = 1e-3;
 
 /// How far above the surface a body still counts as near the sand (it gets the contact step).
 ///
@@ -112,5 +158,107 @@ mod tests {
         assert!((m - want).abs() < 1e-15, "{m} vs {want}");
         let rising = approach_margin_m(&rb, &w.bodies[0], &steps, g);
         assert!((rising - g * steps.flight_s.powi(2)).abs() < 1e-15);
+    }
+
+    const RESTING: &str = r#"
+[scene]
+name = "resting"
+[medium]
+law = "rft"
+zeta = 2.0
+[stepper]
+mass_kg = 0.016
+width_m = 0.08
+height_m = 0.06
+thickness_m = 0.004
+subdivisions = [8, 6]
+slope_deg = 90.0
+initial_sinkage_m = 0.005
+[stop]
+at = "time"
+t_max_s = 0.5
+"#;
+
+    /// A plate resting 5 mm deep under its own weight (0.157 N, far below its penetration
+    /// resistance of ~48 N) is held: the step doubles from `dt_contact` (1e-5 s) to
+    /// `dt_held` (1e-3 s) in 7 steps and then stays there, so 0.5 s take at most
+    /// 7 + 0.5 / 1e-3 + 1 steps instead of 50 000; the plate does not move and the run ends
+    /// exactly at `t_max`. A load beyond the resistance (a 100 N push down) drops the step back
+    /// to `dt_contact` at once.
+    #[test]
+    fn held_plate_grows_the_step_and_drops_back() {
+        use crate::run::{Run, RunOptions, coupling_of};
+        use std::ops::ControlFlow;
+        let w = crate::run::test_support::world_of_text(RESTING, &[]);
+        let (contact, held) = (w.inputs.steps.contact_s, w.inputs.steps.held_s);
+        assert_eq!((contact, held), (1e-5, 1e-3));
+        let c = coupling_of(&w);
+        let mut run = Run::start(w, c, &mut RunOptions::default()).expect("run");
+        let z = |r: &Run| {
+            let rb = r.w.phys.bodies.get(r.w.bodies[0].handle).expect("stepper");
+            rb.translation().z
+        };
+        let z0 = z(&run);
+        while let ControlFlow::Continue(()) = run.advance(None) {}
+        assert!(run.clock.step <= 7 + 500 + 1, "{} steps", run.clock.step);
+        assert!(
+            (run.clock.t_s - 0.5).abs() < 1e-12,
+            "ended at {}",
+            run.clock.t_s
+        );
+        assert!((z(&run) - z0).abs() < 1e-12, "moved {} m", z(&run) - z0);
+        assert!(run.books.now.residual_j.abs() < 1e-12);
+
+        let w = crate::run::test_support::world_of_text(RESTING, &["stop.t_max_s=1.0"]);
+        let c = coupling_of(&w);
+        let mut run = Run::start(w, c, &mut RunOptions::default()).expect("run");
+        for _ in 0..20 {
+            let _ = run.advance(None);
+        }
+        let t = run.clock.t_s;
+        let _ = run.advance(None);
+        assert!((run.clock.t_s - t - held).abs() < 1e-15, "not grown");
+        run.set_external_wrench(0, [0.0, 0.0, -100.0], [0.0; 3])
+            .expect("wrench");
+        for _ in 0..3 {
+            let t = run.clock.t_s;
+            let _ = run.advance(None);
+            assert!(
+                (run.clock.t_s - t - contact).abs() < 1e-15,
+                "{}",
+                run.clock.t_s - t
+            );
+        }
+    }
+
+    /// The step that reaches the lock ends at natural length: from the Table 1 hopper's
+    /// deflection `x < 0` and extension rate `v > 0` the step is `-x / v` once that is shorter
+    /// than `dt_contact` (and at least `1e-3 dt_contact`).
+    #[test]
+    fn the_step_ends_at_the_lock() {
+        let mut w = world_of("", &[]);
+        let hs = w.bodies[0].handle;
+        let hb = w.bodies[1].handle;
+        let x = crate::run::lock::spring_state(&w)
+            .expect("spring")
+            .deflection_m;
+        assert!((x + 0.037).abs() < 1e-12, "{x}");
+        // 37 mm short of natural length, extending at 1 m/s: 37 ms away, the contact step.
+        let set_v = |w: &mut SimWorld, v: f64| {
+            let b = w.phys.bodies.get_mut(hb).expect("body");
+            b.set_linvel(rapier3d_f64::glamx::DVec3::new(0.0, 0.0, v), false);
+            let s = w.phys.bodies.get_mut(hs).expect("stepper");
+            s.set_linvel(rapier3d_f64::glamx::DVec3::ZERO, false);
+        };
+        set_v(&mut w, 1.0);
+        assert_eq!(choose(&w).dt_s, w.inputs.steps.contact_s);
+        let t = time_to_lock_s(&w, w.inputs.steps.contact_s).expect("approaching");
+        assert!((t - 0.037).abs() < 1e-12, "{t}");
+        // At 1e4 m/s: 3.7 us, shorter than the contact step.
+        set_v(&mut w, 1e4);
+        assert!((choose(&w).dt_s - 3.7e-6).abs() < 1e-15);
+        // Compressing: no lock ahead.
+        set_v(&mut w, -1.0);
+        assert_eq!(time_to_lock_s(&w, 1e-5), None);
     }
 }
