@@ -385,6 +385,7 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
     phys.gravity = DVec3::new(0.0, 0.0, -inputs.gravity_m_per_s2);
     phys.integration_parameters.dt = inputs.steps.contact_s;
     phys.integration_parameters.num_solver_iterations = sc.solver.iterations;
+    phys.integration_parameters.num_internal_pgs_iterations = sc.solver.joint_sweeps;
     let ground = phys.bodies.insert(RigidBodyBuilder::fixed().build());
 
     let guided = sc

@@ -658,13 +658,20 @@ section! {
         pub dt_held_s: f64 = 1e-3 {
             unit: "s",
             allowed: Allowed::Number(Bounds::within(1e-8, 1e-1)),
-            meaning: "while every dynamic body is at rest (below 1e-5 m/s) and the sand's implicit resistance holds it with no motor at its cap (the spring locked or absent, no drive), the step doubles each step up to this; it drops back to the contact step at once when anything moves (docs in `crates/sim/src/run/step_size.rs`)",
+            meaning: "while a lone body (no hopper) is at rest (below 1e-5 m/s) and the sand's implicit resistance holds it with no motor at its cap (no drive), the step doubles each step up to this; it drops back to the contact step at once when anything moves (`crates/sim/src/run/step_size.rs`)",
         }
         /// Rapier solver iterations per step (1: the sand force is recomputed every step).
         pub iterations: usize = 1 {
             unit: "-",
             allowed: Allowed::Whole { min: 1, max: 64 },
             meaning: "rapier solver iterations per step",
+        }
+        /// Gauss-Seidel sweeps over the joints in each solver iteration (rapier's internal PGS
+        /// iterations).
+        pub joint_sweeps: usize = 4 {
+            unit: "-",
+            allowed: Allowed::Whole { min: 1, max: 64 },
+            meaning: "Gauss-Seidel sweeps over the joints per solver iteration; the hopper's weight reaches the sand through two joints in series (the spring, the sand joint), which one sweep leaves unconverged: a free, tilted hopper resting in sand then creeps upwards and its books drift (3 sweeps and more hold it at rest; BENCHMARKS.md, Traverse)",
         }
     }
 }

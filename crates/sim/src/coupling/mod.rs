@@ -236,7 +236,10 @@ impl Coupling {
     /// body in the sand the motor's impulse below `HELD_FRACTION` of its cap times `dt_s` (the
     /// resistance holds the load with room to spare, so a larger step holds it the same way).
     pub fn held(&self, w: &SimWorld, dt_s: f64) -> bool {
-        if !self.resistive || self.ep.is_some() {
+        // One body only: with a joint between two bodies, a change of step kicks the resting
+        // body on it (rapier's joint solve; measured: 3e-4 rad/s after any change, even 1 %),
+        // and the next growth kicks it again.
+        if !self.resistive || self.ep.is_some() || w.bodies.len() != 1 {
             return false;
         }
         let mut any_in_sand = false;

@@ -19,10 +19,11 @@
 //!   changed the launch by a sawtooth in `dt` (the rise of the 45-deg paper hop moved by up to
 //!   0.12 % between neighbouring steps); with the step ending there the rise converges smoothly,
 //!   first order (BENCHMARKS.md, the convergence table).
-//! * **Held at rest.** After a step that left every dynamic body at rest and held by the sand's
+//! * **Held at rest.** After a step that left the (one) dynamic body at rest and held by the sand's
 //!   implicit resistance with room to spare ([`crate::coupling::Coupling::held`]: speeds below
 //!   1e-5 m/s, every motor's impulse below 0.9 of its cap times the step, nothing explicit, the
-//!   spring locked or absent, no drive), the next step is twice the last, up to
+//!   spring locked or absent, no drive, one body: with a joint between two bodies any change of
+//!   step kicks the resting body on it), the next step is twice the last, up to
 //!   `solver.dt_held_s`, and ends no later than `stop.t_max_s`. Nothing moves, so the step
 //!   makes no error: gravity's impulse `m g dt` and the motor's opposite impulse scale
 //!   together. The first step after anything changes (a body moving, a motor at its cap, the

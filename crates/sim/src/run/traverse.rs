@@ -29,10 +29,10 @@
 //! While the hopper re-arms, at rest in the sand, the step is `traverse.dt_rest_s`: there the
 //! sand's resistance, the spring-damper and the drive are implicit motors (stable at any step),
 //! the attitude actuator is off, and the motion is the drive's slow stroke (0.19 m/s for 37 mm
-//! in 0.2 s); the convergence against the step is in BENCHMARKS.md. Settling stays at the
-//! contact step: a free hopper resting on the sand in this coupling is not quite at rest (it
-//! creeps, with speed spikes of ~0.02 m/s, and the books drift by ~1e-2 J per second of it;
-//! at 1e-4 s they drifted ten times faster), so settling is cut at `settle_max_s`.
+//! in 0.2 s). Settling takes the same step once every body is below [`STILL_SPEED_M_PER_S`]
+//! (the landing before that keeps the contact step): with `solver.joint_sweeps` >= 3 the resting
+//! hopper is at rest (below 1e-11 m/s; with one sweep it crept, and its books drifted). The
+//! convergence against the step is in BENCHMARKS.md.
 //!
 //! | record | unit | meaning |
 //! |---|---|---|
@@ -53,6 +53,11 @@ use crate::world::{SimWorld, a3};
 use rapier3d_f64::glamx::DVec3;
 
 pub use super::hop::HopRecord;
+
+/// Below this speed (every body's centre of mass) a settling hopper gets the rest step, m/s:
+/// ten times the sand coupling's rest speed, so the kick a change of step gives the resting body
+/// on its joint (~2e-5 m/s) does not take it back.
+pub const STILL_SPEED_M_PER_S: f64 = 1e-4;
 
 /// The phase of the hop cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -100,6 +105,9 @@ pub struct Traverse {
     cur: Current,
     start_m: DVec3,
     rest_since_s: Option<f64>,
+    /// Settling, every body has been below [`STILL_SPEED_M_PER_S`] since the landing's
+    /// transient: the rest step from then on.
+    still: bool,
     pub end: Option<StopReason>,
     pub stuck: bool,
 }
@@ -160,14 +168,20 @@ impl Traverse {
             },
             start_m: com,
             rest_since_s: None,
+            still: false,
             end: None,
             stuck: false,
         })
     }
 
-    /// Whether the coming step is the rest step: while re-arming.
+    /// Whether the coming step is the rest step: while re-arming, and while settling once every
+    /// body is below the settle speed.
     pub fn resting(&self) -> bool {
-        matches!(self.phase, Phase::Rearm(_))
+        match self.phase {
+            Phase::Rearm(_) => true,
+            Phase::Settling { .. } => self.still,
+            Phase::Hop => false,
+        }
     }
 
     /// Before rapier's step from `t_s` (after the sand hook set its forces, `loads` those of
@@ -222,6 +236,11 @@ impl Traverse {
             self.rest_since_s = None;
         } else if c.moved {
             self.rest_since_s.get_or_insert(t_s);
+        }
+        if speed >= settle_speed_m_per_s || !matches!(self.phase, Phase::Settling { .. }) {
+            self.still = false;
+        } else if speed <= STILL_SPEED_M_PER_S {
+            self.still = true;
         }
         let at_rest = self
             .rest_since_s
