@@ -12,7 +12,7 @@
 //!   The discrete model is similar step by step (rapier's symplectic Euler, the implicit
 //!   spring-damper and sand motors, the step choice and the lock all keep their dimensionless
 //!   numbers), so the match is to round-off and to the coupling's fixed rest speed (1e-5 m/s),
-//!   far inside the 1 % of the issue: checked to 1e-5 in the rise and 1e-9 in the time.
+//!   far inside the 1 % of the issue: checked to 1e-5 in the rise and 1e-6 in the time.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -110,8 +110,11 @@ fn check_scaling_law(law: &[&str]) {
         let rise = h.max_body_rise_m / earth.max_body_rise_m - 1.0;
         let slow = h.apex_time_s.expect("apex") / (t0 * (EARTH / g).sqrt()) - 1.0;
         assert!(rise.abs() < 1e-5, "{law:?} at {g}: rise off by {rise:e}");
+        // The apex time is refined ballistically inside its step (`t + v_z / g`), so it carries
+        // the trajectory's own differences (the coupling's rest speed, 1e-5 m/s, is not scaled
+        // with `g`: dynamic-rft differs by 7e-8), not only the scaled steps' sum.
         assert!(
-            slow.abs() < 1e-9,
+            slow.abs() < 1e-6,
             "{law:?} at {g}: apex time off by {slow:e}"
         );
         let sink = h.max_sinkage_m / earth.max_sinkage_m - 1.0;

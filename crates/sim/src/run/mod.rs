@@ -10,7 +10,7 @@
 //! | 3 | check stop and guard | [`stop`] | tracker, last guard verdict | stop reason |
 //! | 4 | apply the sand | [`sand`] | poses, velocities | user forces, sand-joint caps |
 //! | 4b | apply the drive | [`drive`] | the controller's wrenches | user forces (a plain run: none) |
-//! | 5 | step rapier | [`sand::step_rapier`] | everything | poses, velocities, `t += dt` |
+//! | 5 | step rapier | [`sand::step_rapier`] (a flight step: [`sand::correct_flight_lag`]) | everything | poses, velocities, `t += dt` |
 //! | 6 | read the sand | [`sand`] | motor impulses | loads of the step |
 //! | 7 | book the flows | [`books`] | loads, spring, drive | sand work, damper, drive work |
 //! | 8 | decide the lock | [`lock`] | spring | the inelastic exchange, lock joint, lock loss, release time |
@@ -356,6 +356,9 @@ impl Run {
             tr.before_step(&mut self.w, &self.loads, self.clock.t_s, dt);
         }
         sand::step_rapier(&mut self.w, dt);
+        if !choice.near && !driven {
+            sand::correct_flight_lag(&mut self.w, dt);
+        }
         self.clock.t_s += dt;
         self.clock.step += 1;
         self.loads = sand::read(&mut self.coupling, &self.w, dt);

@@ -32,6 +32,28 @@ pub fn step_rapier(w: &mut SimWorld, dt_s: f64) {
     w.phys.step();
 }
 
+/// After a flight step of length `dt_s`: move every dynamic body by `-g dt^2 / 2`, which makes
+/// the step exact for the translation under gravity.
+///
+/// Rapier's symplectic Euler sets `x1 = x0 + v1 dt` with `v1 = v0 + g dt`: exact for the
+/// velocity, but the position gains `g dt^2` per step instead of `g dt^2 / 2`, a lag of
+/// `g t dt / 2` after a flight of `t` (0.06 % of the 45-deg paper hop's rise at 2e-4 s, and all of
+/// its energy books' residual, since the potential energy lags with it). In flight only gravity
+/// acts on the translation (the spring is locked, the sand is out of reach, the attitude
+/// actuator is a pure torque), and every body gets the same shift, so the locked joint between
+/// them is untouched. Then `v1^2 / 2 - g . x1` equals `v0^2 / 2 - g . x0` exactly.
+pub fn correct_flight_lag(w: &mut SimWorld, dt_s: f64) {
+    let shift = w.phys.gravity * (-0.5 * dt_s * dt_s);
+    for b in w.bodies.iter().filter(|b| !b.kinematic) {
+        if let Some(rb) = w.phys.bodies.get_mut(b.handle)
+            && rb.is_dynamic()
+        {
+            let p = rb.translation() + shift;
+            rb.set_translation(p, false);
+        }
+    }
+}
+
 /// What the sand did to each body over the step of length `dt_s` that just ended.
 pub fn read(coupling: &mut Coupling, w: &SimWorld, dt_s: f64) -> Vec<SandLoad> {
     coupling.after_step(w, dt_s)
@@ -94,5 +116,30 @@ initial_sinkage_m = 0.005
             panic!("stepper missing")
         };
         assert!((z1 - z0).abs() < 1e-12, "moved {} m", z1 - z0);
+    }
+
+    /// A locked hopper thrown up at 2 m/s from 1 m above the sand, 200 flight steps of 1e-3 s:
+    /// with the lag taken back its centre of mass follows `z0 + v t - g t^2 / 2` and its
+    /// velocity `v - g t` to round-off (rapier alone lags by `g t dt / 2` = 1 mm at t = 0.2 s).
+    #[test]
+    fn the_flight_step_is_exact_for_the_translation() {
+        use crate::run::test_support::{set_motion, world_of};
+        let mut w = world_of("", &["hopper.precompression_m=0"]);
+        set_motion(&mut w, 1.0, 2.0);
+        let g = w.inputs.gravity_m_per_s2;
+        let h = w.bodies[1].handle;
+        let z = |w: &SimWorld| w.phys.bodies.get(h).map(|rb| rb.translation().z);
+        let z0 = z(&w).expect("body");
+        let dt = 1e-3;
+        for _ in 0..200 {
+            step_rapier(&mut w, dt);
+            correct_flight_lag(&mut w, dt);
+        }
+        let t = 200.0 * dt;
+        let want = z0 + 2.0 * t - 0.5 * g * t * t;
+        let got = z(&w).expect("body");
+        assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+        let vz = w.phys.bodies.get(h).map(|rb| rb.linvel().z).expect("body");
+        assert!((vz - (2.0 - g * t)).abs() < 1e-12, "{vz}");
     }
 }

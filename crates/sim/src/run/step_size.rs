@@ -5,9 +5,10 @@
 //! under its bounding box, vertically, on a hillside or heightfield), while a body rising
 //! clear of it is within one flight step's fall under gravity, while the spring is unlocked, or
 //! while a prescribed motion runs; `dt_flight` otherwise. In flight only gravity and the locked
-//! joint act: rapier's symplectic Euler is exact for the velocity and lags the position by
-//! `g t dt / 2`, and the joint is a rigid constraint, so the large step is stable and its error
-//! small (0.03 % of a 0.6 m rise at 2e-4 s). The sand force and the free spring are stiff (a
+//! joint act: rapier's symplectic Euler is exact for the velocity, its position lag
+//! `g dt^2 / 2` per step is taken back after each flight step ([`super::sand::correct_flight_lag`]),
+//! and the joint is a rigid constraint, so the large step is stable and exact for the
+//! translation (the attitude actuator's torque, explicit, is first order in it). The sand force and the free spring are stiff (a
 //! stepper in sand oscillates with periods of a few ms) and the implicit motor resistance, though
 //! unconditionally stable, is first order: they get the small step.
 //!

@@ -7,7 +7,9 @@
 //! The tracked body is the body if there is one, else the stepper. The apex is the first step
 //! after the lock (or, without a lock, at any time) at which its centre of mass, having risen,
 //! stops rising (`v_z` turns from `> 0` to `<= 0`). In free flight it is refined within the
-//! step, ballistically from the previous state: `z_apex = z + v_z^2 / (2 g)`.
+//! step, ballistically from the previous state: `z_apex = z + v_z^2 / (2 g)` at
+//! `t_apex = t + v_z / g` (exact: the flight step is exact for the translation,
+//! [`super::sand::correct_flight_lag`]).
 //!
 //! | quantity | unit |
 //! |---|---|
@@ -112,14 +114,16 @@ impl Tracker {
         }
         let (prev_vz, prev_z) = (self.prev_vz_m_per_s, self.prev_z_m);
         if self.apex.is_none() && armed && self.rising_seen && prev_vz > 0.0 && vz <= 0.0 {
-            let z_apex = if !any_in_sand && g > 0.0 {
-                prev_z + prev_vz * prev_vz / (2.0 * g)
+            let ballistic = !any_in_sand && g > 0.0;
+            let (z_apex, t_apex) = if ballistic {
+                let t = (t_s - dt_s + prev_vz / g).min(t_s);
+                (prev_z + prev_vz * prev_vz / (2.0 * g), t)
             } else {
-                com.z.max(prev_z)
+                (com.z.max(prev_z), t_s)
             };
             self.max_rise_m = self.max_rise_m.max(z_apex - self.start_com_m.z);
             self.apex = Some(Apex {
-                t_s,
+                t_s: t_apex,
                 com_m: com,
                 axis: *tb.rotation() * DVec3::Z,
             });
