@@ -10,7 +10,7 @@
 //! | 3 | check stop and guard | [`stop`] | tracker, last guard verdict | stop reason |
 //! | 4 | apply the sand | [`sand`] | poses, velocities | user forces, sand-joint caps |
 //! | 4b | apply the drive | [`drive`] | the controller's wrenches | user forces (a plain run: none) |
-//! | 5 | step rapier | [`sand::step_rapier`] | everything | poses, velocities, `t += dt` |
+//! | 5 | step rapier | [`sand::step_rapier`] (a flight step: [`sand::correct_flight_lag`]) | everything | poses, velocities, `t += dt` |
 //! | 6 | read the sand | [`sand`] | motor impulses | loads of the step |
 //! | 7 | book the flows | [`books`] | loads, spring, drive | sand work, damper, drive work |
 //! | 8 | decide the lock | [`lock`] | spring | the inelastic exchange, lock joint, lock loss, release time |
@@ -209,6 +209,8 @@ pub struct Run {
     pub hold: Option<hold::Hold>,
     /// Footprints that persist between hops (`terrain.footprints`).
     pub footprints: Option<crater::Footprints>,
+    /// The last step, when it left every body held at rest by the sand (the next may double).
+    held_dt_s: Option<f64>,
 }
 
 impl Run {
@@ -292,6 +294,7 @@ impl Run {
             footprints,
             traverse,
             hold,
+            held_dt_s: None,
         })
     }
 
@@ -314,6 +317,8 @@ impl Run {
         let mut choice = step_size::choose(&self.w);
         if let Some(tr) = self.traverse.as_ref().filter(|t| t.resting()) {
             choice.dt_s = tr.cfg.dt_rest_s;
+        } else if let Some(prev) = self.held_dt_s {
+            choice.dt_s = step_size::held_step_s(&self.w, choice, prev, self.clock.t_s);
         }
         // 2. Sample.
         let drawn = self.sampler.sample(
@@ -364,9 +369,14 @@ impl Run {
             tr.before_step(&mut self.w, &self.loads, self.clock.t_s, dt);
         }
         sand::step_rapier(&mut self.w, dt);
+        if !choice.near && !driven {
+            sand::correct_flight_lag(&mut self.w, dt);
+        }
         self.clock.t_s += dt;
         self.clock.step += 1;
         self.loads = sand::read(&mut self.coupling, &self.w, dt);
+        let quiet = !driven && self.w.spring.as_ref().is_none_or(|s| s.locked);
+        self.held_dt_s = (quiet && self.coupling.held(&self.w, dt)).then_some(dt);
         if let (Some(f), Some(l)) = (self.foot.as_mut(), self.loads.first()) {
             f.after(&self.w, l, self.clock.t_s, dt);
         }
@@ -463,6 +473,7 @@ impl Run {
         force_n: [f64; 3],
         torque_n_m: [f64; 3],
     ) -> Result<(), drive::DriveError> {
+        self.held_dt_s = None;
         self.drive.set_wrench(&self.w, k, force_n, torque_n_m)
     }
 
@@ -475,6 +486,7 @@ impl Run {
     /// compressed) from the next step on; the change of the spring's energy is booked as the
     /// drive's work.
     pub fn set_spring_target(&mut self, x0_m: f64) -> Result<(), drive::DriveError> {
+        self.held_dt_s = None;
         let x = lock::spring_state(&self.w).map_or(0.0, |s| s.deflection_m);
         let work = drive::set_spring_target(&mut self.w, x0_m, x)?;
         self.books.book_drive_work(&self.w, work);
