@@ -110,8 +110,16 @@ fn first_hop_on_the_hillside_is_the_plane_within_1e6() {
         ha.max_sinkage_m,
         "sinkage",
     ));
-    worst = worst.max(close(a.end_time_s, b.end_time_s, a.end_time_s, "end time"));
-    assert_eq!(off.history.len(), on.history.len());
+    // The run ends when the settled hopper is found at rest: a threshold crossing, which a
+    // round-off difference may move by a step of the rest phase, but not by more.
+    let dt_rest = load("traverse_slope.toml", &[])
+        .scene
+        .traverse
+        .as_ref()
+        .unwrap()
+        .dt_rest_s;
+    let dt_end = (a.end_time_s - b.end_time_s).abs();
+    assert!(dt_end <= dt_rest + 1e-12, "end time: {} vs {}", a.end_time_s, b.end_time_s);
     // Along the history to touchdown (after it, the resting hopper's creep amplifies round-off
     // to about 1e-6 of the rise along its settling, which the hop's numbers above absorb).
     let touchdown = ha.landing_time_s.unwrap();
