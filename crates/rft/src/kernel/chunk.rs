@@ -1,7 +1,8 @@
 //! The chunk loop: one chunk of facets, per facet, per class or in dense blocks.
 
+use super::bounds::{self, GROUP, Side};
 use super::clip::{Submerged, submerged};
-use super::columns::{block_cols, sum8};
+use super::columns::{below_mask, block_cols, plane_depths, sum8};
 use super::facet_mesh::FacetMesh;
 use super::field;
 use super::isa::Isa;
@@ -345,49 +346,66 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
         let mut start = range.start;
         while start < range.end {
             let end = (start + BLOCK).min(range.end);
-            // A block whose bounding sphere is clear of the sand has no facet to evaluate.
-            let (centre, radius) = facets.block_sphere[start / BLOCK];
-            let clear = match self.field {
-                None => {
-                    fr.depth0 - (u[0] * centre[0] + u[1] * centre[1] + u[2] * centre[2])
-                        + radius * fr.depth_dir_norm
-                        <= 0.0
+            // A block whose bounding sphere (or, on a plane, box) is clear of the sand has no
+            // facet to evaluate. On a plane, a block wholly under the surface needs no corner
+            // depths for its tests: they are computed only if a facet is evaluated
+            // (`depth_ready`).
+            let b = start / BLOCK;
+            let (centre, radius) = facets.block_sphere[b];
+            let side = match self.field {
+                None if fr.depth0 - (u[0] * centre[0] + u[1] * centre[1] + u[2] * centre[2])
+                    + radius * fr.depth_dir_norm
+                    <= 0.0 =>
+                {
+                    Side::Clear
                 }
-                Some(h) => field::sphere_clear(h, self.motion, centre, radius),
+                None => bounds::side(&facets.block_box[b], fr.depth0, u),
+                Some(h) if field::sphere_clear(h, self.motion, centre, radius) => Side::Clear,
+                Some(_) => Side::Across,
             };
-            if clear {
+            if side == Side::Clear {
                 start = end;
                 continue;
             }
-            // Corner depths of the block, several facets wide.
-            for (k, dk) in depth.iter_mut().enumerate() {
-                let (x, y, z) = (
-                    &cols[3 * k][start..end],
-                    &cols[3 * k + 1][start..end],
-                    &cols[3 * k + 2][start..end],
-                );
+            let under = side == Side::Under && end - start == BLOCK;
+            let mut depth_ready = false;
+            // The facets with a corner below the surface, as a bit mask, and those with all
+            // three (several facets wide; the lanes past the block's end are "above"); only
+            // the former are visited, in order.
+            let mut mask = if under {
+                // Placeholders that pass the "below" tests until the depths are computed.
+                for dk in depth.iter_mut() {
+                    dk.fill(1.0);
+                }
+                u64::MAX
+            } else {
                 match self.field {
-                    None => {
-                        for (((d, x), y), z) in dk.iter_mut().zip(x).zip(y).zip(z) {
-                            *d = fr.depth0 - (u[0] * x + u[1] * y + u[2] * z);
-                        }
-                    }
+                    None => plane_depths(
+                        cols,
+                        (start, end),
+                        (fr.depth0, u),
+                        Some(&facets.group_box[b * (BLOCK / GROUP)..(b + 1) * (BLOCK / GROUP)]),
+                        &mut depth,
+                    ),
                     Some(h) => {
-                        for (((d, x), y), z) in dk.iter_mut().zip(x).zip(y).zip(z) {
-                            *d = field::depth_at(h, self.motion, [*x, *y, *z]);
+                        for (k, dk) in depth.iter_mut().enumerate() {
+                            let (x, y, z) = (
+                                &cols[3 * k][start..end],
+                                &cols[3 * k + 1][start..end],
+                                &cols[3 * k + 2][start..end],
+                            );
+                            for (((d, x), y), z) in dk.iter_mut().zip(x).zip(y).zip(z) {
+                                *d = field::depth_at(h, self.motion, [*x, *y, *z]);
+                            }
+                            for d in dk.iter_mut().skip(end - start) {
+                                *d = -1.0;
+                            }
                         }
                     }
                 }
-                for d in dk.iter_mut().skip(end - start) {
-                    *d = -1.0;
-                }
-            }
-            // The facets with a corner below the surface, as a bit mask (several facets
-            // wide; the lanes past the block's end are "above"), then only those, in order.
-            let mut mask = 0u64;
-            for (j, ((a, b), c)) in depth[0].iter().zip(&depth[1]).zip(&depth[2]).enumerate() {
-                mask |= u64::from(*a > 0.0 || *b > 0.0 || *c > 0.0) << j;
-            }
+                depth_ready = true;
+                below_mask(&depth)
+            };
             // The block's columns as arrays (padded to whole blocks): the lanes need no
             // bounds checks.
             let lane_cols = (
@@ -412,7 +430,7 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
                 // trailing (beyond any round-off between this form and the exact test in
                 // `facet`) is dropped here: only its area counts.
                 let om = fr.omega;
-                let mut full = 0u64;
+                let mut full_bits = 0u64;
                 let mut cand = 0u64;
                 let mut trailing_area = [0.0f64; 8];
                 for g in 0..BLOCK / 8 {
@@ -428,19 +446,23 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
                         let t = vn < -tol;
                         trailing[j] = t;
                         let f = depth[0][j] > 0.0 && depth[1][j] > 0.0 && depth[2][j] > 0.0;
-                        full |= u64::from(f) << j;
+                        full_bits |= u64::from(f) << j;
                         cand |= u64::from(f && !t) << j;
                         trailing_area[q] += if f && t { ab[j] } else { 0.0 };
                     }
                 }
                 submerged_area += sum8(trailing_area);
-                mask &= !(full & !cand);
+                mask &= !(full_bits & !cand);
                 // A block with many fully submerged facets that may lead goes the dense way;
                 // its clipped facets are left to the per-facet loop.
                 if cand.count_ones() >= DENSE_MIN
                     && let Some(b) = batch.as_deref_mut()
                     && let Some(nb) = block_cols(&facets.normal_cols, start)
                 {
+                    if !depth_ready {
+                        plane_depths(cols, (start, end), (fr.depth0, u), None, &mut depth);
+                        depth_ready = true;
+                    }
                     let s = self.dense_block(
                         start,
                         &cb,
@@ -453,8 +475,11 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
                     );
                     w.add(&s);
                     dense_loads |= loads.is_some();
-                    mask &= !full;
+                    mask &= !full_bits;
                 }
+            }
+            if mask != 0 && !depth_ready {
+                plane_depths(cols, (start, end), (fr.depth0, u), None, &mut depth);
             }
             while mask != 0 {
                 let j = (mask.trailing_zeros() as usize) & (BLOCK - 1);

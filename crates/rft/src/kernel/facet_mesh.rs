@@ -1,5 +1,6 @@
 //! Facets of a mesh in the body frame, as the kernel reads them (structure of arrays).
 
+use super::bounds::{BodyBox, GROUP, VERTEX_GROUP};
 use super::scratch::BLOCK;
 use crate::mesh::TriMesh;
 use crate::vec3::{cross, norm, sub};
@@ -22,6 +23,12 @@ pub struct FacetMesh {
     /// Per block of [`BLOCK`] facets, a sphere holding all their corners (centre, radius),
     /// body frame, m: a block whose sphere is clear of the sand is skipped whole.
     pub(crate) block_sphere: Vec<([f64; 3], f64)>,
+    /// Per block, and per group of [`GROUP`] facets, a box holding all their corners (the
+    /// tests on a plane surface: `kernel/bounds.rs`).
+    pub(crate) block_box: Vec<BodyBox>,
+    pub(crate) group_box: Vec<BodyBox>,
+    /// Per group of [`VERTEX_GROUP`] shared vertices, a box holding them.
+    pub(crate) vertex_box: Vec<BodyBox>,
     /// The shared vertices again, one array per coordinate (for the deepest-vertex pass).
     pub(crate) vertex_cols: [Vec<f64>; 3],
     /// Per facet, its (class) normal `n` and `c x n` with `c` its centroid, body frame: the
@@ -111,6 +118,24 @@ impl FacetMesh {
             let radius = radius + 1e-9 * (norm(centre) + radius) + 1e-300;
             fm.block_sphere.push((centre, radius));
         }
+        let n = fm.area.len();
+        let corners_of = |r: std::ops::Range<usize>| {
+            let c = &fm.corners;
+            r.flat_map(move |i| {
+                (0..3).map(move |k| [c[3 * k][i], c[3 * k + 1][i], c[3 * k + 2][i]])
+            })
+        };
+        fm.block_box = (0..n.div_ceil(BLOCK))
+            .map(|b| BodyBox::around(corners_of(b * BLOCK..((b + 1) * BLOCK).min(n))))
+            .collect();
+        fm.group_box = (0..n.next_multiple_of(BLOCK) / GROUP)
+            .map(|g| BodyBox::around(corners_of((g * GROUP).min(n)..((g + 1) * GROUP).min(n))))
+            .collect();
+        fm.vertex_box = mesh
+            .vertices
+            .chunks(VERTEX_GROUP)
+            .map(|vs| BodyBox::around(vs.iter().copied()))
+            .collect();
         for v in &mesh.vertices {
             for k in 0..3 {
                 fm.vertex_cols[k].push(v[k]);

@@ -31,10 +31,14 @@
 //! reference point once: `T_ref = T_0 - r_ref x F`) are rotated back to the world at the end.
 //!
 //! **Where the time goes, and what is done about it** (BENCHMARKS.md has the figures):
-//! * Facets are processed in blocks of `BLOCK` (64). A block whose bounding sphere is clear of
-//!   the sand is skipped whole; otherwise the corner depths of its facets are computed several
-//!   facets wide from the per-corner coordinate arrays, and only the facets with a corner below
-//!   the surface are visited (a bit mask).
+//! * Facets are processed in blocks of `BLOCK` (64). A block whose bounding sphere (or, on a
+//!   plane surface, box) is clear of the sand is skipped whole; otherwise the corner depths of
+//!   its facets are computed several facets wide from the per-corner coordinate arrays, and
+//!   only the facets with a corner below the surface are visited (a bit mask). On a plane,
+//!   boxes around groups of 8 facets skip the groups of a block that are clear, and a block
+//!   whose box is wholly under the surface computes no depth until a facet of it is evaluated
+//!   (a clearly trailing block never reads its corners; `kernel/bounds.rs`). The deepest
+//!   vertex is searched only in the groups of vertices whose box can hold it.
 //! * General motion: a conservative vectorised first test of the leading rule drops clearly
 //!   trailing facets (only their area is summed). A block with at least `DENSE_MIN` fully
 //!   submerged facets left goes the dense way (`ChunkJob::dense_block`): the velocity at the
@@ -54,10 +58,11 @@
 //! **Batching and determinism.** Facets are stored as structure of arrays ([`FacetMesh`]) and
 //! processed in fixed chunks of [`CHUNK`] facets. The order of summation inside a chunk
 //! depends on the facets and the motion only, and the chunk sums are added in chunk order, both
-//! on one thread and with rayon (used above [`PARALLEL_THRESHOLD`] facets), so the result is
-//! bitwise identical whatever the number of threads. No allocation happens per call once the
-//! [`KernelScratch`] has grown.
+//! on one thread and with rayon (used above [`PARALLEL_THRESHOLD`] facets when the pool has
+//! more than one thread), so the result is bitwise identical whatever the number of threads.
+//! No allocation happens per call once the [`KernelScratch`] has grown.
 
+mod bounds;
 mod chunk;
 mod clip;
 mod columns;
@@ -76,8 +81,8 @@ pub use scratch::KernelScratch;
 
 use crate::element::ElementLaw;
 use crate::vec3::{cross, norm as norm3, sub};
+use bounds::lowest_vertex;
 use chunk::ChunkJob;
-use columns::lowest_along;
 use kinematics::BodyKinematics;
 use rayon::prelude::*;
 use scratch::{Batch, ClassAcc, MAX_CLASSES};
@@ -202,16 +207,18 @@ pub fn integrate<L: ElementLaw>(
             .flatten();
         let batch = guard.as_deref_mut();
         *w = job.run(c * CHUNK..((c + 1) * CHUNK).min(n), acc, loads, batch, isa);
-        // This chunk's share of the vertices, for the deepest one (a minimum: the same
-        // whatever the split).
-        let nv = facets.vertex_cols[0].len();
-        let share = c * nv / chunks..(c + 1) * nv / chunks;
-        w.max_depth_m = match field {
-            None => fr.depth0 - lowest_along(&facets.vertex_cols, share, depth_dir),
-            Some(h) => field::deepest(h, motion, &facets.vertex_cols, share),
-        };
+        // Under a heightfield, this chunk's share of the vertices, for the deepest one (a
+        // maximum: the same whatever the split; a plane takes it once, below).
+        if let Some(h) = field {
+            let nv = facets.vertex_cols[0].len();
+            let share = c * nv / chunks..(c + 1) * nv / chunks;
+            w.max_depth_m = field::deepest(h, motion, &facets.vertex_cols, share);
+        }
     };
-    let parallel = n >= PARALLEL_THRESHOLD;
+    // A pool of one thread runs the chunks serially on the calling thread (the same order and
+    // sums): sent to the pool, they would only add the hand-over to its worker and back (a
+    // call from outside the pool, e.g. from Python with `RAYON_NUM_THREADS=1`).
+    let parallel = n >= PARALLEL_THRESHOLD && rayon::current_num_threads() > 1;
     // Pass 1: the wrench (with the per-facet loads in the same pass unless per-class sums
     // are used).
     let partial = &mut scratch.partial;
@@ -266,12 +273,14 @@ pub fn integrate<L: ElementLaw>(
     for w in &scratch.partial {
         total.add(w);
     }
-    total.max_depth_m = if chunks == 0 {
+    total.max_depth_m = if field.is_none() {
+        // Only the vertex groups that can hold the deepest vertex are read (`bounds.rs`).
+        fr.depth0 - lowest_vertex(&facets.vertex_cols, &facets.vertex_box, depth_dir)
+    } else if chunks == 0 {
         let all = 0..facets.vertex_cols[0].len();
-        match field {
-            None => fr.depth0 - lowest_along(&facets.vertex_cols, all, depth_dir),
-            Some(h) => field::deepest(h, motion, &facets.vertex_cols, all),
-        }
+        field.map_or(f64::NEG_INFINITY, |h| {
+            field::deepest(h, motion, &facets.vertex_cols, all)
+        })
     } else {
         scratch
             .partial
