@@ -83,21 +83,33 @@ pub(crate) fn side(b: &BodyBox, depth0: f64, u: [f64; 3]) -> Side {
     }
 }
 
-/// `min over vertices of u . p` (plus infinity without vertices), the same value as
-/// [`super::columns::lowest_along`] over all of them: only the groups whose box can hold the
-/// minimum are read (those whose lowest `u . p` is not above the smallest highest one). The
-/// minimum does not depend on the order in which it is taken, so the result is exact.
-pub(crate) fn lowest_vertex(cols: &[Vec<f64>; 3], boxes: &[BodyBox], u: [f64; 3]) -> f64 {
-    let nv = cols[0].len();
+/// The smallest highest `u . p` over the boxes: the lowest vertex is at most this high, so only
+/// the groups whose lowest `u . p` is not above it can hold it (plus infinity without boxes).
+pub(crate) fn lowest_bound(boxes: &[BodyBox], u: [f64; 3]) -> f64 {
     let mut best_hi = f64::INFINITY;
     for b in boxes {
         let (_, hi) = b.span_along(u);
         best_hi = if hi < best_hi { hi } else { best_hi };
     }
+    best_hi
+}
+
+/// `min of u . p` over the vertices of the groups `groups` (plus infinity without any) that can
+/// hold the lowest vertex (`bound`: [`lowest_bound`]), the other groups unread. Over all the
+/// groups (in any split) it is the same value as [`super::columns::lowest_along`] over all the
+/// vertices: the minimum does not depend on the order in which it is taken.
+pub(crate) fn lowest_vertex(
+    cols: &[Vec<f64>; 3],
+    boxes: &[BodyBox],
+    u: [f64; 3],
+    bound: f64,
+    groups: std::ops::Range<usize>,
+) -> f64 {
+    let nv = cols[0].len();
     let mut m = f64::INFINITY;
-    for (g, b) in boxes.iter().enumerate() {
-        let (lo, _) = b.span_along(u);
-        if lo > best_hi {
+    for g in groups {
+        let (lo, _) = boxes[g].span_along(u);
+        if lo > bound {
             continue;
         }
         let range = g * VERTEX_GROUP..((g + 1) * VERTEX_GROUP).min(nv);
@@ -170,7 +182,13 @@ mod tests {
             for _ in 0..50 {
                 let u = [r(), r(), r()];
                 let full = super::super::columns::lowest_along(&cols, 0..n, u);
-                assert_eq!(lowest_vertex(&cols, &boxes, u).to_bits(), full.to_bits());
+                let bound = lowest_bound(&boxes, u);
+                let g = boxes.len();
+                let whole = lowest_vertex(&cols, &boxes, u, bound, 0..g);
+                let a = lowest_vertex(&cols, &boxes, u, bound, 0..g / 3);
+                let b = lowest_vertex(&cols, &boxes, u, bound, g / 3..g);
+                assert_eq!(whole.to_bits(), full.to_bits());
+                assert_eq!(if a < b { a } else { b }.to_bits(), full.to_bits());
             }
         }
     }

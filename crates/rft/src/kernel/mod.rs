@@ -83,6 +83,7 @@ use crate::element::ElementLaw;
 use crate::vec3::{cross, norm as norm3, sub};
 use bounds::lowest_vertex;
 use chunk::ChunkJob;
+use columns::lowest_along;
 use kinematics::BodyKinematics;
 use rayon::prelude::*;
 use scratch::{Batch, ClassAcc, MAX_CLASSES};
@@ -192,6 +193,11 @@ pub fn integrate<L: ElementLaw>(
             .resize_with(chunks, || std::sync::Mutex::new(Batch::new()));
     }
     let batches = &scratch.batches;
+    // On a plane, the height below which the lowest vertex lies (`bounds.rs`), once per call.
+    let lowest_bound = match field {
+        None => bounds::lowest_bound(&facets.vertex_box, depth_dir),
+        Some(_) => f64::INFINITY,
+    };
     let run = |c: usize,
                w: &mut Wrench,
                loads: Option<&mut Vec<FacetLoad>>,
@@ -207,13 +213,21 @@ pub fn integrate<L: ElementLaw>(
             .flatten();
         let batch = guard.as_deref_mut();
         *w = job.run(c * CHUNK..((c + 1) * CHUNK).min(n), acc, loads, batch, isa);
-        // Under a heightfield, this chunk's share of the vertices, for the deepest one (a
-        // maximum: the same whatever the split; a plane takes it once, below).
-        if let Some(h) = field {
-            let nv = facets.vertex_cols[0].len();
-            let share = c * nv / chunks..(c + 1) * nv / chunks;
-            w.max_depth_m = field::deepest(h, motion, &facets.vertex_cols, share);
-        }
+        // This chunk's share of the vertices, for the deepest one (a maximum: the same
+        // whatever the split). On a plane only the vertex groups that can hold it are read.
+        w.max_depth_m = match field {
+            None => {
+                let ng = facets.vertex_box.len();
+                let share = c * ng / chunks..(c + 1) * ng / chunks;
+                let (boxes, cols) = (&facets.vertex_box, &facets.vertex_cols);
+                fr.depth0 - lowest_vertex(cols, boxes, depth_dir, lowest_bound, share)
+            }
+            Some(h) => {
+                let nv = facets.vertex_cols[0].len();
+                let share = c * nv / chunks..(c + 1) * nv / chunks;
+                field::deepest(h, motion, &facets.vertex_cols, share)
+            }
+        };
     };
     // A pool of one thread runs the chunks serially on the calling thread (the same order and
     // sums): sent to the pool, they would only add the hand-over to its worker and back (a
@@ -273,14 +287,12 @@ pub fn integrate<L: ElementLaw>(
     for w in &scratch.partial {
         total.add(w);
     }
-    total.max_depth_m = if field.is_none() {
-        // Only the vertex groups that can hold the deepest vertex are read (`bounds.rs`).
-        fr.depth0 - lowest_vertex(&facets.vertex_cols, &facets.vertex_box, depth_dir)
-    } else if chunks == 0 {
+    total.max_depth_m = if chunks == 0 {
         let all = 0..facets.vertex_cols[0].len();
-        field.map_or(f64::NEG_INFINITY, |h| {
-            field::deepest(h, motion, &facets.vertex_cols, all)
-        })
+        match field {
+            None => fr.depth0 - lowest_along(&facets.vertex_cols, all, depth_dir),
+            Some(h) => field::deepest(h, motion, &facets.vertex_cols, all),
+        }
     } else {
         scratch
             .partial
