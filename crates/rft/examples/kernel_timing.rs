@@ -1,5 +1,6 @@
 //! Time the kernel on the criterion bench's plate and motion:
-//! `THREADS=1 ISA=portable|avx2|avx512 LIFT=0 cargo run --release -p sandhopper-rft --example kernel_timing -- FACETS SPIN(0|1)`.
+//! `THREADS=1 ISA=portable|avx2|avx512 LIFT=0 cargo run --release -p sandhopper-rft --example kernel_timing -- FACETS SPIN(0|1)`
+//! (`OUTSIDE=1 RAYON_NUM_THREADS=N`: called from outside any pool, as from Python).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 use sandhopper_rft::Coefficients;
 use sandhopper_rft::kernel::{KernelScratch, Terrain, integrate};
@@ -42,11 +43,18 @@ fn main() {
         .unwrap();
     let mut f = 0.0;
     let t0 = std::time::Instant::now();
-    pool.install(|| {
+    let mut calls = || {
         for _ in 0..iters {
             f += integrate(&law, &mesh, &m, &Terrain::flat(0.0), &mut sc, None).force_n[2];
         }
-    });
+    };
+    // OUTSIDE=1: called from this (non-pool) thread with rayon's global pool
+    // (RAYON_NUM_THREADS), as the Python binding calls it.
+    if std::env::var("OUTSIDE").as_deref() == Ok("1") {
+        calls();
+    } else {
+        pool.install(calls);
+    }
     let dt = t0.elapsed().as_secs_f64();
     let w = integrate(&law, &mesh, &m, &Terrain::flat(0.0), &mut sc, None);
     eprintln!("loaded facets {} of {}", w.loaded_facets, mesh.len());
