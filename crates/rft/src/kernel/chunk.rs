@@ -369,9 +369,9 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
             }
             let under = side == Side::Under && end - start == BLOCK;
             let mut depth_ready = false;
-            // The facets with a corner below the surface, as a bit mask, and those with all
-            // three (several facets wide; the lanes past the block's end are "above"); only
-            // the former are visited, in order.
+            // The facets with a corner below the surface, as a bit mask (several facets wide;
+            // the lanes past the block's end, and the groups clear of the sand, are "above"):
+            // only those are visited, in order.
             let mut mask = if under {
                 // Placeholders that pass the "below" tests until the depths are computed.
                 for dk in depth.iter_mut() {
