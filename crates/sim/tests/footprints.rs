@@ -119,7 +119,12 @@ fn first_hop_on_the_hillside_is_the_plane_within_1e6() {
         .unwrap()
         .dt_rest_s;
     let dt_end = (a.end_time_s - b.end_time_s).abs();
-    assert!(dt_end <= dt_rest + 1e-12, "end time: {} vs {}", a.end_time_s, b.end_time_s);
+    assert!(
+        dt_end <= dt_rest + 1e-12,
+        "end time: {} vs {}",
+        a.end_time_s,
+        b.end_time_s
+    );
     // Along the history to touchdown (after it, the resting hopper's creep amplifies round-off
     // to about 1e-6 of the rise along its settling, which the hop's numbers above absorb).
     let touchdown = ha.landing_time_s.unwrap();
