@@ -214,10 +214,33 @@ fn law_of(
         }
     }
     sets.extend(medium.iter().map(|s| format!("medium.{s}")));
+    // A loop calling `rft_wrench` with the same law pays the scene parse once (measured on a
+    // one-facet mesh: 40 us a call with the parse, 6.5 us without; BENCHMARKS.md "Peer
+    // comparison").
+    let mut cache = LAWS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, law)) = cache.iter().find(|(k, _)| *k == sets) {
+        return Ok(Arc::clone(law));
+    }
+    let law = resolve_law(&sets)?;
+    if cache.len() >= LAW_CACHE_LEN {
+        cache.remove(0);
+    }
+    cache.push((sets, Arc::clone(&law)));
+    Ok(law)
+}
+
+/// The laws last resolved, by the scene keys that defined them (the oldest dropped first).
+/// Only laws that resolved are kept, so a bad key is reported on every call.
+static LAWS: Mutex<Vec<KeptLaw>> = Mutex::new(Vec::new());
+/// A resolved law and the scene keys that defined it.
+type KeptLaw = (Vec<String>, Arc<dyn StressLaw>);
+const LAW_CACHE_LEN: usize = 16;
+
+fn resolve_law(sets: &[String]) -> PyResult<Arc<dyn StressLaw>> {
     let ls = scene::parse(
         "[scene]\nname = \"rft_wrench\"\n[stepper]\nmass_kg = 1.0\n",
         Path::new("rft_wrench"),
-        &sets,
+        sets,
     )
     .map_err(|e| errors::scene(&e))?;
     let inputs = PhysicsInputs::resolve(&ls).map_err(|e| errors::sim(&e))?;

@@ -162,6 +162,31 @@ def test_rft_wrench_of_a_buried_box_pushed_down():
     assert abs(w["force_n"][0]) < 1e-9 and abs(w["force_n"][1]) < 1e-9
 
 
+def test_rft_wrench_alternating_laws_each_give_their_own_force():
+    # The binding keeps the laws it resolved; calls alternating between laws must each get
+    # theirs. rft's stress is proportional to zeta (Li et al. 2013, Eq. 3 times zeta), so the
+    # forces of zeta 1, 2 and 3 are in ratio 1 : 2 : 3 on the same motion.
+    v, t, r0 = random_body(np.random.default_rng(3))
+    mesh = sh.Mesh(v, t)
+    kw = dict(position=[0, 0, -0.5 * r0], velocity=[0.1, 0.0, -0.3], angular_velocity=[0, 0, 1.0])
+    f = {}
+    for z in [1.0, 2.0, 3.0, 2.0, 1.0, 3.0]:
+        fz = sh.rft_wrench(mesh, zeta=z, **kw)["force_n"]
+        if z in f:
+            assert np.array_equal(f[z], fz)
+        f[z] = fz
+    assert np.linalg.norm(f[1.0]) > 0
+    np.testing.assert_allclose(f[2.0], 2 * f[1.0], rtol=1e-13)
+    np.testing.assert_allclose(f[3.0], 3 * f[1.0], rtol=1e-13)
+    # Another law in between, and a bad one reported on every call (never kept).
+    d = sh.rft_wrench(mesh, law="dynamic-rft", zeta=2.0, **kw)["force_n"]
+    assert not np.array_equal(d, f[2.0])
+    for _ in range(2):
+        with pytest.raises(ValueError, match="medium.zeta"):
+            sh.rft_wrench(mesh, zeta=-2.0, **kw)
+    assert np.array_equal(sh.rft_wrench(mesh, zeta=2.0, **kw)["force_n"], f[2.0])
+
+
 def test_rft_wrench_bad_input_raises_value_error():
     v, t, _ = random_body(np.random.default_rng(0))
     with pytest.raises(ValueError, match=r"\(n, 3\)"):
@@ -180,5 +205,9 @@ def test_rft_wrench_bad_input_raises_value_error():
         sh.rft_wrench(v, t, coefficients="sugar")
     with pytest.raises(ValueError, match="finite"):
         sh.rft_wrench(v, t, velocity=[float("nan"), 0, 0])
+    with pytest.raises(ValueError, match="3 x 3"):
+        sh.rft_wrench(v, t, rotation=np.eye(2))
+    with pytest.raises(ValueError, match="3 x 3"):
+        sh.rft_wrench(v, t, rotation=[1.0, 0.0, 0.0])
     with pytest.raises(ValueError):
         sh.alpha(np.zeros(3), np.zeros(4))

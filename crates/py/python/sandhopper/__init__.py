@@ -125,8 +125,14 @@ def rft_wrench(
     pressure), ``force_n`` (``(k, 3)``), ``area_m2``, ``mean_depth_m`` of every loaded facet.
     """
     if rotation is None:
-        rotation = np.eye(3)
-    rot = [[float(x) for x in row] for row in np.asarray(rotation, dtype=np.float64)]
+        rot = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    else:
+        # ``tolist`` in one C call (iterating the rows costs 10 us a call, a 3 % of the kernel
+        # on the benchmark plate on two threads).
+        r = np.asarray(rotation, dtype=np.float64)
+        if r.shape != (3, 3):
+            raise ValueError(f"rotation: a 3 x 3 matrix, got shape {r.shape}")
+        rot = r.tolist()
     if not isinstance(vertices, Mesh):
         vertices = _f64(vertices)
         if triangles is not None:
