@@ -22,9 +22,11 @@ WORK=$(mktemp -d "${TMPDIR:-/tmp}/sandhopper-sweepbench.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 SCENE="$ROOT/scenes/paper_vertical.toml"
 
-# zeta values 1.8 .. 2.2 in n steps (inclusive), as a comma list.
+# zeta values 1.8 .. 2.2 in n steps (inclusive), as a comma list
 zetas() {
-    python3 -c "import sys; n=int(sys.argv[1]); print(','.join(repr(1.8 + 0.4 * k / max(n - 1, 1)) for k in range(n)))" "$1"
+    # 7 significant digits (distinct down to 1e-6, far below the spacing of 1e4 values): one
+    # argument must stay below the kernel's 128 kB per argument.
+    python3 -c "import sys; n=int(sys.argv[1]); print(','.join(f'{1.8 + 0.4 * k / max(n - 1, 1):.7g}' for k in range(n)))" "$1"
 }
 
 run() { # label, then sweep arguments
