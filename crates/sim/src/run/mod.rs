@@ -595,6 +595,23 @@ at = "apex"
 t_max_s = 3.0
 "#;
 
+    /// A plate (80 x 60 x 4 mm, 16 g, vertical) resting 5 mm deep in `rft` sand.
+    pub const RESTING_PLATE: &str = r#"
+[scene]
+name = "resting"
+[medium]
+law = "rft"
+zeta = 2.0
+[stepper]
+mass_kg = 0.016
+width_m = 0.08
+height_m = 0.06
+thickness_m = 0.004
+subdivisions = [8, 6]
+slope_deg = 90.0
+initial_sinkage_m = 0.005
+"#;
+
     /// A world from scene text with `--set` overrides.
     pub fn world_of_text(text: &str, sets: &[&str]) -> SimWorld {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();

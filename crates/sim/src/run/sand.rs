@@ -62,30 +62,14 @@ pub fn read(coupling: &mut Coupling, w: &SimWorld, dt_s: f64) -> Vec<SandLoad> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::run::test_support::world_of_text;
-
-    const RESTING: &str = r#"
-[scene]
-name = "resting"
-[medium]
-law = "rft"
-zeta = 2.0
-[stepper]
-mass_kg = 0.016
-width_m = 0.08
-height_m = 0.06
-thickness_m = 0.004
-subdivisions = [8, 6]
-slope_deg = 90.0
-initial_sinkage_m = 0.005
-"#;
+    use crate::run::test_support::{RESTING_PLATE, world_of_text};
 
     /// A plate resting 5 mm deep under its own weight (0.157 N, far below its penetration
     /// resistance `zeta 1e6 z A` = 48 N): over each step the sand carries exactly its weight
     /// (the implicit motor holds it), it does no work, and the plate does not move.
     #[test]
     fn resting_plate_is_held_by_its_weight() {
-        let mut w = world_of_text(RESTING, &[]);
+        let mut w = world_of_text(RESTING_PLATE, &[]);
         let mut c = Coupling::new(w.inputs.law.clone(), w.bodies.len());
         let dt = w.inputs.steps.contact_s;
         let weight = 0.016 * w.inputs.gravity_m_per_s2;

@@ -162,24 +162,8 @@ mod tests {
         assert!((rising - g * steps.flight_s.powi(2)).abs() < 1e-15);
     }
 
-    const RESTING: &str = r#"
-[scene]
-name = "resting"
-[medium]
-law = "rft"
-zeta = 2.0
-[stepper]
-mass_kg = 0.016
-width_m = 0.08
-height_m = 0.06
-thickness_m = 0.004
-subdivisions = [8, 6]
-slope_deg = 90.0
-initial_sinkage_m = 0.005
-[stop]
-at = "time"
-t_max_s = 0.5
-"#;
+    use crate::run::test_support::RESTING_PLATE;
+    const RESTING_FOR_HALF_A_SECOND: &[&str] = &["stop.at=time", "stop.t_max_s=0.5"];
 
     /// A plate resting 5 mm deep under its own weight (0.157 N, far below its penetration
     /// resistance of ~48 N) is held: the step doubles from `dt_contact` (1e-5 s) to
@@ -191,7 +175,7 @@ t_max_s = 0.5
     fn held_plate_grows_the_step_and_drops_back() {
         use crate::run::{Run, RunOptions, coupling_of};
         use std::ops::ControlFlow;
-        let w = crate::run::test_support::world_of_text(RESTING, &[]);
+        let w = crate::run::test_support::world_of_text(RESTING_PLATE, RESTING_FOR_HALF_A_SECOND);
         let (contact, held) = (w.inputs.steps.contact_s, w.inputs.steps.held_s);
         assert_eq!((contact, held), (1e-5, 1e-3));
         let c = coupling_of(&w);
@@ -211,7 +195,10 @@ t_max_s = 0.5
         assert!((z(&run) - z0).abs() < 1e-12, "moved {} m", z(&run) - z0);
         assert!(run.books.now.residual_j.abs() < 1e-12);
 
-        let w = crate::run::test_support::world_of_text(RESTING, &["stop.t_max_s=1.0"]);
+        let w = crate::run::test_support::world_of_text(
+            RESTING_PLATE,
+            &["stop.at=time", "stop.t_max_s=1.0"],
+        );
         let c = coupling_of(&w);
         let mut run = Run::start(w, c, &mut RunOptions::default()).expect("run");
         for _ in 0..20 {
