@@ -1,6 +1,7 @@
 //! Boxes around groups of facets and of vertices (body frame, axis-aligned): on a plane
 //! surface they tell, without reading the corners, that a group is clear of the sand or wholly
-//! under it, and which groups of vertices can hold the deepest vertex.
+//! under it, and which groups of vertices can hold the deepest vertex (and the deepest vertex
+//! itself, [`lowest_along`]).
 //!
 //! On a plane the depth of a body point is `depth0 - u . p` (`kernel` module docs), so over a
 //! box of centre `c` and half extents `h`, `u . p` lies in `u . c -+ sum_k |u_k| h_k`. The
@@ -94,9 +95,46 @@ pub(crate) fn lowest_bound(boxes: &[BodyBox], u: [f64; 3]) -> f64 {
     best_hi
 }
 
+/// `min over vertices of up . p` (plus infinity without vertices), over the coordinate arrays,
+/// with four independent running minima so that the loop is not one long dependency chain and
+/// runs several vertices wide. The minimum does not depend on the order, so this is exact and
+/// deterministic.
+pub(crate) fn lowest_along(
+    cols: &[Vec<f64>; 3],
+    range: std::ops::Range<usize>,
+    up: [f64; 3],
+) -> f64 {
+    pub(crate) const W: usize = 4;
+    let mut m = [f64::INFINITY; W];
+    let (x, y, z) = (
+        &cols[0][range.clone()],
+        &cols[1][range.clone()],
+        &cols[2][range],
+    );
+    let n = x.len();
+    let full = n / W * W;
+    for ((xs, ys), zs) in x[..full]
+        .chunks_exact(W)
+        .zip(y[..full].chunks_exact(W))
+        .zip(z[..full].chunks_exact(W))
+    {
+        for l in 0..W {
+            let h = up[0] * xs[l] + up[1] * ys[l] + up[2] * zs[l];
+            m[l] = if h < m[l] { h } else { m[l] };
+        }
+    }
+    for i in full..n {
+        let h = up[0] * x[i] + up[1] * y[i] + up[2] * z[i];
+        m[0] = if h < m[0] { h } else { m[0] };
+    }
+    let a = if m[0] < m[1] { m[0] } else { m[1] };
+    let b = if m[2] < m[3] { m[2] } else { m[3] };
+    if a < b { a } else { b }
+}
+
 /// `min of u . p` over the vertices of the groups `groups` (plus infinity without any) that can
 /// hold the lowest vertex (`bound`: [`lowest_bound`]), the other groups unread. Over all the
-/// groups (in any split) it is the same value as [`super::columns::lowest_along`] over all the
+/// groups (in any split) it is the same value as [`lowest_along`] over all the
 /// vertices: the minimum does not depend on the order in which it is taken.
 pub(crate) fn lowest_vertex(
     cols: &[Vec<f64>; 3],
@@ -113,7 +151,7 @@ pub(crate) fn lowest_vertex(
             continue;
         }
         let range = g * VERTEX_GROUP..((g + 1) * VERTEX_GROUP).min(nv);
-        let x = super::columns::lowest_along(cols, range, u);
+        let x = lowest_along(cols, range, u);
         m = if x < m { x } else { m };
     }
     m
@@ -181,7 +219,7 @@ mod tests {
                 .collect();
             for _ in 0..50 {
                 let u = [r(), r(), r()];
-                let full = super::super::columns::lowest_along(&cols, 0..n, u);
+                let full = lowest_along(&cols, 0..n, u);
                 let bound = lowest_bound(&boxes, u);
                 let g = boxes.len();
                 let whole = lowest_vertex(&cols, &boxes, u, bound, 0..g);

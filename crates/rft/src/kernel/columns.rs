@@ -4,43 +4,6 @@
 use super::bounds::{self, BodyBox, GROUP, Side};
 use super::scratch::BLOCK;
 
-/// `min over vertices of up . p` (plus infinity without vertices), over the coordinate arrays,
-/// with four independent running minima so that the loop is not one long dependency chain and
-/// runs several vertices wide. The minimum does not depend on the order, so this is exact and
-/// deterministic.
-pub(crate) fn lowest_along(
-    cols: &[Vec<f64>; 3],
-    range: std::ops::Range<usize>,
-    up: [f64; 3],
-) -> f64 {
-    pub(crate) const W: usize = 4;
-    let mut m = [f64::INFINITY; W];
-    let (x, y, z) = (
-        &cols[0][range.clone()],
-        &cols[1][range.clone()],
-        &cols[2][range],
-    );
-    let n = x.len();
-    let full = n / W * W;
-    for ((xs, ys), zs) in x[..full]
-        .chunks_exact(W)
-        .zip(y[..full].chunks_exact(W))
-        .zip(z[..full].chunks_exact(W))
-    {
-        for l in 0..W {
-            let h = up[0] * xs[l] + up[1] * ys[l] + up[2] * zs[l];
-            m[l] = if h < m[l] { h } else { m[l] };
-        }
-    }
-    for i in full..n {
-        let h = up[0] * x[i] + up[1] * y[i] + up[2] * z[i];
-        m[0] = if h < m[0] { h } else { m[0] };
-    }
-    let a = if m[0] < m[1] { m[0] } else { m[1] };
-    let b = if m[2] < m[3] { m[2] } else { m[3] };
-    if a < b { a } else { b }
-}
-
 /// The block of facets at `start` of each column, as arrays (the columns are padded to whole
 /// blocks, so this is `None` only for a block out of range).
 #[inline(always)]

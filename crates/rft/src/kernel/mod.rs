@@ -81,9 +81,8 @@ pub use scratch::KernelScratch;
 
 use crate::element::ElementLaw;
 use crate::vec3::{cross, norm as norm3, sub};
-use bounds::lowest_vertex;
+use bounds::{lowest_along, lowest_vertex};
 use chunk::ChunkJob;
-use columns::lowest_along;
 use kinematics::BodyKinematics;
 use rayon::prelude::*;
 use scratch::{Batch, ClassAcc, MAX_CLASSES};
