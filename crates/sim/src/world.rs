@@ -111,6 +111,18 @@ pub struct SimWorld {
     pub inputs: PhysicsInputs,
 }
 
+impl SimWorld {
+    /// Fastest linear speed of the dynamic bodies, m/s (0 without any).
+    pub fn top_speed_m_per_s(&self) -> f64 {
+        self.bodies
+            .iter()
+            .filter(|b| !b.kinematic)
+            .filter_map(|b| self.phys.bodies.get(b.handle))
+            .map(|rb| rb.linvel().length())
+            .fold(0.0, f64::max)
+    }
+}
+
 impl std::fmt::Debug for SimWorld {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SimWorld")

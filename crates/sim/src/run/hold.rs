@@ -42,16 +42,6 @@ pub struct Hold {
     pub depth_m: f64,
 }
 
-/// Fastest linear speed of the dynamic bodies, m/s.
-fn top_speed(w: &SimWorld) -> f64 {
-    w.bodies
-        .iter()
-        .filter(|b| !b.kinematic)
-        .filter_map(|b| w.phys.bodies.get(b.handle))
-        .map(|rb| rb.linvel().length())
-        .fold(0.0, f64::max)
-}
-
 impl Hold {
     /// Hold the spring at the deflection it has now, for at most `max_s`. `None` without a
     /// spring (nothing to hold, the hopper fires at once).
@@ -86,7 +76,7 @@ impl Hold {
         if !self.holding() {
             return false;
         }
-        if top_speed(w) < settle_speed_m_per_s {
+        if w.top_speed_m_per_s() < settle_speed_m_per_s {
             self.rest_since_s.get_or_insert(t_s);
         } else {
             self.rest_since_s = None;

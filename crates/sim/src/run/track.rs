@@ -132,14 +132,7 @@ impl Tracker {
             self.landed = true;
         }
         if self.landed {
-            let speed = w
-                .bodies
-                .iter()
-                .filter(|b| !b.kinematic)
-                .filter_map(|b| w.phys.bodies.get(b.handle))
-                .map(|rb| rb.linvel().length())
-                .fold(0.0, f64::max);
-            if speed < settle_speed_m_per_s {
+            if w.top_speed_m_per_s() < settle_speed_m_per_s {
                 self.settle_since_s.get_or_insert(t_s);
             } else {
                 self.settle_since_s = None;

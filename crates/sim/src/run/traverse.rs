@@ -128,16 +128,6 @@ fn body_axis(w: &SimWorld) -> Option<DVec3> {
         .map(|rb| *rb.rotation() * DVec3::Z)
 }
 
-/// Fastest linear speed of the dynamic bodies, m/s.
-fn top_speed(w: &SimWorld) -> f64 {
-    w.bodies
-        .iter()
-        .filter(|b| !b.kinematic)
-        .filter_map(|b| w.phys.bodies.get(b.handle))
-        .map(|rb| rb.linvel().length())
-        .fold(0.0, f64::max)
-}
-
 impl Traverse {
     /// Start at t = 0 with the scene's launch (`None` without a traverse or a body).
     pub fn start(w: &SimWorld, books: &Books) -> Option<Traverse> {
@@ -230,7 +220,7 @@ impl Traverse {
         let c = &mut self.cur;
         c.max_z_m = c.max_z_m.max(com.z);
         c.max_sinkage_m = c.max_sinkage_m.max(loads[0].depth_m);
-        let speed = top_speed(w);
+        let speed = w.top_speed_m_per_s();
         if speed >= settle_speed_m_per_s {
             c.moved = true;
             self.rest_since_s = None;
