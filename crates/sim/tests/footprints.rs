@@ -13,39 +13,17 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+use common::{go, shipped_path};
 use sandhopper_scene::scene::{self, LoadedScene};
 use sandhopper_sim::coupling::lowest_z;
 use sandhopper_sim::run::{Run, RunOptions, RunResult, StopReason, coupling_of, run};
 use sandhopper_sim::world;
 use std::ops::ControlFlow;
-use std::path::Path;
-
-fn shipped(name: &str) -> String {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenes")
-        .join(name);
-    std::fs::read_to_string(p).unwrap()
-}
 
 fn load(name: &str, sets: &[&str]) -> LoadedScene {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenes")
-        .join(name);
-    scene::parse(&shipped(name), &p, &sets).unwrap()
-}
-
-fn go(ls: &LoadedScene) -> RunResult {
-    let r = run(
-        ls,
-        RunOptions {
-            record_history: true,
-            ..RunOptions::default()
-        },
-    )
-    .unwrap();
-    assert!(r.error.is_none(), "{:?}", r.error);
-    r
+    scene::load(&shipped_path(name), &sets).unwrap()
 }
 
 /// Footprints on a small grid (a half-metre square of 5 mm cells).

@@ -8,32 +8,14 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use sandhopper_scene::scene::{self, LoadedScene};
-use sandhopper_sim::run::{RunOptions, RunResult, run};
+mod common;
+use common::{go, load_text};
+use sandhopper_sim::run::RunResult;
 use std::path::Path;
 
 const Z0_M: f64 = 0.001;
 const HEAP_M: f64 = 0.005;
 const CELL_M: f64 = 0.001;
-
-fn load(text: &str, dir: &Path, sets: &[String]) -> LoadedScene {
-    let path = dir.join("scene.toml");
-    std::fs::write(&path, text).unwrap();
-    scene::load(&path, sets).unwrap()
-}
-
-fn go(ls: &LoadedScene) -> RunResult {
-    let r = run(
-        ls,
-        RunOptions {
-            record_history: true,
-            ..RunOptions::default()
-        },
-    )
-    .unwrap();
-    assert!(r.error.is_none(), "{:?}", r.error);
-    r
-}
 
 /// A heap of `h` with a flat top over `|x| <= hx`, `|y| <= hy`, falling to 0 over `edge` (a
 /// cosine), on a `n x n` grid of `CELL_M` centred on the origin (as tools/make_heap.py).
@@ -81,9 +63,13 @@ fn heap_over_the_plate_is_overburden() {
         v
     };
     let deep = format!("stepper.initial_sinkage_m={}", Z0_M + HEAP_M);
-    let flat = go(&load(&base, dir.path(), &set(&[])));
-    let buried = go(&load(&base, dir.path(), &set(std::slice::from_ref(&deep))));
-    let heaped = go(&load(
+    let flat = go(&load_text(&base, dir.path(), &set(&[])));
+    let buried = go(&load_text(
+        &base,
+        dir.path(),
+        &set(std::slice::from_ref(&deep)),
+    ));
+    let heaped = go(&load_text(
         &base,
         dir.path(),
         &set(&[

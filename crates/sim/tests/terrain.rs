@@ -8,35 +8,14 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+use common::{go, shipped};
 use sandhopper_rft::terrain::Plane;
-use sandhopper_scene::scene::{self, LoadedScene};
-use sandhopper_sim::run::{RunOptions, RunResult, run};
+use sandhopper_scene::scene::LoadedScene;
 use std::path::Path;
 
-fn shipped(name: &str) -> String {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenes")
-        .join(name);
-    std::fs::read_to_string(p).unwrap()
-}
-
 fn load(text: &str, dir: &Path) -> LoadedScene {
-    let path = dir.join("scene.toml");
-    std::fs::write(&path, text).unwrap();
-    scene::load(&path, &[]).unwrap()
-}
-
-fn go(ls: &LoadedScene) -> RunResult {
-    let r = run(
-        ls,
-        RunOptions {
-            record_history: true,
-            ..RunOptions::default()
-        },
-    )
-    .unwrap();
-    assert!(r.error.is_none(), "{:?}", r.error);
-    r
+    common::load_text(text, dir, &[])
 }
 
 /// The heights of `plane` minus `surface_z_m` at the nodes of an `n x n` grid of cell `c`
