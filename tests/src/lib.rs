@@ -1,5 +1,8 @@
-//! End-to-end tests of sandhopper live in `tests/`; this library only locates the repository.
+//! End-to-end tests of sandhopper live in `tests/`; this library locates the repository and
+//! runs its shipped scenes.
 
+use sandhopper_scene::scene;
+use sandhopper_sim::run::{RunOptions, RunResult, Summary, run};
 use std::path::PathBuf;
 
 /// The repository root (where `scenes/` is): the parent of this package's folder, as cargo
@@ -18,4 +21,19 @@ pub fn repo_root() -> PathBuf {
 /// A shipped scene by file name.
 pub fn scene_path(name: &str) -> PathBuf {
     repo_root().join("scenes").join(name)
+}
+
+/// A shipped scene with `--set` overrides, run with the default options. Panics (the test
+/// fails) when the scene does not load or the run cannot start.
+pub fn run_shipped<S: AsRef<str>>(name: &str, sets: &[S]) -> RunResult {
+    let sets: Vec<String> = sets.iter().map(|s| s.as_ref().to_owned()).collect();
+    let ls = scene::load(&scene_path(name), &sets).unwrap_or_else(|e| panic!("{name}: {e}"));
+    run(&ls, RunOptions::default()).unwrap_or_else(|e| panic!("{name} {sets:?}: {e}"))
+}
+
+/// The summary of [`run_shipped`], whose run must end without an error.
+pub fn shipped_summary<S: AsRef<str> + std::fmt::Debug>(name: &str, sets: &[S]) -> Summary {
+    let r = run_shipped(name, sets);
+    assert!(r.error.is_none(), "{name} {sets:?}: {:?}", r.error);
+    r.summary
 }

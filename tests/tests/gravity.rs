@@ -16,18 +16,15 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use sandhopper_e2e::scene_path;
-use sandhopper_scene::scene;
-use sandhopper_sim::run::{RunOptions, Summary, run};
+use sandhopper_e2e::shipped_summary;
+use sandhopper_sim::run::Summary;
 
 const EARTH: f64 = 9.81;
 
 fn run_scene(name: &str, sets: &[String]) -> Summary {
-    let ls = scene::load(&scene_path(name), sets).unwrap();
-    let r = run(&ls, RunOptions::default()).unwrap();
-    assert!(r.error.is_none(), "{:?}", r.error);
-    assert!(r.summary.complete);
-    r.summary
+    let s = shipped_summary(name, sets);
+    assert!(s.complete);
+    s
 }
 
 fn sets(v: &[&str]) -> Vec<String> {

@@ -22,15 +22,11 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use sandhopper_e2e::scene_path;
-use sandhopper_scene::scene;
-use sandhopper_sim::run::{RunOptions, Summary, run};
+use sandhopper_e2e::shipped_summary;
+use sandhopper_sim::run::Summary;
 
 fn run_scene(name: &str, sets: &[String]) -> Summary {
-    let ls = scene::load(&scene_path(name), sets).unwrap();
-    let r = run(&ls, RunOptions::default()).unwrap();
-    assert!(r.error.is_none(), "{sets:?}: {:?}", r.error);
-    r.summary
+    shipped_summary(name, sets)
 }
 
 #[test]

@@ -13,17 +13,12 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use sandhopper_e2e::scene_path;
+use sandhopper_e2e::shipped_summary;
 use sandhopper_paper::{HopperParams, SandLaw, SolverOptions, simulate};
-use sandhopper_scene::scene;
-use sandhopper_sim::run::{RunOptions, Summary, run};
+use sandhopper_sim::run::Summary;
 
 fn run_scene(name: &str, sets: &[&str]) -> Summary {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let ls = scene::load(&scene_path(name), &sets).unwrap();
-    let r = run(&ls, RunOptions::default()).unwrap();
-    assert!(r.error.is_none(), "{:?}", r.error);
-    r.summary
+    shipped_summary(name, sets)
 }
 
 fn reduced(slope_deg: f64, law: SandLaw, thickness: Option<f64>) -> f64 {

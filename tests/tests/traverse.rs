@@ -4,16 +4,12 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use sandhopper_e2e::scene_path;
+use sandhopper_e2e::{scene_path, shipped_summary};
 use sandhopper_scene::scene;
-use sandhopper_sim::run::{RunOptions, StopReason, Summary, run};
+use sandhopper_sim::run::{StopReason, Summary};
 
 fn run_flat(sets: &[&str]) -> Summary {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let ls = scene::load(&scene_path("traverse_flat.toml"), &sets).unwrap();
-    let r = run(&ls, RunOptions::default()).unwrap();
-    assert!(r.error.is_none(), "{sets:?}: {:?}", r.error);
-    r.summary
+    shipped_summary("traverse_flat.toml", sets)
 }
 
 /// Every joule put in (the spring's `ks d^2 / 2` at t = 0, then each re-arm drive's and the

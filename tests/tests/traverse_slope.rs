@@ -5,20 +5,11 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use sandhopper_e2e::scene_path;
-use sandhopper_scene::scene;
-use sandhopper_sim::run::{RunOptions, RunResult, StopReason, Summary, run};
-
-fn run_scene(name: &str, sets: &[&str]) -> RunResult {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let ls = scene::load(&scene_path(name), &sets).unwrap();
-    run(&ls, RunOptions::default()).unwrap()
-}
+use sandhopper_e2e::{run_shipped, shipped_summary};
+use sandhopper_sim::run::{StopReason, Summary};
 
 fn run_slope(sets: &[&str]) -> Summary {
-    let r = run_scene("traverse_slope.toml", sets);
-    assert!(r.error.is_none(), "{sets:?}: {:?}", r.error);
-    r.summary
+    shipped_summary("traverse_slope.toml", sets)
 }
 
 /// Up the hillside, as on flat sand: every joule put in is accounted for over the whole
@@ -92,7 +83,7 @@ fn downhill_with_the_uphill_lean_topples() {
 /// with the hops before it recorded and the books closed.
 #[test]
 fn leaving_the_heightfield_stops_the_traverse_cleanly() {
-    let r = run_scene(
+    let r = run_shipped(
         "traverse_flat.toml",
         &[
             "terrain.heightfield_file=terrain/bumps.csv",
