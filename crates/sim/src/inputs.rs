@@ -193,6 +193,8 @@ pub struct TraverseInputs {
     pub attitude_damping_n_m_s_per_rad: f64,
     pub attitude_max_torque_n_m: f64,
     pub dt_rest_s: f64,
+    /// Longest travel of a body point per step while settling, m (0: the contact step).
+    pub settle_travel_m: f64,
     pub settle_max_s: f64,
     pub topple_tilt_rad: f64,
 }
@@ -212,6 +214,7 @@ impl TraverseInputs {
             attitude_damping_n_m_s_per_rad: t.attitude_damping_n_m_s_per_rad,
             attitude_max_torque_n_m: t.attitude_max_torque_n_m,
             dt_rest_s: t.dt_rest_s,
+            settle_travel_m: t.settle_travel_m,
             settle_max_s: t.settle_max_s,
             topple_tilt_rad: t.topple_tilt_deg.to_radians(),
         }

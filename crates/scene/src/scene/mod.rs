@@ -369,6 +369,12 @@ section! {
             allowed: Allowed::Number(Bounds::within(1e-8, 1e-2)),
             meaning: "step while the hopper re-arms at rest in the sand; the sand, spring and drive are implicit motors there (BENCHMARKS.md, the convergence table)",
         }
+        /// Longest travel of any point of the bodies in one step while a landed hopper settles, m.
+        pub settle_travel_m: f64 = 3e-5 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::within(0.0, 1e-3)),
+            meaning: "while a landed hopper settles, the step is the contact step times the largest power of 2 that keeps every body point's travel per step within this, up to `dt_rest_s` (0: the contact step until the hopper is still; BENCHMARKS.md, the convergence table)",
+        }
         /// Longest wait for the hopper to settle after a landing, s.
         pub settle_max_s: f64 = 0.15 {
             unit: "s",

@@ -70,8 +70,19 @@ const MOTOR_IMPULSE_SIGN: f64 = -1.0;
 /// the step ([`Coupling::held`]).
 pub const HELD_FRACTION: f64 = 0.9;
 
-/// Probe resistances are recomputed when the body has moved more than this since, m.
+/// Probe resistances are recomputed when the body has moved more than this since, m, or more
+/// than [`PROBE_TOLERANCE_OF_DEPTH`] of its depth, whichever is larger.
 pub const PROBE_TOLERANCE_M: f64 = 1e-6;
+
+/// The probes' tolerance as a fraction of the body's depth (its lowest vertex below the
+/// surface). A probe is a holding cap: the motor applies what holds the axis, up to the cap, so
+/// the cap's value matters only where the load reaches it (the axis starts to slip). RFT's
+/// stress is proportional to depth, so a cap from a pose `dz` away is off by about `dz / D`
+/// of the resistance (2-3 `dz / D` for a wedge-shaped submerged part, whose area grows with
+/// depth too): 0.1 % of the depth keeps it within 0.3 %, far below the coefficients' own
+/// uncertainty. With the absolute 1e-6 m alone, a landed hopper rocking in the sand
+/// (0.1-0.5 m/s) re-probed every axis at rest almost every step, 47 % of a traverse's time.
+pub const PROBE_TOLERANCE_OF_DEPTH: f64 = 1e-3;
 
 const LOCK_BITS: [LockedAxes; 6] = [
     LockedAxes::TRANSLATION_LOCKED_X,
@@ -185,11 +196,12 @@ impl Coupling {
         self.law.name()
     }
 
-    /// Set forces and motor caps for the coming step. With `per_facet`, the per-facet loads of
-    /// each body are written into `per_facet[body]`.
+    /// Set forces and motor caps for the coming step of length `dt_s`. With `per_facet`, the
+    /// per-facet loads of each body are written into `per_facet[body]`.
     pub fn before_step(
         &mut self,
         w: &mut SimWorld,
+        dt_s: f64,
         mut per_facet: Option<&mut Vec<Vec<FacetLoad>>>,
     ) {
         let terrain = &w.inputs.terrain;
@@ -212,6 +224,7 @@ impl Coupling {
                 holding: holding.as_deref().unwrap_or(law.as_ref()),
                 scratch,
                 terrain,
+                dt_s,
             };
             sense.plan(st, rb, b, *resistive, loads);
             if let Some(ep) = ep.as_mut()
@@ -341,6 +354,8 @@ struct Sense<'a> {
     scratch: &'a mut KernelScratch,
     /// The free surface (depth vertical below it).
     terrain: &'a Terrain,
+    /// The coming step, s.
+    dt_s: f64,
 }
 
 type PoseKey = ([f64; 3], [f64; 4]);
@@ -426,12 +441,13 @@ impl Sense<'_> {
         let speed = v3(v).length() + v3(om).length() * radius;
         let moving = speed > REST_SPEED_M_PER_S;
         // Probe caps are reused while the pose stays within the tolerance.
+        let tol = PROBE_TOLERANCE_M.max(PROBE_TOLERANCE_OF_DEPTH * st.depth_m);
         let stale = st.probe_pose.is_none_or(|(t0, q0)| {
             let dt = (v3(t0) - v3(pose.0)).length();
             let dq = (0..4)
                 .map(|i| (q0[i] - pose.1[i]).abs())
                 .fold(0.0, f64::max);
-            dt > PROBE_TOLERANCE_M || dq * radius > PROBE_TOLERANCE_M
+            dt > tol || dq * radius > tol
         });
         if stale {
             st.probe_pose = Some(pose);
@@ -461,6 +477,7 @@ impl Sense<'_> {
             st.explicit[i] = wi;
             st.caps[i] = self.holding_cap(st, b, motion, i, radius);
         }
+        limit_induced(st, rb, b, speed, radius, self.dt_s);
     }
 
     /// Cap of an axis at rest: the resistance to motion along `-sign(P_i)` (the way last step's
@@ -517,6 +534,49 @@ impl Sense<'_> {
     }
 }
 
+/// Bound the explicit part of a resistive law (the forces that motion on other axes induces
+/// along an axis, [`Coupling`]'s table) so that over the coming step of length `dt_s` it cannot
+/// change the body's velocity along its axis by more than the speed of the motion that induces
+/// it: `|E_i| <= m s / dt` on a linear axis, `|E_i| <= I_i (s / r) / dt` on an angular one, with
+/// `s = |v| + |omega| r` the body's speed, `r` its radius and `I_i` its moment of inertia about
+/// the world axis `i` through its centre of mass.
+///
+/// Quasi-static RFT is rate-independent: a plate that rocks at 4e-4 rad/s in the sand (its
+/// edges at 2e-5 m/s) feels the full stress of the rocking, whose vertical parts do not cancel
+/// (penetration resists more than extraction). The split applies that force, 34 N on the
+/// paper's 16 g stepper, for a whole step along an axis at rest, and kicks it to 1.3 cm/s,
+/// a thousand times the motion that caused it, against the motor that held it; a landed
+/// traverse hopper was pumped out of the sand at 6 mm/s in a three-step cycle that never
+/// settled (measured, hop 2 of `traverse_flat`), the sand doing positive work. The split's
+/// premise, that the inducing motion persists over the step, holds only while the induced
+/// velocity change stays below that motion's own speed; the bound is that condition. It grows
+/// as `1 / dt`, so it is consistent (no effect as `dt -> 0`), and it leaves real motion alone:
+/// the 16 g stepper sliding at 0.1 m/s may take 160 N of lift at the contact step.
+fn limit_induced(st: &mut BodyState, rb: &RigidBody, b: &SimBody, speed: f64, r: f64, dt_s: f64) {
+    if dt_s <= 0.0 || st.explicit.iter().all(|e| *e == 0.0) {
+        return;
+    }
+    let mp = &rb.mass_properties().local_mprops;
+    let principal = mp.principal_inertia();
+    let frame = rb.rotation() * mp.principal_inertia_local_frame;
+    for i in 0..6 {
+        if st.explicit[i] == 0.0 {
+            continue;
+        }
+        let scale = if i < 3 {
+            b.mass_kg * speed
+        } else {
+            let mut e = DVec3::ZERO;
+            e[i - 3] = 1.0;
+            let l = frame.inverse() * e;
+            (principal.x * l.x * l.x + principal.y * l.y * l.y + principal.z * l.z * l.z) * speed
+                / r
+        };
+        let bound = scale / dt_s;
+        st.explicit[i] = st.explicit[i].clamp(-bound, bound);
+    }
+}
+
 /// Hand the plan of one body to rapier: the explicit part as user force and torque, the caps on
 /// its sand joint (re-anchored at the centre of mass, world-aligned).
 fn apply(phys: &mut PhysicsWorld, b: &SimBody, st: &mut BodyState) {
@@ -548,5 +608,75 @@ fn apply(phys: &mut PhysicsWorld, b: &SimBody, st: &mut BodyState) {
         for (i, axis) in SAND_AXES.iter().enumerate() {
             j.data.set_motor_max_force(*axis, st.caps[i]);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::run::sand::step_rapier;
+    use crate::run::test_support::{RESTING_PLATE, world_of_text};
+
+    /// The resting plate (80 x 60 mm, 16 g, horizontal) 16 mm deep, rocking about `x` at
+    /// `omega` rad/s (its edges 3 cm from the axis at `0.03 omega` m/s), after a step whose
+    /// motor impulse on `z` was `p_z` N s: one contact step. Returns the plate's vertical
+    /// velocity after it, the sand's work over it, the induced (explicit) vertical force and
+    /// the plate's radius.
+    fn rock_once(omega: f64, p_z: f64) -> (f64, f64, f64, f64) {
+        let mut w = world_of_text(RESTING_PLATE, &["stepper.initial_sinkage_m=0.016"]);
+        let mut c = Coupling::new(w.inputs.law.clone(), w.bodies.len());
+        let dt = w.inputs.steps.contact_s;
+        let h = w.bodies[0].handle;
+        if let Some(rb) = w.phys.bodies.get_mut(h) {
+            rb.set_angvel(DVec3::new(omega, 0.0, 0.0), false);
+        }
+        c.state[0].prev_impulse[2] = p_z;
+        c.state[0].in_sand = true;
+        c.before_step(&mut w, dt, None);
+        let (induced, cap) = (c.state[0].explicit[2], c.state[0].caps[2]);
+        step_rapier(&mut w, dt);
+        let l = c.after_step(&w, dt);
+        let vz = w.phys.bodies.get(h).map(|rb| rb.linvel().z).expect("plate");
+        assert!(cap > 0.0, "the z axis is held");
+        (vz, l[0].work_j, induced, w.bodies[0].facets.radius_m())
+    }
+
+    /// Quasi-static RFT is rate independent: the plate rocking at 4e-4 rad/s (edges at
+    /// 1.2e-5 m/s) feels the full stress of the rocking, and its vertical parts do not cancel
+    /// (the half going down meets the penetration resistance, the half going up the smaller
+    /// extraction resistance), tens of newtons upwards. With the `z` motor holding against
+    /// extraction (the load pulled up last step, so its cap is the extraction resistance, below
+    /// that force), the unbounded split kicked the 16 g plate upwards at ~2 cm/s in one step,
+    /// a thousand times the rocking's speed, with the sand doing positive work. Bounded
+    /// ([`limit_induced`]): the plate's vertical velocity changes by at most the rocking's
+    /// point speed, and the sand, resistive, does no positive work.
+    #[test]
+    fn slow_rocking_does_not_lift_the_plate() {
+        let omega = 4e-4;
+        let (vz, work, induced, radius) = rock_once(omega, -1e-6);
+        let speed = omega * radius;
+        assert!(induced.abs() > 0.0, "the rocking induces a vertical force");
+        assert!(
+            vz.abs() <= 1.0001 * speed,
+            "vz {vz} against the rocking's {speed} m/s"
+        );
+        assert!(work <= 1e-15, "the sand did work {work} J");
+        // The bound is m s / dt: 16 g at the rocking's speed over 1e-5 s.
+        let bound = 0.016 * speed / 1e-5;
+        assert!(
+            induced.abs() <= bound * (1.0 + 1e-12),
+            "{induced} vs {bound}"
+        );
+    }
+
+    /// Real motion is left alone: rocking at 2 rad/s (edges at 6 cm/s) the induced force is
+    /// far below the bound `m s / dt` and is applied as RFT gives it.
+    #[test]
+    fn fast_rocking_keeps_the_full_induced_force() {
+        let (_, _, slow, _) = rock_once(4e-4, -1e-6);
+        let (_, _, fast, radius) = rock_once(2.0, -1e-6);
+        let bound = 0.016 * 2.0 * radius / 1e-5;
+        assert!(fast.abs() > 1.0 && fast.abs() < bound, "{fast} vs {bound}");
+        assert!(fast.abs() > 100.0 * slow.abs(), "{fast} vs {slow}");
     }
 }

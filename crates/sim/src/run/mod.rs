@@ -317,6 +317,14 @@ impl Run {
         let mut choice = step_size::choose(&self.w);
         if let Some(tr) = self.traverse.as_ref().filter(|t| t.resting()) {
             choice.dt_s = tr.cfg.dt_rest_s;
+        } else if let Some(tr) = self
+            .traverse
+            .as_ref()
+            .filter(|t| t.landing() && choice.near)
+        {
+            let (travel, rest) = (tr.cfg.settle_travel_m, tr.cfg.dt_rest_s);
+            let settle = step_size::settle_step_s(&self.w, travel, choice.dt_s, rest);
+            choice.dt_s = choice.dt_s.max(settle);
         } else if let Some(prev) = self.held_dt_s {
             choice.dt_s = step_size::held_step_s(&self.w, choice, prev, self.clock.t_s);
         }
@@ -358,6 +366,7 @@ impl Run {
         sand::apply(
             &mut self.coupling,
             &mut self.w,
+            dt,
             drawn.then_some(&mut self.sampler.facet_loads),
         );
         // 4b. Apply the drive and the traverse's actuators.

@@ -16,14 +16,15 @@ use crate::coupling::{Coupling, SandLoad};
 use crate::world::SimWorld;
 use sandhopper_rft::kernel::FacetLoad;
 
-/// Set the sand's forces and caps for the coming step; with `per_facet`, keep each body's
-/// per-facet loads (for a viewer).
+/// Set the sand's forces and caps for the coming step of length `dt_s`; with `per_facet`, keep
+/// each body's per-facet loads (for a viewer).
 pub fn apply(
     coupling: &mut Coupling,
     w: &mut SimWorld,
+    dt_s: f64,
     per_facet: Option<&mut Vec<Vec<FacetLoad>>>,
 ) {
-    coupling.before_step(w, per_facet);
+    coupling.before_step(w, dt_s, per_facet);
 }
 
 /// Step rapier by `dt_s`.
@@ -79,7 +80,7 @@ mod tests {
             .get(w.bodies[0].handle)
             .map(|r| r.translation().z);
         for _ in 0..20 {
-            apply(&mut c, &mut w, None);
+            apply(&mut c, &mut w, dt, None);
             step_rapier(&mut w, dt);
             let l = read(&mut c, &w, dt);
             assert!(l[0].in_sand);

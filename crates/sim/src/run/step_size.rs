@@ -88,6 +88,50 @@ pub fn held_step_s(w: &SimWorld, choice: StepChoice, prev_s: f64, t_s: f64) -> f
     if left > 0.0 { grown.min(left) } else { grown }
 }
 
+/// The step while a landed traverse hopper settles in the sand (before it is still):
+/// `dt_contact 2^k` with the largest `k` that keeps every body point's travel in the step
+/// within `travel_m` (`dt <= travel_m / s`, `s` the fastest point's speed, [`point_speed_m_per_s`]),
+/// at least `dt_contact` and at most `dt_rest`. `travel_m = 0`: the contact step.
+///
+/// Settling, the spring is locked and every force on the bodies is an implicit motor (the
+/// sand's resistance, [`crate::coupling`]) or gravity, so the step is stable at any size (the
+/// re-arm takes `dt_rest` with the drive stroking at 0.19 m/s). What the step costs is
+/// accuracy: the sand's caps are set from the pose at the start of the step, and RFT's stress
+/// grows with depth, so the travel per step is what the step's error scales with (the paper's
+/// plate 16 mm deep: 3e-5 m is 0.2 % of its depth). The impact itself (3 m/s) keeps the
+/// contact step (3e-5 m at 1e-5 s); the rocking after it takes longer steps as it slows. Powers
+/// of two keep the changes of step few: each change kicks the bodies on their joint a little
+/// (~2e-5 m/s, [`crate::coupling::Coupling::held`]).
+pub fn settle_step_s(w: &SimWorld, travel_m: f64, dt_contact_s: f64, dt_rest_s: f64) -> f64 {
+    let s = point_speed_m_per_s(w);
+    if travel_m <= 0.0 || dt_rest_s <= dt_contact_s || !s.is_finite() {
+        return dt_contact_s;
+    }
+    let mut dt = dt_contact_s;
+    while 2.0 * dt <= dt_rest_s && 2.0 * dt * s <= travel_m {
+        dt *= 2.0;
+    }
+    if dt_rest_s * s <= travel_m {
+        dt_rest_s
+    } else {
+        dt
+    }
+}
+
+/// Fastest speed of any point of the dynamic bodies, m/s: per body its centre of mass's speed
+/// plus its spin times the farthest a vertex can be from it.
+pub fn point_speed_m_per_s(w: &SimWorld) -> f64 {
+    w.bodies
+        .iter()
+        .filter(|b| !b.kinematic)
+        .filter_map(|b| {
+            let rb = w.phys.bodies.get(b.handle)?;
+            let reach = b.facets.radius_m() + v3(b.local_com_m).length();
+            Some(rb.linvel().length() + rb.angvel().length() * reach)
+        })
+        .fold(0.0, f64::max)
+}
+
 /// The step that ends at the spring's lock.
 pub fn time_to_lock_s(w: &SimWorld, dt_contact_s: f64) -> Option<f64> {
     let s = w.spring.as_ref()?;
@@ -129,6 +173,42 @@ pub fn approach_margin_m(rb: &RigidBody, b: &SimBody, steps: &StepSizes, g: f64)
 mod tests {
     use super::*;
     use crate::run::test_support::{set_motion, world_of};
+
+    /// The landing's step: the contact step doubled while every point's travel per step stays
+    /// within `travel`, at most the rest step. Moving as one at `v` (no spin, so the point
+    /// speed is `v`): `v` = 3 m/s (the impact) keeps 1e-5 s (3e-5 m per step); 0.5 m/s gives
+    /// 4e-5 s (8e-5 s would travel 4e-5 m), 0.35 m/s 8e-5 s; 0.2 m/s gives 1e-4 s, the rest step, since
+    /// 0.2 * 1e-4 = 2e-5 m fits; at rest the rest step; travel 0 the contact step.
+    #[test]
+    fn the_landing_step_keeps_the_travel_per_step() {
+        let mut w = world_of("", &["hopper.precompression_m=0"]);
+        let (dc, dr, travel) = (1e-5, 1e-4, 3e-5);
+        for (v, want) in [
+            (3.0, 1e-5),
+            (1.2, 2e-5),
+            (0.5, 4e-5),
+            (0.35, 8e-5),
+            (0.2, 1e-4),
+        ] {
+            set_motion(&mut w, 0.0, -v);
+            assert!((point_speed_m_per_s(&w) - v).abs() < 1e-12);
+            let dt = settle_step_s(&w, travel, dc, dr);
+            assert!((dt - want).abs() < 1e-18, "{v} m/s: {dt} s, want {want} s");
+            assert!(dt * v <= travel * (1.0 + 1e-12));
+        }
+        set_motion(&mut w, 0.0, 0.0);
+        assert_eq!(settle_step_s(&w, travel, dc, dr), dr);
+        set_motion(&mut w, 0.0, -0.5);
+        assert_eq!(settle_step_s(&w, 0.0, dc, dr), dc);
+        // A spin counts at the farthest vertex: 10 rad/s on a body reaching r m is 10 r m/s.
+        set_motion(&mut w, 0.0, 0.0);
+        let b = &w.bodies[1];
+        let reach = b.facets.radius_m() + v3(b.local_com_m).length();
+        if let Some(rb) = w.phys.bodies.get_mut(b.handle) {
+            rb.set_angvel(rapier3d_f64::glamx::DVec3::new(0.0, 10.0, 0.0), false);
+        }
+        assert!((point_speed_m_per_s(&w) - 10.0 * reach).abs() < 1e-12);
+    }
 
     /// The hopper at t = 0: the stepper is buried and the spring is free, so the contact step.
     #[test]

@@ -29,10 +29,12 @@
 //! While the hopper re-arms, at rest in the sand, the step is `traverse.dt_rest_s`: there the
 //! sand's resistance, the spring-damper and the drive are implicit motors (stable at any step),
 //! the attitude actuator is off, and the motion is the drive's slow stroke (0.19 m/s for 37 mm
-//! in 0.2 s). Settling takes the same step once every body is below [`STILL_SPEED_M_PER_S`]
-//! (the landing before that keeps the contact step): with `solver.joint_sweeps` >= 3 the resting
-//! hopper is at rest (below 1e-11 m/s; with one sweep it crept, and its books drifted). The
-//! convergence against the step is in BENCHMARKS.md.
+//! in 0.2 s). Settling takes the same step once every body is below [`STILL_SPEED_M_PER_S`]:
+//! with `solver.joint_sweeps` >= 3 the resting hopper is at rest (below 1e-11 m/s; with one
+//! sweep it crept, and its books drifted). The landing before that, the impact and the rocking
+//! after it, takes the contact step doubled as long as no point of the bodies travels more than
+//! `traverse.settle_travel_m` per step ([`super::step_size::settle_step_s`]). The convergence
+//! against both steps is in BENCHMARKS.md.
 //!
 //! | record | unit | meaning |
 //! |---|---|---|
@@ -172,6 +174,12 @@ impl Traverse {
             Phase::Settling { .. } => self.still,
             Phase::Hop => false,
         }
+    }
+
+    /// Whether the hopper is settling after a landing and not yet still (the landing's
+    /// travel-limited step, [`super::step_size::settle_step_s`]).
+    pub fn landing(&self) -> bool {
+        matches!(self.phase, Phase::Settling { .. }) && !self.still
     }
 
     /// Before rapier's step from `t_s` (after the sand hook set its forces, `loads` those of
