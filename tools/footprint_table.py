@@ -52,7 +52,8 @@ def main():
         sys.stdout.flush()
     print()
     for label, o, n in totals:
-        print(f"total distance over 5 hops, {label}: {o:.2f} m off, {n:.2f} m on ({100 * (n - o) / o if o else float('nan'):+.0f} %)")
+        change = f"{100 * (n - o) / o:+.0f} %" if abs(o) > 1e-6 else "no distance without footprints"
+        print(f"total distance over 5 hops, {label}: {o:.2f} m off, {n:.2f} m on ({change})")
 
 
 if __name__ == "__main__":
