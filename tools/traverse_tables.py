@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """README's traverse tables, measured: each row is `sandhopper run SCENE --set ... --json`, the
 distance of each hop along the heading (+x: `landing_m - launch_m`), the net distance, the stop,
-the cost of transport and the energy books' residual as a share of the energy put in; then the
-sweep over slope and gravity (5 hops each). Prints Markdown.
+the cost of transport and the energy books' residual as a share of the energy put in. Prints
+Markdown. (README's slope x gravity table is `sandhopper sweep`'s, the command README gives.)
 
   python3 tools/traverse_tables.py [--bin PATH] [--only ROW_SUBSTRING]
 """
