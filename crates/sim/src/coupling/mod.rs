@@ -556,9 +556,9 @@ fn limit_induced(st: &mut BodyState, rb: &RigidBody, b: &SimBody, speed: f64, r:
     if dt_s <= 0.0 || st.explicit.iter().all(|e| *e == 0.0) {
         return;
     }
-    let mp = &rb.mass_properties().local_mprops;
-    let principal = mp.principal_inertia();
-    let frame = rb.rotation() * mp.principal_inertia_local_frame;
+    // The body's own inertia (body axes, about its centre of mass), turned to the world.
+    let rot = rb.rotation();
+    let inertia = &b.inertia_kg_m2;
     for i in 0..6 {
         if st.explicit[i] == 0.0 {
             continue;
@@ -568,9 +568,11 @@ fn limit_induced(st: &mut BodyState, rb: &RigidBody, b: &SimBody, speed: f64, r:
         } else {
             let mut e = DVec3::ZERO;
             e[i - 3] = 1.0;
-            let l = frame.inverse() * e;
-            (principal.x * l.x * l.x + principal.y * l.y * l.y + principal.z * l.z * l.z) * speed
-                / r
+            let l = a3(rot.inverse() * e);
+            let i_axis: f64 = (0..3)
+                .map(|j| l[j] * (0..3).map(|k| inertia[j][k] * l[k]).sum::<f64>())
+                .sum();
+            i_axis * speed / r
         };
         let bound = scale / dt_s;
         st.explicit[i] = st.explicit[i].clamp(-bound, bound);
@@ -666,6 +668,72 @@ mod tests {
         assert!(
             induced.abs() <= bound * (1.0 + 1e-12),
             "{induced} vs {bound}"
+        );
+    }
+
+    /// The angular bound uses the moment of inertia about the world axis: for the 16 g box
+    /// plate with world extents `e` (80 x 60 x 4 mm, lying flat), `I_x = m (e_y^2 + e_z^2) / 12`
+    /// and `I_y = m (e_x^2 + e_z^2) / 12`; turned 90 deg about `z` the two swap. An induced
+    /// torque of 1 N m on each axis is cut to `I (s / r) / dt`.
+    #[test]
+    fn the_angular_bound_is_the_inertia_about_the_world_axis() {
+        let mut seen = Vec::new();
+        for turn in [0.0, std::f64::consts::FRAC_PI_2] {
+            let mut w = world_of_text(RESTING_PLATE, &[]);
+            let b = &w.bodies[0];
+            if let Some(rb) = w.phys.bodies.get_mut(b.handle) {
+                let q = rapier3d_f64::glamx::DQuat::from_rotation_z(turn) * rb.rotation();
+                rb.set_rotation(q, false);
+            }
+            let rb = w.phys.bodies.get(b.handle).expect("plate");
+            let (lo, hi) = b.facets.bounding_box();
+            let (mut min, mut max) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+            for c in 0..8 {
+                let p = DVec3::new(
+                    if c & 1 == 0 { lo[0] } else { hi[0] },
+                    if c & 2 == 0 { lo[1] } else { hi[1] },
+                    if c & 4 == 0 { lo[2] } else { hi[2] },
+                );
+                let q = a3(rb.rotation() * p);
+                for k in 0..3 {
+                    min[k] = min[k].min(q[k]);
+                    max[k] = max[k].max(q[k]);
+                }
+            }
+            let e: Vec<f64> = (0..3).map(|k| max[k] - min[k]).collect();
+            let mut sorted = e.clone();
+            sorted.sort_by(f64::total_cmp);
+            assert!((sorted[0] - 0.004).abs() < 1e-12 && (sorted[2] - 0.08).abs() < 1e-12);
+            assert!((e[2] - 0.004).abs() < 1e-12, "lies flat: {e:?}");
+            let m = b.mass_kg;
+            let want = [
+                m * (e[1] * e[1] + e[2] * e[2]) / 12.0,
+                m * (e[0] * e[0] + e[2] * e[2]) / 12.0,
+            ];
+            let mut st = BodyState {
+                explicit: [0.0, 0.0, 0.0, 1.0, 1.0, 0.0],
+                ..BodyState::default()
+            };
+            let (s, r, dt) = (2e-5, b.facets.radius_m(), 1e-5);
+            limit_induced(&mut st, rb, b, s, r, dt);
+            for k in 0..2 {
+                let bound = want[k] * (s / r) / dt;
+                assert!(bound < 1.0, "{bound}");
+                assert!(
+                    (st.explicit[3 + k] - bound).abs() < 1e-9 * bound,
+                    "turn {turn}: axis {k}: {} vs {bound}",
+                    st.explicit[3 + k]
+                );
+            }
+            seen.push([st.explicit[3], st.explicit[4]]);
+        }
+        assert!(
+            (seen[0][0] - seen[1][1]).abs() < 1e-9 * seen[0][0],
+            "{seen:?}"
+        );
+        assert!(
+            (seen[0][1] - seen[1][0]).abs() < 1e-9 * seen[0][1],
+            "{seen:?}"
         );
     }
 
