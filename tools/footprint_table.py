@@ -16,7 +16,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ROWS = [
     ("vertical, flat", "traverse_flat.toml", ["hopper.launch_tilt_deg=0"]),
-    ("`traverse_flat` (15 deg lean)", "traverse_flat.toml", []),
+    ("`traverse_flat` (10 deg lean)", "traverse_flat.toml", []),
     ("`traverse_slope` (15 deg uphill)", "traverse_slope.toml", []),
 ]
 

@@ -16,7 +16,7 @@ fn run_flat(sets: &[&str]) -> Summary {
 /// attitude actuator's positive work) ends up as kinetic or potential energy, in the damper,
 /// the locks, the sand or back in the actuators: over the five hops the residual is within
 /// 0.5 % of the energy put in. Each re-arm puts in about the spring's `ks d^2 / 2` = 0.70 J
-/// less the body's descent `mb g d cos(15 deg)` = 0.026 J (the body is lowered onto the
+/// less the body's descent `mb g d cos(10 deg)` = 0.026 J (the body is lowered onto the
 /// stepper), plus up to a fifth more from the attitude actuator turning the hopper in flight
 /// (measured 0 to 0.08 J per hop).
 #[test]
@@ -35,7 +35,7 @@ fn books_close_over_the_traverse() {
     // The first hop's: the spring's, plus what the attitude actuator put in during its flight.
     let h0 = t.hops[0].energy_in_j;
     assert!(h0 >= spring && h0 < 1.05 * spring, "{h0} vs {spring}");
-    let lowered = 0.074 * 9.81 * 0.037 * 15f64.to_radians().cos();
+    let lowered = 0.074 * 9.81 * 0.037 * 10f64.to_radians().cos();
     for h in &t.hops[1..] {
         let want = spring - lowered;
         assert!(
@@ -47,7 +47,7 @@ fn books_close_over_the_traverse() {
     // The hops' energies add up to what the books put in.
     let sum: f64 = t.hops.iter().map(|h| h.energy_in_j).sum();
     assert!((sum - e_in).abs() < 1e-9 * e_in, "{sum} vs {e_in}");
-    // Every hop leans 15 deg towards +x: each goes forward, and the traverse stays near its
+    // Every hop leans 10 deg towards +x: each goes forward, and the traverse stays near its
     // line (the heading controller).
     for h in &t.hops {
         assert!(h.distance_m > 0.05 && h.flight_time_s > 0.2, "{h:?}");
