@@ -34,6 +34,7 @@ pub mod foot_loads_files;
 pub mod footprint;
 pub mod history;
 pub mod inputs;
+pub mod mass;
 pub mod output;
 pub mod recorder;
 pub mod run;

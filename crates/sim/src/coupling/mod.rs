@@ -686,15 +686,8 @@ mod tests {
                 rb.set_rotation(q, false);
             }
             let rb = w.phys.bodies.get(b.handle).expect("plate");
-            let (lo, hi) = b.facets.bounding_box();
             let (mut min, mut max) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-            for c in 0..8 {
-                let p = DVec3::new(
-                    if c & 1 == 0 { lo[0] } else { hi[0] },
-                    if c & 2 == 0 { lo[1] } else { hi[1] },
-                    if c & 4 == 0 { lo[2] } else { hi[2] },
-                );
-                let q = a3(rb.rotation() * p);
+            for q in box_corners(rb, b) {
                 for k in 0..3 {
                     min[k] = min[k].min(q[k]);
                     max[k] = max[k].max(q[k]);

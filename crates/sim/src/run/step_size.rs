@@ -126,10 +126,16 @@ pub fn point_speed_m_per_s(w: &SimWorld) -> f64 {
         .filter(|b| !b.kinematic)
         .filter_map(|b| {
             let rb = w.phys.bodies.get(b.handle)?;
-            let reach = b.facets.radius_m() + v3(b.local_com_m).length();
-            Some(rb.linvel().length() + rb.angvel().length() * reach)
+            Some(rb.linvel().length() + rb.angvel().length() * reach_m(b))
         })
         .fold(0.0, f64::max)
+}
+
+/// The farthest a vertex of `b` can be from its centre of mass, m (its mesh's radius about the
+/// body origin plus the centre of mass's offset from it): a spin `omega` moves no point faster
+/// than `omega` times this.
+pub fn reach_m(b: &SimBody) -> f64 {
+    b.facets.radius_m() + v3(b.local_com_m).length()
 }
 
 /// The step that ends at the spring's lock.
@@ -159,8 +165,7 @@ pub const LOCK_STEP_FLOOR: f64 = 1e-3;
 /// lowest-moving point.
 pub fn approach_margin_m(rb: &RigidBody, b: &SimBody, steps: &StepSizes, g: f64) -> f64 {
     let dt = steps.flight_s;
-    let reach = b.facets.radius_m() + v3(b.local_com_m).length();
-    let vz_low = rb.linvel().z - rb.angvel().length() * reach;
+    let vz_low = rb.linvel().z - rb.angvel().length() * reach_m(b);
     let fall = g.abs() * dt * dt;
     if vz_low > 0.0 {
         fall
@@ -203,7 +208,7 @@ mod tests {
         // A spin counts at the farthest vertex: 10 rad/s on a body reaching r m is 10 r m/s.
         set_motion(&mut w, 0.0, 0.0);
         let b = &w.bodies[1];
-        let reach = b.facets.radius_m() + v3(b.local_com_m).length();
+        let reach = reach_m(b);
         if let Some(rb) = w.phys.bodies.get_mut(b.handle) {
             rb.set_angvel(rapier3d_f64::glamx::DVec3::new(0.0, 10.0, 0.0), false);
         }
