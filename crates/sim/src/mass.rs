@@ -2,7 +2,6 @@
 //! about the centre of mass, from its mesh) with principal axes found here, since parry's own
 //! decomposition swapped the paper plate's `I_x` and `I_y`.
 
-use crate::world::v3;
 use rapier3d_f64::glamx::{DMat3, DQuat, DVec3};
 use rapier3d_f64::prelude::*;
 use sandhopper_scene::mesh_io;
@@ -24,7 +23,7 @@ pub fn rapier_mass_properties(m: &mesh_io::MassProperties) -> MassProperties {
         DVec3::new(axes[0][2], axes[1][2], axes[2][2]),
     );
     MassProperties::with_principal_inertia_frame(
-        v3(m.center_of_mass_m),
+        DVec3::from_array(m.center_of_mass_m),
         m.mass_kg,
         DVec3::new(
             moments[0].max(0.0),
