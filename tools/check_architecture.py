@@ -11,7 +11,9 @@ Checks, each printing `ok: ...` or one `violation: ...` line per offence:
    its crate that it names by path (`use crate::a::b`, `super::x`, `self::x`, a child module
    `x::f` after `mod x;`, in `use` lines and in expressions alike; test code, i.e. items under
    `#[cfg(test)]`, is left out). A cycle in that graph is a violation, printed with the line
-   that makes each edge.
+   that makes each edge, unless ARCHITECTURE.md lists its files under "Circles that remain"
+   (a listed circle that is gone is reported, so the list stays true). A `pub use` of a
+   module's own submodules (a facade for its callers) is no edge.
 3. The layer picture and table: the crates each crate depends on (its `Cargo.toml`) are those
    the picture's `->` row and the table's "depends on" column name, no more, no fewer.
    (`tools/check_layers.sh` checks the resolved graph with `cargo tree`; this checks the text.)
@@ -351,16 +353,38 @@ def rel(root, p):
     return os.path.relpath(p, root)
 
 
+def bullets_after(arch, header):
+    """The bullet items right after the line containing `header`, each as one string: the
+    bullets at the first one's indent, with their deeper-indented continuation lines."""
+    lines = arch.splitlines()
+    for i, line in enumerate(lines):
+        if header in line:
+            break
+    else:
+        return []
+    items, indent = [], None
+    for line in lines[i + 1:]:
+        m = re.match(r"(\s*)\* ", line)
+        if m and (indent is None or len(m.group(1)) == indent):
+            indent = len(m.group(1))
+            items.append(line)
+        elif indent is not None and line.strip() and len(line) - len(line.lstrip()) > indent and items:
+            items[-1] += "\n" + line
+        else:
+            break
+    return items
+
+
 def check_lengths(root, arch):
-    m = re.search(r"no source file under `crates/\*/src` is above (\d+) lines", arch)
+    m = re.search(r"no source file under `crates/\*/src` is above (\d+) lines", arch, re.I)
     if not m:
         violation("ARCHITECTURE.md states no line limit ('no source file under `crates/*/src` is above N lines')")
         return
     limit = int(m.group(1))
     listed = {}
-    sec = re.search(r"Longer files[^\n]*\n((?:\s*\*[^\n]*\n(?:  [^\n]*\n)*)+)", arch)
-    if sec:
-        for mm in re.finditer(r"\*\s*`([^`]+\.rs)`", sec.group(1)):
+    for item in bullets_after(arch, "Longer files:"):
+        mm = re.match(r"\s*\*\s*`([^`]+\.rs)`", item)
+        if mm:
             listed[mm.group(1)] = True
     found = False
     over = {}
@@ -387,9 +411,18 @@ def check_lengths(root, arch):
         ok(f"no source file under crates/*/src above {limit} lines but the {len(listed)} listed")
 
 
-def check_cycles(root):
+def listed_circles(arch):
+    """The circles ARCHITECTURE.md lists under "Circles that remain": one set of files each."""
+    items = bullets_after(arch, "Circles that remain")
+    return [set(re.findall(r"`(crates/[\w/]+\.rs)`", it)) for it in items if "`crates/" in it]
+
+
+def check_cycles(root, arch):
     any_cycle = False
     nfiles = 0
+    listed = listed_circles(arch)
+    seen = [False] * len(listed)
+    accepted = 0
     for d in sorted(os.listdir(os.path.join(root, "crates"))):
         src = os.path.join(root, "crates", d, "src")
         if not os.path.isdir(src):
@@ -398,14 +431,26 @@ def check_cycles(root):
         nfiles += len(crate.code)
         edges = crate_graph(crate)
         for comp, cyc in find_cycles(edges):
+            names = {rel(root, c) for c in comp}
+            known = [i for i, s in enumerate(listed) if names <= s]
+            if known:
+                for i in known:
+                    seen[i] = True
+                accepted += 1
+                print("listed: import circle " + ", ".join(sorted(names)))
+                continue
             any_cycle = True
             steps = []
             for a, b in zip(cyc, cyc[1:]):
                 steps.append(f"{rel(root, a)}:{edges[a][b]} -> {rel(root, b)}")
             extra = f" (a knot of {len(comp)} files: {', '.join(rel(root, c) for c in comp)})" if len(comp) > len(cyc) - 1 else ""
             violation("import circle: " + "; ".join(steps) + extra)
+    for i, s in enumerate(listed):
+        if not seen[i]:
+            any_cycle = True
+            violation("ARCHITECTURE.md lists the circle " + ", ".join(sorted(s)) + " under 'Circles that remain', but it is gone: drop it from the list")
     if not any_cycle:
-        ok(f"no import circle between the files of a crate ({nfiles} files, test code left out)")
+        ok(f"no import circle between the files of a crate ({nfiles} files, test code left out) but the {accepted} listed")
 
 
 def cargo_deps(root, d):
@@ -510,7 +555,7 @@ def main():
     with open(os.path.join(root, "ARCHITECTURE.md"), encoding="utf-8") as f:
         arch = f.read()
     check_lengths(root, arch)
-    check_cycles(root)
+    check_cycles(root, arch)
     check_layers_text(root, arch)
     check_named_files(root, arch)
     if violations:

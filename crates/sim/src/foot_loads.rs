@@ -35,6 +35,7 @@ use crate::coupling::{SandLoad, body_motion};
 use crate::world::{Role, SimWorld, a3};
 use rapier3d_f64::prelude::*;
 use sandhopper_rft::kernel::{BodyMotion, FacetLoad, KernelScratch};
+use sandhopper_rft::vec3::{cross, dot};
 
 const LOCK_BITS: [LockedAxes; 6] = [
     LockedAxes::TRANSLATION_LOCKED_X,
@@ -104,16 +105,6 @@ pub struct FootLoads {
     triangles: Vec<[u32; 3]>,
 }
 
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
 fn mat_vec(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
     [0, 1, 2].map(|i| dot(r[i], v))
 }

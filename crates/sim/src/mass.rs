@@ -1,10 +1,14 @@
 //! Mass properties for rapier: each body's centre of mass, mass and inertia matrix (body axes,
 //! about the centre of mass, from its mesh) with principal axes found here, since parry's own
-//! decomposition swapped the paper plate's `I_x` and `I_y`.
+//! decomposition swapped the paper plate's `I_x` and `I_y`; and the check that those numbers
+//! are finite, on the scene keys that set them.
 
+use crate::SimError;
 use rapier3d_f64::glamx::{DMat3, DQuat, DVec3};
 use rapier3d_f64::prelude::*;
+use sandhopper_scene::SceneError;
 use sandhopper_scene::mesh_io;
+use sandhopper_scene::scene::LoadedScene;
 
 /// A body's mass properties for rapier, from its centre of mass, mass and inertia matrix (body
 /// axes, about the centre of mass), with the principal axes found here.
@@ -32,6 +36,36 @@ pub fn rapier_mass_properties(m: &mesh_io::MassProperties) -> MassProperties {
         ),
         DQuat::from_mat3(&frame).normalize(),
     )
+}
+
+/// Mass properties whose every number is finite, with a positive inertia (rapier needs both).
+pub(crate) fn finite_mass_properties(
+    ls: &LoadedScene,
+    mp: mesh_io::MassProperties,
+    key: &str,
+    value: &str,
+) -> Result<mesh_io::MassProperties, SimError> {
+    let inertia = mp.inertia_about_com_kg_m2;
+    let finite = mp.volume_m3.is_finite()
+        && mp.volume_m3 > 0.0
+        && mp.mass_kg.is_finite()
+        && mp.center_of_mass_m.iter().all(|c| c.is_finite())
+        && inertia.iter().flatten().all(|c| c.is_finite())
+        && (0..3).all(|i| inertia[i][i] > 0.0);
+    if finite {
+        Ok(mp)
+    } else {
+        Err(SceneError::SceneValue {
+            path: ls.path.clone(),
+            key: key.into(),
+            value: value.into(),
+            allowed: format!(
+                "sizes and a mass whose volume, centre of mass and inertia are finite and > 0 (got volume {:e} m^3, inertia diagonal [{:e}, {:e}, {:e}] kg m^2)",
+                mp.volume_m3, inertia[0][0], inertia[1][1], inertia[2][2]
+            ),
+        }
+        .into())
+    }
 }
 
 /// Eigen-decomposition of a symmetric 3x3 matrix by cyclic Jacobi rotations: the eigenvalues

@@ -258,36 +258,6 @@ fn plate_value(ls: &LoadedScene) -> String {
     )
 }
 
-/// Mass properties whose every number is finite, with a positive inertia (rapier needs both).
-fn finite_mass_properties(
-    ls: &LoadedScene,
-    mp: mesh_io::MassProperties,
-    key: &str,
-    value: &str,
-) -> Result<mesh_io::MassProperties, SimError> {
-    let inertia = mp.inertia_about_com_kg_m2;
-    let finite = mp.volume_m3.is_finite()
-        && mp.volume_m3 > 0.0
-        && mp.mass_kg.is_finite()
-        && mp.center_of_mass_m.iter().all(|c| c.is_finite())
-        && inertia.iter().flatten().all(|c| c.is_finite())
-        && (0..3).all(|i| inertia[i][i] > 0.0);
-    if finite {
-        Ok(mp)
-    } else {
-        Err(SceneError::SceneValue {
-            path: ls.path.clone(),
-            key: key.into(),
-            value: value.into(),
-            allowed: format!(
-                "sizes and a mass whose volume, centre of mass and inertia are finite and > 0 (got volume {:e} m^3, inertia diagonal [{:e}, {:e}, {:e}] kg m^2)",
-                mp.volume_m3, inertia[0][0], inertia[1][1], inertia[2][2]
-            ),
-        }
-        .into())
-    }
-}
-
 /// A rotation as a row-major matrix.
 fn rows(r: DQuat) -> [[f64; 3]; 3] {
     let m = DMat3::from_quat(r);
@@ -341,7 +311,7 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
     };
     let step_mp = match from_volume {
         Ok(mp) if given_mp.is_some() => mp,
-        Ok(mp) => finite_mass_properties(ls, mp, step_keys.0, &step_keys.1)?,
+        Ok(mp) => crate::mass::finite_mass_properties(ls, mp, step_keys.0, &step_keys.1)?,
         Err(source) if sc.stepper.shape != Shape::Mesh => {
             return Err(bad(
                 step_keys.0,
@@ -439,7 +409,7 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
             .map_err(|e| bad("body.size_m", format!("{:?}", b.size_m), &e.to_string()))?;
         let body_value = format!("{:?} m (body.mass_kg = {:?} kg)", b.size_m, b.mass_kg);
         let body_mp = match mesh_io::mass_properties_for_mass(&body_mesh, b.mass_kg) {
-            Ok(mp) => finite_mass_properties(ls, mp, "body.size_m", &body_value)?,
+            Ok(mp) => crate::mass::finite_mass_properties(ls, mp, "body.size_m", &body_value)?,
             Err(source) => {
                 return Err(bad(
                     "body.size_m",
