@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sweep throughput, memory per case and linearity in the number of cases (issue 17, item 3).
+# Sweep throughput, memory per case and linearity in the number of cases.
 #
 # Runs `sandhopper sweep` on the paper's hopper (scenes/paper_vertical.toml: the 880-facet
 # plate, `rft` law) at slope 45 deg, the cases differing only in `medium.zeta` (values spread

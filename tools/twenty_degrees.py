@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The 20 deg case (issue 13 item 4): rises with the start conditions that the seed paper blames.
+"""The 20 deg case: rises with the start conditions that the seed paper blames.
 
 For each scene and stepper angle it runs the baseline, a settle-before-fire start (from the
 scene's 1 mm sinkage and from the surface), heaps of sand over the plate's footprint

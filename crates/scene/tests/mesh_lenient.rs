@@ -9,7 +9,7 @@ use std::path::Path;
 use sandhopper_rft::vec3::{cross, dot, sub};
 use sandhopper_scene::mesh_io::*;
 
-// ----- meshes as people have them (issue 18) ---------------------------------------------------
+// ----- meshes as people have them --------------------------------------------------------------
 
 fn lenient() -> MeshImportOptions {
     MeshImportOptions::default()

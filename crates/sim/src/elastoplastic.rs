@@ -1,5 +1,5 @@
 //! Elasto-plastic RFT (EP-RFT): the resistive laws with elastic unloading
-//! (`medium.recoverable_fraction = r`, issue 13; design study in
+//! (`medium.recoverable_fraction = r`; design study in
 //! `docs/physics/elastoplastic-study.md`, sections 3, 6 and 8).
 //!
 //! Quasi-static RFT (Li et al. 2013) is perfectly plastic: all the work a body does against the

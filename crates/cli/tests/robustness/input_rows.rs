@@ -213,9 +213,9 @@ pub fn input_rows() -> Vec<Case> {
                 "line 4",
             ],
         ),
-        // Issue 18: a degenerate triangle is dropped with a warning (was exit 2); an open mesh
-        // is refused only for want of the mass keys, and with them it runs (was "not closed");
-        // a non-manifold one runs with a warning (was "not manifold").
+        // Meshes as people have them: a degenerate triangle is dropped with a warning; an open
+        // mesh is refused only for want of the mass keys, and with them it runs; a
+        // non-manifold one runs with a warning.
         case(
             "mesh: degenerate (dropped)",
             Data("scenes/mesh_degenerate.toml"),

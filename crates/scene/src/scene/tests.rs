@@ -138,9 +138,8 @@ fn override_messages_name_the_set() {
     assert_eq!(ok.scene.scene.name, "2024");
 }
 
-/// The defaults as they were written before the keys were declared in one place: the
-/// golden results depend on every one of them. One changed on purpose since: a scene that
-/// names no law gets 3D-RFT (issue 18; every shipped scene names its law).
+/// The defaults, written out by hand: the golden results depend on every one of them. A scene
+/// that names no law gets 3D-RFT (every shipped scene names its law).
 #[test]
 fn defaults_are_unchanged() {
     assert_eq!(World::default().gravity_m_per_s2, 9.81);
