@@ -5,8 +5,8 @@ Checks, each printing `ok: ...` or one `violation: ...` line per offence:
 
 1. File length: no `.rs` file under `crates/*/src` has more lines than the limit stated in
    ARCHITECTURE.md (the sentence "no source file ... above N lines"), except the files listed
-   there under "Longer files" with a reason. A listed file that is no longer above the limit,
-   or no longer exists, is reported too, so the list stays true.
+   there under "Longer files" with a reason. A listed file that is within the limit, or does
+   not exist, is reported too, so the list stays true.
 2. Import circles: within each crate, a graph of files, one edge from a file to every file of
    its crate that it names by path (`use crate::a::b`, `super::x`, `self::x`, a child module
    `x::f` after `mod x;`, in `use` lines and in expressions alike; test code, i.e. items under

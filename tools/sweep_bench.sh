@@ -4,8 +4,8 @@
 # Runs `sandhopper sweep` on the paper's hopper (scenes/paper_vertical.toml: the 880-facet
 # plate, `rft` law) at slope 45 deg, the cases differing only in `medium.zeta` (values spread
 # over 1.8..2.2, so every case is a full 45-deg hop from start to apex), for 1 000 and 10 000
-# cases on 2 jobs, and the seven Table 2 angles five times over (35 cases, the table row of
-# the issue). For each: wall time, cases per second, peak resident memory (the whole process,
+# cases on 2 jobs, and the seven Table 2 angles five times over (35 cases, the first row of
+# BENCHMARKS.md's sweep table). For each: wall time, cases per second, peak resident memory (the whole process,
 # `/usr/bin/time`), and memory per case (peak minus a one-case sweep's peak, over the cases).
 # With `--engine reduced` too (the paper's reduced model, the same 1 000 zeta values).
 #

@@ -54,6 +54,7 @@ fn calibrated_scene_is_as_close_to_table2_as_its_fit_said() {
     );
     // The uncalibrated per-facet law misses by 0.40 m (physics.md section 5).
     assert!(plain > 0.3, "uncalibrated RMS {plain} m");
-    // Still short of the target: the scene says so, and so does this test.
+    // Still short of the calibration target (RMS <= 0.030 m): the scene says so, and so does
+    // this test.
     assert!(calibrated > 0.030);
 }

@@ -12,7 +12,7 @@
 //!   The discrete model is similar step by step (rapier's symplectic Euler, the implicit
 //!   spring-damper and sand motors, the step choice and the lock all keep their dimensionless
 //!   numbers), so the match is to round-off and to the coupling's fixed rest speed (1e-5 m/s),
-//!   far inside the 1 % of the issue: checked to 1e-5 in the rise and 1e-6 in the time.
+//!   far inside the 1 % asked of a gravity scaling: checked to 1e-5 in the rise and 1e-6 in the time.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 

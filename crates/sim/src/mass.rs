@@ -1,6 +1,6 @@
 //! Mass properties for rapier: each body's centre of mass, mass and inertia matrix (body axes,
 //! about the centre of mass, from its mesh) with principal axes found here, since parry's own
-//! decomposition swapped the paper plate's `I_x` and `I_y`; and the check that those numbers
+//! decomposition swaps the paper plate's `I_x` and `I_y` (parry3d-f64 0.31); and the check that those numbers
 //! are finite, on the scene keys that set them.
 
 use crate::SimError;
@@ -13,11 +13,11 @@ use sandhopper_scene::scene::LoadedScene;
 /// A body's mass properties for rapier, from its centre of mass, mass and inertia matrix (body
 /// axes, about the centre of mass), with the principal axes found here.
 ///
-/// Not `MassProperties::with_inertia_matrix`: in parry3d-f64 0.31 it returned, for the paper's
+/// Not `MassProperties::with_inertia_matrix`: in parry3d-f64 0.31 it returns, for the paper's
 /// plate (`diag(8.55e-6, 4.82e-6, 1.33e-5)` kg m^2, its 80 mm side along `y`), the principal
-/// moments in ascending order with a frame that left them on `x, y, z`: its
-/// `reconstruct_inertia_matrix` gave `diag(4.82e-6, 8.55e-6, ...)`, the plate's `I_x` and `I_y`
-/// swapped, and rapier integrated the stepper's rotation with them (tested:
+/// moments in ascending order with a frame that leaves them on `x, y, z`: its
+/// `reconstruct_inertia_matrix` gives `diag(4.82e-6, 8.55e-6, ...)`, the plate's `I_x` and `I_y`
+/// swapped, and rapier would integrate the stepper's rotation with them (tested:
 /// `rapier_gets_the_inertia_it_was_given`).
 pub fn rapier_mass_properties(m: &mesh_io::MassProperties) -> MassProperties {
     let (moments, axes) = symmetric_eigen3(m.inertia_about_com_kg_m2);

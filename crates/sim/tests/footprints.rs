@@ -118,7 +118,7 @@ fn first_hop_on_the_hillside_is_the_plane_within_1e6() {
         let e = (r.stepper_depth_m - s.stepper_depth_m).abs() / ha.rise_m;
         worst_path = worst_path.max(e);
     }
-    // The tolerance for a heightfield standing for a plane: 1e-6 relative.
+    // The tolerance for a heightfield standing for a plane: 1e-6 relative.
     assert!(worst_path < 1e-6, "{worst_path:.2e}");
     eprintln!("hillside vs its carried grid, path to touchdown: {worst_path:.3e}");
     eprintln!("hillside vs its carried grid, first hop: largest relative difference {worst:.3e}");

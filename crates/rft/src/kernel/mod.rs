@@ -11,8 +11,8 @@
 //! **Depth.** On a plane surface `s = z0 + g_x x + g_y y` (the flat bed is `g = 0`) the depth
 //! of a body point is affine in its body-frame position: `depth = depth0 - a . p` with
 //! `depth0 = z0 + g_x t_x + g_y t_y - t_z` and `a = R^T (-g_x, -g_y, 1)` (`a` is the world's
-//! `up` in the body frame when the plane is flat, and the same operations as before are done
-//! then). On a heightfield the corner depths come from the bilinear surface at the corners'
+//! `up` in the body frame when the plane is flat, and then the operations are those of the
+//! flat-bed depth `depth0 - up . p`). On a heightfield the corner depths come from the bilinear surface at the corners'
 //! world positions (`kernel/field.rs`) and the facet is clipped linearly between them. The law
 //! always gets the world's `up` (gravity): its angles are relative to gravity, not to the
 //! local surface (docs/physics/terrain.md).

@@ -3,12 +3,12 @@
 //!
 //! Frame: `z` along the hopper axis (up), `x` the direction a slope tilts (`height_m`), `y`
 //! across (`width_m`). The origin, where the spring mounts, is the centre of the bounding box,
-//! on the axis for every shape here (each is symmetric in `x` and `y`); a plate's is its centre,
-//! as before.
+//! on the axis for every shape here (each is symmetric in `x` and `y`); a plate's is its
+//! centre.
 //!
 //! | shape | solid | keys |
 //! |---|---|---|
-//! | `plate` | box `height_m x width_m x thickness_m`, faces split by `subdivisions` | as before |
+//! | `plate` | box `height_m x width_m x thickness_m`, faces split by `subdivisions` | `height_m`, `width_m`, `thickness_m`, `subdivisions` |
 //! | `disk` | cylinder of axis `z` (end-on): a regular `segments`-gon of circumradius `radius_m`, length `thickness_m` | `radius_m`, `thickness_m`, `segments` |
 //! | `cylinder` | cylinder of axis `y` (sideways): the same polygon in `x, z` (a corner at the bottom), length `width_m`, walls split in `subdivisions[0]` along `y` | `radius_m`, `width_m`, `segments`, `subdivisions` |
 //! | `cone` | apex down: base `segments`-gon of circumradius `radius_m` at the top, height `length_m` | `radius_m`, `length_m`, `segments` |

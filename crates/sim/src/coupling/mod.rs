@@ -373,8 +373,8 @@ impl Sense<'_> {
         let terrain = self.terrain;
         let (v0, w0) = (rb.linvel(), rb.angvel());
         st.start_twist = [v0.x, v0.y, v0.z, w0.x, w0.y, w0.z];
-        // Height above the local surface (on the flat bed `lowest - surface`, whose sign is
-        // that of the old `lowest < surface`).
+        // Height above the local surface (on the flat bed `lowest - surface`: negative when
+        // the lowest point is below the surface).
         let clearance = clearance_m(rb, b, terrain, 0.0);
         st.in_sand = clearance < 0.0;
         st.explicit = [0.0; 6];
