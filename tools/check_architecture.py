@@ -188,12 +188,11 @@ class Crate:
                 if os.path.exists(cand):
                     self.test_files.add(cand)
 
-    def resolve(self, modpath, segs):
-        """The file a path names: the longest prefix of `segs` that is a file module."""
-        best = None
-        for k in range(1, len(segs) + 1):
-            if tuple(segs[:k]) in self.modules:
-                best = self.modules[tuple(segs[:k])]
+    def resolve(self, base, rest):
+        """The file a path names: the longest file module among `base`, `base::rest[0]`, ..."""
+        best = self.modules.get(tuple(base))
+        for k in range(1, len(rest) + 1):
+            best = self.modules.get(tuple(base) + tuple(rest[:k]), best)
         return best
 
 
@@ -273,9 +272,7 @@ def crate_graph(crate):
                 base, rest = here, segs
             if base is None:
                 continue
-            target = crate.resolve(base, list(base) + rest) if rest else crate.modules.get(base)
-            if target is None and not rest:
-                target = crate.modules.get(base)
+            target = crate.resolve(base, rest)
             if reexport and target and crate.file_mod.get(target, ())[:len(here)] == here:
                 # a facade: a module re-exporting its own submodules' items for its callers
                 # (`pub use load::{load, parse}` in `scene/mod.rs`) uses nothing of them
