@@ -34,6 +34,7 @@ mod validate;
 
 pub use load::{load, parse};
 pub use mass_keys::{inertia_tensor, stepper_mass_from_scene};
+pub use overrides::{SetValue, set_text};
 pub use schema::{MAX_SPEED_M_PER_S, SectionSpec, allowed_of, keys_of};
 pub use stepper::{OpenSurface, Opening, Shape, Stepper};
 pub use terrain::Terrain;

@@ -4,7 +4,7 @@
 
 use super::SETTABLE_SECTIONS;
 use super::message::{field_in, plain};
-use super::schema::{allowed_or_readme, keys_of, spec_of};
+use super::schema::{KeySpec, allowed_or_readme, keys_of, spec_of};
 use crate::SceneError;
 
 /// A `--set` value that does not fit the scene's types (or a section it creates that misses a
@@ -42,19 +42,11 @@ pub(super) fn override_de_error(
     }
 }
 
-/// Apply one `--set section.key=value`; returns the section and key it set.
-pub(super) fn apply_override(
-    table: &mut toml::Table,
-    spec: &str,
-) -> Result<(String, String), SceneError> {
-    let bad = |reason: String| SceneError::Override {
-        spec: spec.to_string(),
-        reason,
-    };
-    let (key, value) = spec
-        .split_once('=')
-        .ok_or_else(|| bad("expected key=value, e.g. stepper.slope_deg=45".into()))?;
-    let key = key.trim();
+/// The section, name and spec of an override's `section.name`, or why it is not one.
+fn checked_key<'k>(
+    key: &'k str,
+    bad: impl Fn(String) -> SceneError,
+) -> Result<(&'k str, &'k str, &'static KeySpec), SceneError> {
     let parts: Vec<&str> = key.split('.').collect();
     if parts.len() != 2 || parts.iter().any(|p| p.is_empty()) {
         return Err(bad(format!(
@@ -75,6 +67,83 @@ pub(super) fn apply_override(
             keys_of(section).join(", ")
         )));
     };
+    Ok((section, name, key_spec))
+}
+
+/// An override's value given as a value (from Python), not as text to be read as TOML.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SetValue {
+    Bool(bool),
+    Int(i64),
+    Float(f64),
+    Text(String),
+    List(Vec<SetValue>),
+}
+
+impl SetValue {
+    fn to_toml(&self) -> toml::Value {
+        match self {
+            SetValue::Bool(b) => toml::Value::Boolean(*b),
+            SetValue::Int(i) => toml::Value::Integer(*i),
+            SetValue::Float(x) => toml::Value::Float(*x),
+            SetValue::Text(s) => toml::Value::String(s.clone()),
+            SetValue::List(l) => toml::Value::Array(l.iter().map(SetValue::to_toml).collect()),
+        }
+    }
+
+    fn has_nan(&self) -> bool {
+        match self {
+            SetValue::Float(x) => x.is_nan(),
+            SetValue::List(l) => l.iter().any(SetValue::has_nan),
+            _ => false,
+        }
+    }
+}
+
+/// The override `key=TEXT` that [`apply_override`] (and so `--set`, a sweep's cases, a fit's)
+/// reads back as exactly `value`: the text is TOML written by the TOML serializer, so a string
+/// stays that string (`"0x2d"` is not the number 45) and a float keeps every bit. Refused here,
+/// naming the key and what it allows: an unknown key, a NaN, a text key given anything but
+/// text (an override's text would make the number 5 the name "5").
+pub fn set_text(key: &str, value: &SetValue) -> Result<String, SceneError> {
+    let key = key.trim();
+    let toml_value = value.to_toml();
+    let text = format!("{key}={toml_value}");
+    let bad = |reason: String| SceneError::Override {
+        spec: text.clone(),
+        reason,
+    };
+    let (_, _, key_spec) = checked_key(key, bad)?;
+    if value.has_nan() {
+        return Err(bad(format!(
+            "NaN is not a value; `{key}` allows {}",
+            key_spec.allowed_text()
+        )));
+    }
+    if key_spec.allowed.is_text() && !matches!(value, SetValue::Text(_)) {
+        return Err(bad(format!(
+            "`{key}` takes text, got {} {toml_value}; `{key}` allows {}",
+            toml_value.type_str(),
+            key_spec.allowed_text()
+        )));
+    }
+    Ok(text)
+}
+
+/// Apply one `--set section.key=value`; returns the section and key it set.
+pub(super) fn apply_override(
+    table: &mut toml::Table,
+    spec: &str,
+) -> Result<(String, String), SceneError> {
+    let bad = |reason: String| SceneError::Override {
+        spec: spec.to_string(),
+        reason,
+    };
+    let (key, value) = spec
+        .split_once('=')
+        .ok_or_else(|| bad("expected key=value, e.g. stepper.slope_deg=45".into()))?;
+    let key = key.trim();
+    let (section, name, key_spec) = checked_key(key, bad)?;
     let is_text = key_spec.allowed.is_text();
     let raw = value.trim();
     // A TOML value if it parses as one (numbers, booleans, arrays), else a bare string.
@@ -113,5 +182,57 @@ pub(super) fn apply_override(
             Ok((section.to_string(), name.to_string()))
         }
         _ => Err(bad(format!("`{section}` is not a table in the scene"))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{SetValue, set_text};
+    use crate::scene::parse;
+    use std::path::Path;
+
+    const SCENE: &str = "[scene]\nname = \"x\"\n[stepper]\nmass_kg = 1.0\n";
+
+    fn loaded(key: &str, v: SetValue) -> crate::scene::LoadedScene {
+        let text = set_text(key, &v).unwrap();
+        parse(SCENE, Path::new("t.toml"), &[text]).unwrap()
+    }
+
+    #[test]
+    fn a_text_value_stays_that_text() {
+        for name in [
+            "\"abc\"", "0x2d", "'q'", "a=b", " padded ", "[1, 2]", "true",
+        ] {
+            let ls = loaded("scene.name", SetValue::Text(name.into()));
+            assert_eq!(ls.scene.scene.name, name);
+        }
+    }
+
+    #[test]
+    fn a_float_keeps_every_bit() {
+        let x = 0.1 + 0.2; // not 0.3: a short decimal would lose its last bit
+        let ls = loaded("stepper.slope_deg", SetValue::Float(x));
+        assert_eq!(ls.scene.stepper.slope_deg.to_bits(), x.to_bits());
+        let ls = loaded("stepper.slope_deg", SetValue::Int(45));
+        assert_eq!(ls.scene.stepper.slope_deg, 45.0);
+    }
+
+    #[test]
+    fn nan_and_a_number_for_text_are_refused_naming_the_key() {
+        let e = set_text("medium.zeta", &SetValue::Float(f64::NAN))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("medium.zeta") && e.contains("NaN") && e.contains("allows"),
+            "{e}"
+        );
+        let e = set_text("scene.name", &SetValue::Int(5))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("scene.name") && e.contains("text"), "{e}");
+        let e = set_text("stepper.slope", &SetValue::Int(5))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown key `stepper.slope`"), "{e}");
     }
 }
