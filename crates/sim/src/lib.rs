@@ -63,6 +63,9 @@ pub enum SimError {
     },
     #[error("cannot write `{}`: {reason}", path.display())]
     Output { path: PathBuf, reason: String },
+    /// The caller asked the run to end ([`recorder::Progress::interrupted`]).
+    #[error("the run was interrupted at t = {t_s:.6} s")]
+    Interrupted { t_s: f64 },
 }
 
 impl SimError {

@@ -77,4 +77,10 @@ pub trait Progress {
     fn phase(&mut self, hop: usize, of: usize, phase: &str, recorded: Option<&HopRecord>);
     /// Called after every step with the simulated time `t_s` and the steps taken so far.
     fn step(&mut self, _t_s: f64, _steps: u64) {}
+    /// Asked after every step (after [`Progress::step`]): `true` ends the run there, and
+    /// [`run_built`](crate::run::run_built) returns [`SimError::Interrupted`](crate::SimError)
+    /// (for a caller that owns the signals, as Python owns Ctrl-C).
+    fn interrupted(&mut self) -> bool {
+        false
+    }
 }

@@ -154,6 +154,12 @@ pub fn run_built(
         }
         if let Some(p) = opts.progress.as_deref_mut() {
             p.step(run.clock.t_s, run.clock.step);
+            if p.interrupted() {
+                if let Some(r) = opts.recorder.as_deref_mut() {
+                    r.end();
+                }
+                return Err(SimError::Interrupted { t_s: run.clock.t_s });
+            }
         }
     };
     if let (Some(p), Some(tr)) = (opts.progress.as_deref_mut(), &run.traverse) {
@@ -642,5 +648,49 @@ initial_sinkage_m = 0.005
                 rb.set_linvel(DVec3::new(0.0, 0.0, vz_m_per_s), false);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_support::PAPER_VERTICAL;
+    use super::{RunOptions, run};
+    use crate::SimError;
+    use crate::recorder::{HopRecord, Progress};
+    use sandhopper_scene::scene;
+    use std::path::Path;
+
+    /// Asks the run to end once it has taken `after` steps.
+    struct StopAfter {
+        after: u64,
+        steps: u64,
+    }
+
+    impl Progress for StopAfter {
+        fn phase(&mut self, _: usize, _: usize, _: &str, _: Option<&HopRecord>) {}
+        fn step(&mut self, _: f64, steps: u64) {
+            self.steps = steps;
+        }
+        fn interrupted(&mut self) -> bool {
+            self.steps >= self.after
+        }
+    }
+
+    #[test]
+    fn a_progress_that_says_interrupted_ends_the_run_there() {
+        let ls = scene::parse(PAPER_VERTICAL, Path::new("test.toml"), &[]).expect("scene");
+        let mut p = StopAfter {
+            after: 25,
+            steps: 0,
+        };
+        let opts = RunOptions {
+            progress: Some(&mut p),
+            ..Default::default()
+        };
+        match run(&ls, opts) {
+            Err(SimError::Interrupted { t_s }) => assert!(t_s > 0.0),
+            other => panic!("expected an interrupted run, got {other:?}"),
+        }
+        assert_eq!(p.steps, 25);
     }
 }
