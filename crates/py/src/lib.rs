@@ -19,6 +19,7 @@ mod record;
 mod rft;
 mod scene;
 mod study;
+mod values;
 mod world;
 
 use pyo3::prelude::*;
@@ -29,6 +30,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rft::rft_wrench, m)?)?;
     m.add_function(wrap_pyfunction!(study::sweep_raw, m)?)?;
     m.add_function(wrap_pyfunction!(study::fit_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(values::set_text_of, m)?)?;
     m.add_class::<rft::Mesh>()?;
     m.add_class::<scene::Scene>()?;
     m.add_class::<world::World>()?;

@@ -5,6 +5,7 @@
 //! before `zeta` (Li et al. 2013, Eq. 3).
 
 use crate::errors;
+use crate::values;
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -12,7 +13,8 @@ use sandhopper_rft::kernel::{BodyMotion, FacetLoad, FacetMesh, KernelScratch, Wr
 use sandhopper_rft::law::StressLaw;
 use sandhopper_rft::mesh::TriMesh;
 use sandhopper_rft::{CoefficientSet, Coefficients};
-use sandhopper_scene::scene;
+use sandhopper_scene::SceneError;
+use sandhopper_scene::scene::{self, SetValue, set_text};
 use sandhopper_sim::inputs::PhysicsInputs;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
@@ -128,6 +130,86 @@ fn rows3<T: numpy::Element + Copy>(
     })
 }
 
+/// `vertices` as rows of three float64 (any numeric array-like; C-contiguous float64 is read
+/// in place).
+fn vertex_rows(py: Python<'_>, vertices: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 3]>> {
+    if let Ok(a) = vertices.extract::<PyReadonlyArray2<'_, f64>>() {
+        return rows3("vertices", &a);
+    }
+    let np = py.import("numpy")?;
+    let a = np
+        .call_method1("asarray", (vertices, "float64"))
+        .map_err(|_| {
+            errors::input("vertices: a float64 array of shape (n, 3), or a sandhopper.Mesh")
+        })?;
+    let a: PyReadonlyArray2<'_, f64> = a.extract().map_err(|_| {
+        errors::input(format!(
+            "vertices: an array of shape (n, 3), got shape {}",
+            shape_text(&a)
+        ))
+    })?;
+    rows3("vertices", &a)
+}
+
+fn shape_text(a: &Bound<'_, PyAny>) -> String {
+    a.getattr("shape")
+        .and_then(|s| s.repr())
+        .map(|r| r.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// `triangles` as rows of three indices: an integer array, or floats that are whole numbers
+/// (`0.5` is refused, not cut to `0`).
+fn index_rows(py: Python<'_>, triangles: &Bound<'_, PyAny>) -> PyResult<Vec<[i64; 3]>> {
+    if let Ok(a) = triangles.extract::<PyReadonlyArray2<'_, i64>>() {
+        return rows3("triangles", &a);
+    }
+    let np = py.import("numpy")?;
+    let a = np.call_method1("asarray", (triangles,))?;
+    let kind: String = a.getattr("dtype")?.getattr("kind")?.extract()?;
+    let as_i64 = |a: &Bound<'_, PyAny>| -> PyResult<Vec<[i64; 3]>> {
+        let a = a.call_method1("astype", ("int64",))?;
+        let a: PyReadonlyArray2<'_, i64> = a.extract().map_err(|_| {
+            errors::input(format!(
+                "triangles: an integer array of shape (m, 3), got shape {}",
+                shape_text(&a)
+            ))
+        })?;
+        rows3("triangles", &a)
+    };
+    match kind.as_str() {
+        "i" | "u" => as_i64(&a),
+        "f" => {
+            let f = a.call_method1("astype", ("float64",))?;
+            let f: PyReadonlyArray2<'_, f64> = f.extract().map_err(|_| {
+                errors::input(format!(
+                    "triangles: an integer array of shape (m, 3), got shape {}",
+                    shape_text(&a)
+                ))
+            })?;
+            let rows = rows3("triangles", &f)?;
+            // Beyond 2^53 a float holds no odd integers: the bound check below refuses those.
+            if let Some((i, t)) = rows
+                .iter()
+                .enumerate()
+                .find(|(_, t)| t.iter().any(|x| x.fract() != 0.0 || !x.is_finite()))
+            {
+                return Err(errors::input(format!(
+                    "triangles: vertex indices must be whole numbers, triangle {i} is {t:?}"
+                )));
+            }
+            Ok(rows
+                .iter()
+                .map(|t| t.map(|x| if x.abs() < 9.0e18 { x as i64 } else { -1 }))
+                .collect())
+        }
+        _ => Err(errors::input(format!(
+            "triangles: an integer array of shape (m, 3), got dtype {}",
+            a.getattr("dtype")?.str()?
+        ))),
+    }
+}
+
 /// A triangle mesh prepared once for the kernel (its facets as structure of arrays).
 ///
 /// `Mesh(vertices, triangles)`: vertices `(n, 3)` float64 in the body frame (m), triangles
@@ -146,11 +228,11 @@ impl Mesh {
     #[new]
     fn py_new(
         py: Python<'_>,
-        vertices: PyReadonlyArray2<'_, f64>,
-        triangles: PyReadonlyArray2<'_, i64>,
+        vertices: &Bound<'_, PyAny>,
+        triangles: &Bound<'_, PyAny>,
     ) -> PyResult<Mesh> {
-        let v = rows3("vertices", &vertices)?;
-        let t = rows3("triangles", &triangles)?;
+        let v = vertex_rows(py, vertices)?;
+        let t = index_rows(py, triangles)?;
         let tri = t
             .iter()
             .enumerate()
@@ -186,34 +268,64 @@ impl Mesh {
     }
 }
 
-/// The law of `rft_wrench` from the scene keys of `[medium]` (checked as a scene checks them).
+/// The law of `rft_wrench` from the scene keys of `[medium]` (checked as a scene checks them;
+/// the Python values become the keys' values as they are, `crate::values`).
 fn law_of(
     law: &str,
     coefficients: Option<&Bound<'_, PyAny>>,
     zeta: f64,
-    medium: &[String],
+    medium: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Arc<dyn StressLaw>> {
     if law == "paper" {
         return Err(errors::input(
             "law `paper` is the seed paper's lumped law on a plate stepper's lowest point, not a per-facet law; allowed here: rft, dynamic-rft, rft3d",
         ));
     }
-    let mut sets = vec![format!("medium.law={law}"), format!("medium.zeta={zeta}")];
+    // Each keyword's value as its scene key's, an error in the keyword's name.
+    let typed = |keyword: &str, key: &str, v: SetValue| -> PyResult<String> {
+        set_text(key, &v).map_err(|e| match e {
+            SceneError::Override { reason, .. } => errors::input(format!("{keyword}: {reason}")),
+            other => errors::scene(&other),
+        })
+    };
+    let mut sets = vec![
+        typed("law", "medium.law", SetValue::Text(law.to_string()))?,
+        typed("zeta", "medium.zeta", SetValue::Float(zeta))?,
+    ];
     if let Some(c) = coefficients {
         if let Ok(name) = c.extract::<String>() {
-            sets.push(format!("medium.coefficients={name}"));
+            sets.push(typed(
+                "coefficients",
+                "medium.coefficients",
+                SetValue::Text(name),
+            )?);
         } else {
             let v: Vec<f64> = c.extract().map_err(|_| {
                 errors::input(
                     "coefficients: allowed: generic, lp-poppy, cp-poppy, or the nine numbers A00, A10, B11, B01, B-11, C11, C01, C-11, D10 (N/cm^3)",
                 )
             })?;
-            let list: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
-            sets.push("medium.coefficients=custom".into());
-            sets.push(format!("medium.custom_coefficients=[{}]", list.join(", ")));
+            sets.push(typed(
+                "coefficients",
+                "medium.coefficients",
+                SetValue::Text("custom".into()),
+            )?);
+            sets.push(typed(
+                "coefficients",
+                "medium.custom_coefficients",
+                SetValue::List(v.into_iter().map(SetValue::Float).collect()),
+            )?);
         }
     }
-    sets.extend(medium.iter().map(|s| format!("medium.{s}")));
+    if let Some(m) = medium {
+        for (k, v) in m.iter() {
+            let name: String = k
+                .extract()
+                .map_err(|_| errors::input("medium: the keys are [medium] key names (strings)"))?;
+            let key = format!("medium.{name}");
+            sets.push(values::set_text_of(&key, &v)?);
+        }
+    }
     // A loop calling `rft_wrench` with the same law pays the scene parse once (measured on a
     // one-facet mesh: 40 us a call with the parse, 6.5 us without; BENCHMARKS.md "Peer
     // comparison").
@@ -260,6 +372,34 @@ fn mat3(r: Vec<Vec<f64>>) -> PyResult<[[f64; 3]; 3]> {
     rows.try_into().map_err(|v: Vec<[f64; 3]>| {
         errors::input(format!("rotation: a 3 x 3 matrix, got {} rows", v.len()))
     })
+}
+
+/// How far from orthonormal a rotation may be: every entry of `R^T R - I` within this (a
+/// matrix built from a unit quaternion or by numpy in float64 is within 1e-15).
+pub const ROTATION_TOLERANCE: f64 = 1e-9;
+
+/// A proper rotation: `|R^T R - I| <= ROTATION_TOLERANCE` entry by entry and `det R > 0` (a
+/// scaled matrix would scale the mesh, and the force with its area and depth).
+fn check_rotation(r: &[[f64; 3]; 3]) -> PyResult<()> {
+    let mut worst = 0.0f64;
+    for i in 0..3 {
+        for j in 0..3 {
+            let dot: f64 = (0..3).map(|k| r[k][i] * r[k][j]).sum();
+            let want = if i == j { 1.0 } else { 0.0 };
+            worst = worst.max((dot - want).abs());
+        }
+    }
+    let det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
+        - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
+        + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
+    if worst > ROTATION_TOLERANCE || det <= 0.0 {
+        return Err(errors::input(format!(
+            "rotation: a rotation matrix (orthonormal: every entry of R^T R - I within \
+             {ROTATION_TOLERANCE:e}, and det R = +1), got R^T R - I up to {worst:.3e} and \
+             det R = {det:.6}"
+        )));
+    }
+    Ok(())
 }
 
 /// The wrench as a dict (and the per-facet loads as arrays).
@@ -317,13 +457,13 @@ fn wrench_dict<'py>(
 #[pyo3(signature = (
     vertices, triangles, position, rotation, velocity, angular_velocity,
     law = "rft", zeta = 2.0, surface_z = 0.0, about = None, per_facet = false,
-    coefficients = None, medium = Vec::new(),
+    coefficients = None, medium = None,
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn rft_wrench<'py>(
     py: Python<'py>,
     vertices: &Bound<'py, PyAny>,
-    triangles: Option<PyReadonlyArray2<'py, i64>>,
+    triangles: Option<Bound<'py, PyAny>>,
     position: Vec<f64>,
     rotation: Vec<Vec<f64>>,
     velocity: Vec<f64>,
@@ -334,7 +474,7 @@ pub fn rft_wrench<'py>(
     about: Option<Vec<f64>>,
     per_facet: bool,
     coefficients: Option<&Bound<'py, PyAny>>,
-    medium: Vec<String>,
+    medium: Option<Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let position = arr3("position", position)?;
     let motion = BodyMotion {
@@ -364,7 +504,8 @@ pub fn rft_wrench<'py>(
             "position, rotation, velocity, angular_velocity, about and surface_z must be finite numbers",
         ));
     }
-    let law = law_of(law, coefficients, zeta, &medium)?;
+    check_rotation(&motion.rotation)?;
+    let law = law_of(law, coefficients, zeta, medium.as_ref())?;
     let owned;
     let mesh: &Mesh = if let Ok(m) = vertices.cast::<Mesh>() {
         if triangles.is_some() {
@@ -375,13 +516,10 @@ pub fn rft_wrench<'py>(
         owned = m.clone().unbind();
         owned.get()
     } else {
-        let v: PyReadonlyArray2<'py, f64> = vertices.extract().map_err(|_| {
-            errors::input("vertices: a float64 array of shape (n, 3), or a sandhopper.Mesh")
-        })?;
         let t = triangles.ok_or_else(|| {
             errors::input("triangles: missing (an integer array of shape (m, 3))")
         })?;
-        let m = Bound::new(py, Mesh::py_new(py, v, t)?)?;
+        let m = Bound::new(py, Mesh::py_new(py, vertices, &t)?)?;
         owned = m.unbind();
         owned.get()
     };

@@ -57,6 +57,47 @@ impl Scene {
     }
 }
 
+/// Steps between two looks at Python's signals during a run (a step costs 10-200 us, a look
+/// about 1 us: Ctrl-C is seen within a few ms).
+pub const SIGNAL_EVERY_STEPS: u64 = 64;
+
+/// Runs Python's signal handlers every [`SIGNAL_EVERY_STEPS`] steps of a run (the GIL taken
+/// for that moment); the exception a handler raises (`KeyboardInterrupt` for Ctrl-C) ends the
+/// run and is raised by the call that ran it.
+#[derive(Debug, Default)]
+pub struct Signals {
+    pub raised: Option<PyErr>,
+}
+
+impl Signals {
+    /// Whether a signal handler raised (looked at every [`SIGNAL_EVERY_STEPS`] steps).
+    pub fn check(&mut self, steps: u64) -> bool {
+        if self.raised.is_none() && steps.is_multiple_of(SIGNAL_EVERY_STEPS) {
+            self.raised = Python::attach(|py| py.check_signals().err());
+        }
+        self.raised.is_some()
+    }
+}
+
+impl sandhopper_sim::recorder::Progress for Signals {
+    fn phase(
+        &mut self,
+        _: usize,
+        _: usize,
+        _: &str,
+        _: Option<&sandhopper_sim::recorder::HopRecord>,
+    ) {
+    }
+
+    fn step(&mut self, _: f64, steps: u64) {
+        self.check(steps);
+    }
+
+    fn interrupted(&mut self) -> bool {
+        self.raised.is_some()
+    }
+}
+
 /// The summary as JSON (the text of `run --json`).
 pub fn summary_json(s: &Summary) -> PyResult<String> {
     serde_json::to_string(s).map_err(|e| errors::other(&e))
@@ -131,6 +172,7 @@ impl Scene {
             Some(p) => Some(crate::record::open(&ls, p)?),
             None => None,
         };
+        let mut signals = Signals::default();
         let result = py.detach(|| {
             run::run_built(
                 &ls,
@@ -141,12 +183,16 @@ impl Scene {
                     recorder: recorder
                         .as_mut()
                         .map(|r| r as &mut dyn sandhopper_sim::recorder::Recorder),
+                    progress: Some(&mut signals),
                     ..Default::default()
                 },
             )
         });
         if let Some(r) = recorder {
             crate::record::close(r)?;
+        }
+        if let Some(e) = signals.raised {
+            return Err(e);
         }
         let result = result.map_err(|e| errors::sim(&e))?;
         Ok((

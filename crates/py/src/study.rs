@@ -3,8 +3,9 @@
 
 use crate::errors;
 use crate::scene::Scene;
+use crate::values;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyFloat, PyString};
 use sandhopper_fit::{FitOptions, Method, Problem, ProblemSpec, Progress};
 use sandhopper_sweep::{self as sweep, CaseRow, Cell, Engine, Metrics, SweepPlan, Vary};
 use std::path::PathBuf;
@@ -28,7 +29,54 @@ fn cell<'py>(py: Python<'py>, c: Cell) -> PyResult<Bound<'py, PyAny>> {
     })
 }
 
-/// The cases of `scene` with each `vary` (`key=LIST|START:STOP:STEP`, the first varying
+/// One varied key: a range or list as text (`"0.03:0.037:0.007"`, as `--vary` takes it), or a
+/// list of Python values, each the key's value as it is (`crate::values`). Returns the plan's
+/// entry and the values to show in the table.
+fn vary_of<'py>(
+    py: Python<'py>,
+    key: &str,
+    v: &Bound<'py, PyAny>,
+) -> PyResult<(Vary, Vec<Bound<'py, PyAny>>)> {
+    sweep::check_key("vary", key).map_err(|e| errors::sweep(&e))?;
+    if let Ok(spec) = v.extract::<String>() {
+        let vary = sweep::parse_vary(&format!("{key}={spec}")).map_err(|e| errors::sweep(&e))?;
+        let shown = vary
+            .values
+            .iter()
+            .map(|x| match x.parse::<f64>() {
+                Ok(f) => PyFloat::new(py, f).into_any(),
+                Err(_) => PyString::new(py, x).into_any(),
+            })
+            .collect();
+        return Ok((vary, shown));
+    }
+    let items: Vec<Bound<'py, PyAny>> = match v.call_method0("tolist") {
+        Ok(list) if v.hasattr("shape")? => list.try_iter()?.collect::<PyResult<_>>()?,
+        _ => v
+            .try_iter()
+            .map_err(|_| {
+                errors::input(format!(
+                    "vary {key}: a list of values or a range \"START:STOP:STEP\""
+                ))
+            })?
+            .collect::<PyResult<_>>()?,
+    };
+    if items.is_empty() {
+        return Err(errors::input(format!("vary {key}: no values")));
+    }
+    let values = items
+        .iter()
+        .map(|x| values::value_text(key, x))
+        .collect::<PyResult<Vec<String>>>()?;
+    let vary = Vary {
+        key: key.to_string(),
+        spec: values.join(","),
+        values,
+    };
+    Ok((vary, items))
+}
+
+/// The cases of `scene` with each `vary` (key, then a list or a range; the first varying
 /// slowest), evaluated by `engine` on `jobs` threads (0: all cores). Returns the column names
 /// (`case`, the varied keys, the metrics, `failure`) and one list of values per case.
 #[pyfunction]
@@ -37,7 +85,7 @@ fn cell<'py>(py: Python<'py>, c: Cell) -> PyResult<Bound<'py, PyAny>> {
 pub fn sweep_raw<'py>(
     py: Python<'py>,
     scene: &Scene,
-    vary: Vec<String>,
+    vary: Vec<(String, Bound<'py, PyAny>)>,
     jobs: usize,
     engine: &str,
 ) -> PyResult<(Vec<String>, Vec<Vec<Bound<'py, PyAny>>>)> {
@@ -47,11 +95,24 @@ pub fn sweep_raw<'py>(
             "vary: at least one key (e.g. {\"stepper.slope_deg\": [30, 60, 90]})",
         ));
     }
-    let varies = vary
-        .iter()
-        .map(|v| sweep::parse_vary(v))
-        .collect::<Result<Vec<Vary>, _>>()
-        .map_err(|e| errors::sweep(&e))?;
+    let mut varies = Vec::with_capacity(vary.len());
+    let mut shown = Vec::with_capacity(vary.len());
+    for (key, v) in &vary {
+        let key = key.trim();
+        if let Some(set) = scene
+            .sets
+            .iter()
+            .find(|s| s.split_once('=').map_or(s.as_str(), |(k, _)| k).trim() == key)
+        {
+            return Err(errors::input(format!(
+                "vary {key}: the scene was loaded with set {set}; a key is either set or \
+                 varied: load the scene without it, or vary another key"
+            )));
+        }
+        let (vy, objs) = vary_of(py, key, v)?;
+        varies.push(vy);
+        shown.push(objs);
+    }
     let keys: Vec<String> = varies.iter().map(|v| v.key.clone()).collect();
     let plan = SweepPlan::new(scene.path.clone(), varies, scene.sets.clone(), None)
         .map_err(|e| errors::sweep(&e))?
@@ -65,14 +126,17 @@ pub fn sweep_raw<'py>(
     columns.push("failure".into());
     let mut rows = Vec::with_capacity(outcomes.len());
     for (index, outcome) in outcomes {
-        let row = CaseRow::from_outcome(index, plan.values_of(index), outcome);
-        let mut out: Vec<Bound<'py, PyAny>> = vec![row.index.into_pyobject(py)?.into_any()];
-        for v in &row.values {
-            out.push(match v.parse::<f64>() {
-                Ok(x) => x.into_pyobject(py)?.into_any(),
-                Err(_) => v.into_pyobject(py)?.into_any(),
+        let values = plan.values_of(index);
+        let mut out: Vec<Bound<'py, PyAny>> = vec![index.into_pyobject(py)?.into_any()];
+        for (k, text) in values.iter().enumerate() {
+            let vy = &plan.varies[k];
+            let at = vy.values.iter().position(|x| x == text).unwrap_or(0);
+            out.push(match shown[k].get(at) {
+                Some(o) => o.clone(),
+                None => text.into_pyobject(py)?.into_any(),
             });
         }
+        let row = CaseRow::from_outcome(index, values, outcome);
         for (_, c) in row.metrics.cells() {
             out.push(cell(py, c)?);
         }

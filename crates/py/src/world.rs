@@ -8,7 +8,7 @@
 //! centre of mass) are those of the last step; depth is positive below the surface.
 
 use crate::errors;
-use crate::scene::{Scene, history_array, summary_json};
+use crate::scene::{Scene, Signals, history_array, summary_json};
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
@@ -23,7 +23,7 @@ use std::ops::ControlFlow;
 use std::path::PathBuf;
 
 /// A stepped run of a scene.
-#[pyclass(module = "sandhopper._native", unsendable)]
+#[pyclass(module = "sandhopper._native")]
 #[derive(Debug)]
 pub struct World {
     scene: Scene,
@@ -116,15 +116,23 @@ impl World {
         }
         let run = &mut self.run;
         let rec = &mut self.recorder;
+        let mut signals = Signals::default();
         let stopped = py.detach(|| {
-            for _ in 0..n {
+            for i in 1..=n {
                 let r = rec.as_mut().map(|r| r as &mut dyn Recorder);
                 if let ControlFlow::Break(reason) = run.advance(r) {
                     return Some(reason);
                 }
+                if signals.check(i) {
+                    return None;
+                }
             }
             None
         });
+        if let Some(e) = signals.raised {
+            // The world keeps the steps taken; stepping on continues from there.
+            return Err(e);
+        }
         if let Some(reason) = stopped {
             self.stopped = Some(reason);
             self.end_recording()?;

@@ -211,3 +211,62 @@ def test_rft_wrench_bad_input_raises_value_error():
         sh.rft_wrench(v, t, rotation=[1.0, 0.0, 0.0])
     with pytest.raises(ValueError):
         sh.alpha(np.zeros(3), np.zeros(4))
+
+
+def plate_below(depth=0.05):
+    """A horizontal 0.1 x 0.08 m square (two triangles, normal down) at `depth` under the
+    surface, pushed down: rft's stress on it is zeta * 1e6 * depth (the definition of zeta)."""
+    v = np.array([[-0.05, -0.04, 0.0], [0.05, -0.04, 0.0], [0.05, 0.04, 0.0], [-0.05, 0.04, 0.0]])
+    t = np.array([[0, 2, 1], [0, 3, 2]], dtype=np.int64)  # clockwise from above: normal -z
+    return v, t, dict(position=[0, 0, -depth], velocity=[0, 0, -0.01], zeta=2.0)
+
+
+def test_rotation_that_is_not_a_rotation_is_refused():
+    v, t, kw = plate_below()
+    # The stress on the plate, zeta * 1e6 * depth * area: 2e6 * 0.05 * 0.008 = 800 N.
+    f = sh.rft_wrench(v, t, rotation=np.eye(3), **kw)["force_n"][2]
+    assert f == pytest.approx(2.0e6 * 0.05 * 0.1 * 0.08, rel=1e-9)
+    # 2 I scales the plate (4x the area, deeper): not a pose. A reflection turns the plate
+    # inside out. Both are refused with what a rotation must be.
+    for bad in (2 * np.eye(3), np.diag([1.0, 1.0, -1.0]), np.eye(3) + 1e-6):
+        with pytest.raises(ValueError, match=r"rotation: a rotation matrix .*R\^T R - I"):
+            sh.rft_wrench(v, t, rotation=bad, **kw)
+    # A rotation of float64 round-off (1e-15 off orthonormal) is one.
+    c, s = math.cos(0.3), math.sin(0.3)
+    rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    got = sh.rft_wrench(v, t, rotation=rz @ rz @ rz.T, **kw)["force_n"][2]
+    assert got == pytest.approx(f, rel=1e-9)
+
+
+def test_triangle_indices_must_be_whole_numbers():
+    v, t, kw = plate_below()
+    want = sh.rft_wrench(v, t, **kw)["force_n"]
+    # Whole numbers in any numeric dtype, or as lists, are the same mesh.
+    for tt in (t.astype(np.int32), t.astype(np.uint16), t.astype(float), t.tolist()):
+        assert sh.rft_wrench(v, tt, **kw)["force_n"].tolist() == want.tolist()
+        assert len(sh.Mesh(v, tt)) == 2
+    half = t.astype(float)
+    half[1, 2] = 2.5
+    with pytest.raises(ValueError, match=r"whole numbers, triangle 1"):
+        sh.rft_wrench(v, half, **kw)
+    with pytest.raises(ValueError, match="whole numbers"):
+        sh.Mesh(v, half)
+    with pytest.raises(ValueError, match="whole numbers"):
+        sh.rft_wrench(v, np.where(t == 0, np.nan, t), **kw)
+    with pytest.raises(ValueError, match="integer array"):
+        sh.rft_wrench(v, t.astype(bool), **kw)
+    with pytest.raises(ValueError, match="integer array"):
+        sh.rft_wrench(v, [["a", "b", "c"]], **kw)
+
+
+def test_rft_wrench_values_are_python_values():
+    v, t, kw = plate_below()
+    kw.pop("zeta")
+    with pytest.raises(ValueError, match=r"zeta: NaN is not a value; `medium.zeta` allows"):
+        sh.rft_wrench(v, t, zeta=float("nan"), **kw)
+    with pytest.raises(ValueError, match=r"`medium.surface_friction` allows"):
+        sh.rft_wrench(v, t, medium={"surface_friction": float("nan")}, **kw)
+    # The medium's numbers as numpy scalars are their values.
+    a = sh.rft_wrench(v, t, medium={"surface_friction": 0.25}, **kw)["force_n"]
+    b = sh.rft_wrench(v, t, medium={"surface_friction": np.float32(0.25)}, **kw)["force_n"]
+    assert a.tolist() == b.tolist()

@@ -65,7 +65,9 @@ def check_message(cli, args, exc_message):
     assert p.returncode == 2, p.stderr
     line = [ln for ln in p.stderr.splitlines() if ln.startswith("error: ")]
     assert line, p.stderr
-    assert exc_message == line[0][len("error: "):]
+    # The same message, its flags named by the Python keywords.
+    assert exc_message == line[0][len("error: "):].replace("--set ", "set ")
+    assert "--" not in exc_message
 
 
 @pytest.mark.parametrize("sets", [
@@ -135,3 +137,59 @@ def test_fit_equals_the_command_line(cli):
     assert math.isfinite(got["rms_m"])
     with pytest.raises(ValueError):
         sh.fit(scene, ["medium.zeta=5:1"], engine="reduced")
+
+
+def test_python_values_are_the_scene_values():
+    """A str stays that text (not TOML to be read again), a float keeps its bits, numpy
+    scalars are their values."""
+    path = ROOT / "scenes/paper_vertical.toml"
+    for text in ['"abc"', "0x2d", "'q'", "a = b", "[1, 2]", "true", " padded "]:
+        assert sh.Scene.load(path, set={"scene.name": text}).name == text
+    x = 0.1 + 0.2  # 0.30000000000000004: a short decimal would drop its last bit
+    s = sh.Scene.load(path, set={"stepper.slope_deg": x, "solver.iterations": np.int64(1),
+                                 "hopper.precompression_m": np.float32(0.03)})
+    assert s.sets == ["stepper.slope_deg=" + repr(x), "solver.iterations=1",
+                      "hopper.precompression_m=" + repr(float(np.float32(0.03)))]
+    # A path for a path key.
+    assert sh.Scene.load(path, set={"scene.name": ROOT / "x"}).name == str(ROOT / "x")
+
+
+@pytest.mark.parametrize("value, words", [
+    (float("nan"), r"set medium.zeta=nan: NaN is not a value; `medium.zeta` allows"),
+    ([1.0, float("nan")], r"NaN is not a value"),
+    ({"a": 1}, r"set medium.zeta: a number, a bool, a string \(or a path\) or a list"),
+    (None, r"set medium.zeta: a number, a bool, a string"),
+    (2 ** 70, r"does not fit a 64-bit integer"),
+    ("2.0", r"set medium.zeta=\"2.0\": .*`medium.zeta` allows"),
+])
+def test_bad_python_values_name_the_key(value, words):
+    with pytest.raises(ValueError, match=words):
+        sh.Scene.load(ROOT / "scenes/paper_vertical.toml", set={"medium.zeta": value})
+
+
+def test_a_number_for_a_text_key_is_refused():
+    with pytest.raises(ValueError, match=r"`scene.name` takes text, got integer 5"):
+        sh.Scene.load(ROOT / "scenes/paper_vertical.toml", set={"scene.name": 5})
+
+
+def test_a_key_both_set_and_varied_is_refused_in_python_words():
+    scene = sh.Scene.load(ROOT / "scenes/paper_vertical.toml", set={"stepper.slope_deg": 45})
+    with pytest.raises(ValueError) as e:
+        sh.sweep(scene, vary={"stepper.slope_deg": [30, 60]}, engine="reduced")
+    msg = str(e.value)
+    assert msg.startswith("vary stepper.slope_deg: the scene was loaded with set "
+                          "stepper.slope_deg=45"), msg
+    assert "--" not in msg
+    with pytest.raises(ValueError, match=r"^vary stepper.slope: unknown key"):
+        sh.sweep(scene, vary={"stepper.slope": [30]}, engine="reduced")
+
+
+def test_sweep_values_are_python_values():
+    scene = sh.Scene.load(ROOT / "scenes/paper_vertical.toml")
+    t = columns(sh.sweep(scene, vary={"stepper.slope_deg": np.array([45.0, 90.0])},
+                         engine="reduced"))
+    assert t["stepper.slope_deg"].tolist() == [45.0, 90.0]
+    r = columns(sh.sweep(scene, vary={"stepper.slope_deg": "45:90:45"}, engine="reduced"))
+    assert r["max_body_rise_m"].tolist() == t["max_body_rise_m"].tolist()
+    with pytest.raises(ValueError, match=r"NaN is not a value"):
+        sh.sweep(scene, vary={"stepper.slope_deg": [45.0, float("nan")]}, engine="reduced")

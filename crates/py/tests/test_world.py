@@ -141,3 +141,39 @@ def test_record(tmp_path):
     w.record(rrd)
     w.run()
     assert rrd.exists() and rrd.stat().st_size > 1000
+
+
+def test_a_world_steps_from_another_thread():
+    """A World made on one thread steps on another (one at a time), to the same state as on
+    its own thread: no PanicException."""
+    import threading
+    scene = sh.Scene.load(ROOT / "scenes/paper_vertical.toml")
+    here, there = sh.World(scene), sh.World(scene)
+    here.step(300)
+    errors = []
+
+    def work():
+        try:
+            there.step(300)
+        except BaseException as e:  # noqa: BLE001 (reported below)
+            errors.append(e)
+
+    t = threading.Thread(target=work)
+    t.start()
+    t.join()
+    assert not errors, errors
+    assert there.steps == here.steps == 300
+    a, b = here.state("body"), there.state("body")
+    assert a["position_m"].tolist() == b["position_m"].tolist()
+    # And back on this thread.
+    assert there.step(10) and there.steps == 310
+
+
+def test_step_counts_are_whole_numbers():
+    w = sh.World(sh.Scene.load(ROOT / "scenes/resting_stepper.toml"))
+    with pytest.raises(TypeError, match="whole number"):
+        w.step(2.5)
+    with pytest.raises(ValueError, match=">= 0"):
+        w.step(-1)
+    assert w.steps == 0
+    assert w.step(np.int64(3)) and w.steps == 3

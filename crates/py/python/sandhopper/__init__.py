@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import math
+import operator
 import os
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
 
@@ -45,27 +46,34 @@ __all__ = [
 PathLike = Union[str, "os.PathLike[str]"]
 
 
-def _value_text(v: Any) -> str:
-    """A Python value as the text of ``--set key=VALUE`` (TOML-like)."""
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, (int, float, np.integer, np.floating)):
-        return repr(float(v)) if isinstance(v, (float, np.floating)) else str(int(v))
-    if isinstance(v, str):
-        return v
-    if isinstance(v, (list, tuple, np.ndarray)):
-        return "[" + ", ".join(_value_text(x) for x in v) + "]"
-    raise ValueError(f"a scene value must be a number, a bool, a string or a list, got {v!r}")
-
-
 def _sets(set: Optional[Union[Mapping[str, Any], Iterable[str]]]) -> List[str]:
+    """Overrides as ``--set`` strings: a mapping's values are the keys' values as they are (a
+    ``str`` stays that string, a float keeps every bit; NaN and other types are refused naming
+    the key), strings ``"key=value"`` are read as ``--set`` reads them."""
     if set is None:
         return []
     if isinstance(set, Mapping):
-        return [f"{k}={_value_text(v)}" for k, v in set.items()]
+        return [_native.set_text_of(str(k), v) for k, v in set.items()]
     if isinstance(set, str):
         return [set]
     return [str(s) for s in set]
+
+
+def _count(name: str, n: Any) -> int:
+    """A whole number >= 0 (``2.5`` is refused, not cut to 2)."""
+    try:
+        i = operator.index(n)
+    except TypeError:
+        raise TypeError(f"{name}: a whole number, got {n!r}") from None
+    if i < 0:
+        raise ValueError(f"{name}: a whole number >= 0, got {i}")
+    return i
+
+
+def _number_text(name: str, v: Any) -> str:
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name}: a number, got {v!r}")
+    return repr(float(v)) if isinstance(v, (float, np.floating)) else str(int(v))
 
 
 def _f64(a: Any) -> np.ndarray:
@@ -106,11 +114,13 @@ def rft_wrench(
     GIL is released and rayon's threads are used above 8192 facets).
 
     ``vertices`` ``(n, 3)`` float64 in the body frame (m) and ``triangles`` ``(m, 3)`` integer
-    indices, counter-clockwise seen from outside; or a prepared ``sandhopper.Mesh`` (then no
+    indices (integers, or floats that are whole numbers: ``0.5`` raises ``ValueError``),
+    counter-clockwise seen from outside; or a prepared ``sandhopper.Mesh`` (then no
     ``triangles``), which skips converting the mesh on every call. C-contiguous float64 and
     int64 arrays are read in place.
 
-    Pose: ``world_from_body`` = ``rotation`` (3 x 3, default identity) and ``position`` (m).
+    Pose: ``world_from_body`` = ``rotation`` (3 x 3, default identity; a rotation: every entry
+    of ``R^T R - I`` within 1e-9 and ``det R = +1``, else ``ValueError``) and ``position`` (m).
     Motion: ``velocity`` (m/s) of the point ``about`` (world, default ``position``) and
     ``angular_velocity`` (rad/s, world); the torque is about ``about``. Sand below
     ``surface_z``. ``law``: ``rft`` (Li et al. 2013), ``dynamic-rft`` (Agarwal et al. 2021),
@@ -135,9 +145,10 @@ def rft_wrench(
         rot = r.tolist()
     if not isinstance(vertices, Mesh):
         vertices = _f64(vertices)
-        if triangles is not None:
-            triangles = np.ascontiguousarray(triangles, dtype=np.int64)
-    med = [f"{k}={_value_text(v)}" for k, v in (medium or {}).items()]
+        # Integer indices as they are; float ones are checked to be whole numbers.
+        if triangles is not None and not isinstance(triangles, np.ndarray):
+            triangles = np.asarray(triangles)
+    med = dict(medium or {})
     return _native.rft_wrench(
         vertices,
         triangles,
@@ -204,8 +215,10 @@ class Scene:
 
     @staticmethod
     def load(path: PathLike, set: Optional[Union[Mapping[str, Any], Iterable[str]]] = None) -> "Scene":
-        """Load ``path`` with overrides: ``set={"stepper.slope_deg": 45}`` (or strings
-        ``"key=value"``, as ``--set``)."""
+        """Load ``path`` with overrides: ``set={"stepper.slope_deg": 45}``, each value the key's
+        value as Python holds it (a ``str`` stays that text, a float keeps every bit, a list is
+        an array; NaN, or a number for a text key, raises ``ValueError`` naming the key), or
+        strings ``"key=value"``, read as ``--set`` reads them."""
         return Scene(_native.Scene.load(os.fspath(path), _sets(set)))
 
     @property
@@ -231,7 +244,7 @@ class Scene:
 
     def run(self, rrd: Optional[PathLike] = None) -> RunResult:
         """Run to the stop condition (``sandhopper run``); with ``rrd``, record it for Rerun.
-        The GIL is released while it runs."""
+        The GIL is released while it runs; Ctrl-C ends it with ``KeyboardInterrupt``."""
         return _result(self._native.run_raw(None if rrd is None else os.fspath(rrd)))
 
     def __repr__(self) -> str:
@@ -255,8 +268,10 @@ class World:
 
     def step(self, n: int = 1) -> bool:
         """Step ``n`` times (each a rapier step of the size the run chooses: 10 us near the
-        sand, 200 us in flight by default). Returns ``False`` once the run has stopped."""
-        return self._native.step(int(n))
+        sand, 200 us in flight by default). Returns ``False`` once the run has stopped.
+        Ctrl-C raises ``KeyboardInterrupt`` within a few ms; the world keeps the steps taken.
+        A world may be stepped from any thread, one call at a time."""
+        return self._native.step(_count("n", n))
 
     def run(self) -> RunResult:
         """Step until the run stops; the result as ``Scene.run`` gives it."""
@@ -344,18 +359,10 @@ class World:
         return repr(self._native)
 
 
-def _vary_text(key: str, v: Any) -> str:
-    if isinstance(v, str):
-        return f"{key}={v}"
-    vals = list(v)
-    if not vals:
-        raise ValueError(f"vary {key}: no values")
-    return f"{key}=" + ",".join(_value_text(x) for x in vals)
-
-
 def sweep(scene: Scene, vary: Mapping[str, Any], jobs: int = 2, engine: str = "3d"):
-    """The cases of ``scene`` with each key of ``vary`` taking its values (a list, or a range
-    ``"START:STOP:STEP"``, inclusive), the cartesian product with the first key varying
+    """The cases of ``scene`` with each key of ``vary`` taking its values (a list of Python
+    values, each the key's value as it is, or a range ``"START:STOP:STEP"``, inclusive; a key
+    the scene was loaded ``set`` with cannot be varied), the cartesian product with the first key varying
     slowest, evaluated by ``engine`` (``3d``: the sandbox; ``reduced``: the paper's reduced
     model) on ``jobs`` threads (0: all cores), as ``sandhopper sweep``. The same numbers on any
     number of threads.
@@ -365,8 +372,8 @@ def sweep(scene: Scene, vary: Mapping[str, Any], jobs: int = 2, engine: str = "3
     ``stop_reason``, ``failure``: a DataFrame with pandas, else a dict of columns (numpy arrays
     for numbers, lists otherwise).
     """
-    columns, rows = _native.sweep_raw(scene._native, [_vary_text(k, v) for k, v in vary.items()],
-                                      jobs=int(jobs), engine=engine)
+    columns, rows = _native.sweep_raw(scene._native, [(str(k), v) for k, v in vary.items()],
+                                      jobs=_count("jobs", jobs), engine=engine)
     data: Dict[str, Any] = {}
     for i, c in enumerate(columns):
         col = [r[i] for r in rows]
@@ -405,11 +412,13 @@ def fit(
     ``uncertainty``, ``rms_m``, ``rows``, ``set``, ...).
     """
     if isinstance(fit, Mapping):
-        specs = [f"{k}={_value_text(lo)}:{_value_text(hi)}" for k, (lo, hi) in fit.items()]
+        specs = [f"{k}={_number_text(f'fit {k}', lo)}:{_number_text(f'fit {k}', hi)}"
+                 for k, (lo, hi) in fit.items()]
     else:
         specs = [str(s) for s in fit]
     text = _native.fit_raw(
         scene._native, specs, None if data is None else os.fspath(data), match, measure, sd,
-        unweighted, [str(x) for x in exclude], engine, method, max_evals, loo, int(jobs),
+        unweighted, [str(x) for x in exclude], engine, method,
+        None if max_evals is None else _count("max_evals", max_evals), loo, _count("jobs", jobs),
         progress)
     return json.loads(text)

@@ -20,11 +20,12 @@ class NumericalError(RuntimeError):
 class Mesh:
     """A triangle mesh prepared once for the RFT kernel.
 
-    ``vertices`` ``(n, 3)`` float64 in the body frame (m); ``triangles`` ``(m, 3)`` int64,
-    counter-clockwise seen from outside (outward normals).
+    ``vertices`` ``(n, 3)`` numbers in the body frame (m); ``triangles`` ``(m, 3)`` vertex
+    indices (integers, or floats that are whole numbers), counter-clockwise seen from outside
+    (outward normals). C-contiguous float64 and int64 arrays are read in place.
     """
 
-    def __init__(self, vertices: npt.NDArray[np.float64], triangles: npt.NDArray[np.int64]) -> None: ...
+    def __init__(self, vertices: npt.ArrayLike, triangles: npt.ArrayLike) -> None: ...
     def __len__(self) -> int: ...
 
 def alpha(
@@ -63,7 +64,8 @@ class RunResult:
 class Scene:
     @staticmethod
     def load(path: PathLike, set: Optional[SceneSets] = None) -> "Scene":
-        """Load and check a scene with overrides ``{"stepper.slope_deg": 45}``."""
+        """Load and check a scene with overrides ``{"stepper.slope_deg": 45}`` (the Python
+        values as they are) or ``["key=value"]`` (read as ``--set``)."""
     @property
     def path(self) -> str: ...
     @property
@@ -81,7 +83,8 @@ class World:
 
     def __init__(self, scene: Scene, history: bool = False) -> None: ...
     def step(self, n: int = 1) -> bool:
-        """Step ``n`` times; ``False`` once the run has stopped."""
+        """Step ``n`` times; ``False`` once the run has stopped (Ctrl-C: ``KeyboardInterrupt``,
+        the steps taken kept)."""
     def run(self) -> RunResult: ...
     def reset(self) -> None: ...
     def record(self, path: PathLike) -> None: ...
