@@ -34,6 +34,16 @@ def column(table, name):
     return np.asarray(table[name], dtype=float)
 
 
+def table(angles, mean, curves):
+    """The hop heights (m) by angle, one column per curve, each as wide as its whole name."""
+    widths = [max(len(k), 6) for k in curves]
+    lines = [f"{'phi':>5} {'measured':>9} " + " ".join(f"{k:>{w}}" for k, w in zip(curves, widths))]
+    for i in np.argsort(angles):
+        lines.append(f"{angles[i]:5.0f} {mean[i]:9.3f} "
+                     + " ".join(f"{v[i]:{w}.3f}" for v, w in zip(curves.values(), widths)))
+    return "\n".join(lines)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="fig11.png")
@@ -43,21 +53,26 @@ def main():
     angles, mean, sd = measured()
     scene = sh.Scene.load(ROOT / "scenes/paper_vertical.toml")
     vary = {"stepper.slope_deg": [float(x) for x in angles]}
+    # Each curve: a short name (the table's column) and its label in the plot.
     curves = {}
-    for law, reading in (("paper", "Eq. 5 read literally (elastic)"), ("rft", "resistive")):
+    labels = {}
+    for law, short, reading in (("paper", "elastic", "Eq. 5 read literally (elastic)"),
+                                ("rft", "resistive", "resistive")):
         s = scene.with_set({"medium.law": law})
         reduced = sh.sweep(s, vary=vary, jobs=a.jobs, engine="reduced")
         sandbox = sh.sweep(s, vary=vary, jobs=a.jobs, engine="3d")
-        curves[f"reduced model, {reading}"] = column(reduced, "max_body_rise_m")
-        curves[f"3-D sandbox, law `{law}`"] = column(sandbox, "max_body_rise_m")
+        curves[f"reduced {short}"] = column(reduced, "max_body_rise_m")
+        labels[f"reduced {short}"] = f"reduced model, {reading}"
+        curves[f"3-D {law}"] = column(sandbox, "max_body_rise_m")
+        labels[f"3-D {law}"] = f"3-D sandbox, law `{law}`"
 
     order = np.argsort(angles)
     fig, ax = plt.subplots(figsize=(7, 4.5))
     ax.errorbar(angles[order], mean[order], yerr=sd[order], fmt="ko", capsize=3,
                 label="measured (Table 2)")
     styles = ["C0-", "C0--", "C3-", "C3--"]
-    for (label, y), st in zip(curves.items(), styles):
-        ax.plot(angles[order], y[order], st, marker=".", label=label)
+    for (name, y), st in zip(curves.items(), styles):
+        ax.plot(angles[order], y[order], st, marker=".", label=labels[name])
     ax.set_xlabel("stepper angle phi [deg] (90 = horizontal plate)")
     ax.set_ylabel("hop height [m]")
     ax.set_title("Hop height against stepper angle (seed paper, Fig. 11)")
@@ -65,12 +80,10 @@ def main():
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(a.out, dpi=120)
-    print(f"{'phi':>5} {'measured':>9} " + " ".join(f"{k[:22]:>22}" for k in curves))
-    for i in order:
-        print(f"{angles[i]:5.0f} {mean[i]:9.3f} " + " ".join(f"{v[i]:22.3f}" for v in curves.values()))
+    print(table(angles, mean, curves))
     for k, v in curves.items():
         rms = float(np.sqrt(np.mean((v - mean) ** 2)))
-        print(f"RMS against Table 2, {k}: {rms:.4f} m")
+        print(f"RMS against Table 2, {labels[k]}: {rms:.4f} m")
     print(f"wrote {a.out}")
 
 

@@ -76,6 +76,35 @@ class LeanSearch:
         self.lean = min(max(nxt, self.lo), self.hi)
 
 
+def plot(results):
+    """The climb per hop and the rest points seen from above, of each named path (rows x, y, z
+    of the rest points, m)."""
+    fig, (climb, top) = plt.subplots(1, 2, figsize=(10, 3.8))
+    for name, p in results.items():
+        climbs = np.diff(p[:, 0])
+        climb.plot(np.arange(1, len(climbs) + 1), climbs, "o-", label=name)
+        top.plot(p[:, 0], p[:, 1], "o-", label=name)
+    climb.axhline(0.0, color="k", lw=0.8, ls=":")
+    climb.set_xlabel("hop")
+    climb.set_ylabel("climb along the fall line [m]")
+    climb.set_title(f"Up a {SLOPE_DEG:g} deg sandy slope")
+    climb.legend(fontsize=8)
+    top.axhline(0.0, color="k", lw=0.8, ls=":")
+    # An across range of at least a tenth of the distance covered: a path on the fall line
+    # (y of round-off, 1e-18 m) is drawn as the straight line it is, not as noise.
+    span = max(float(np.ptp(np.concatenate([p[:, 0] for p in results.values()]))), 0.1)
+    wide = max(0.1 * span, 1.2 * max(float(np.abs(p[:, 1]).max()) for p in results.values()))
+    top.set_ylim(-wide, wide)
+    top.legend(fontsize=8)
+    top.set_xlabel("x (uphill) [m]")
+    top.set_ylabel("y (across) [m]")
+    top.set_title("Rest points after each hop, from above")
+    for ax in (climb, top):
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--hops", type=int, default=8)
@@ -103,24 +132,7 @@ def main():
                   f"{d[0]:+.3f} m up the slope, {d[1]:+.3f} m across")
         results[name] = np.array(path)
 
-    fig, (climb, top) = plt.subplots(1, 2, figsize=(10, 3.8))
-    for name, p in results.items():
-        climbs = np.diff(p[:, 0])
-        climb.plot(np.arange(1, len(climbs) + 1), climbs, "o-", label=name)
-        top.plot(p[:, 0], p[:, 1], "o-", label=name)
-    climb.axhline(0.0, color="k", lw=0.8, ls=":")
-    climb.set_xlabel("hop")
-    climb.set_ylabel("climb along the fall line [m]")
-    climb.set_title(f"Up a {SLOPE_DEG:g} deg sandy slope")
-    climb.legend(fontsize=8)
-    top.axhline(0.0, color="k", lw=0.8, ls=":")
-    top.set_xlabel("x (uphill) [m]")
-    top.set_ylabel("y (across) [m]")
-    top.set_title("Rest points after each hop, from above")
-    for ax in (climb, top):
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(a.out, dpi=120)
+    plot(results).savefig(a.out, dpi=120)
     for name, p in results.items():
         climbs = np.diff(p[:, 0])
         print(f"{name}: {len(climbs)} hops, {p[-1, 0]:.3f} m up the slope "
