@@ -43,10 +43,10 @@ pub(super) fn override_de_error(
 }
 
 /// The section, name and spec of an override's `section.name`, or why it is not one.
-fn checked_key<'k>(
-    key: &'k str,
+fn checked_key(
+    key: &str,
     bad: impl Fn(String) -> SceneError,
-) -> Result<(&'k str, &'k str, &'static KeySpec), SceneError> {
+) -> Result<(&str, &str, &'static KeySpec), SceneError> {
     let parts: Vec<&str> = key.split('.').collect();
     if parts.len() != 2 || parts.iter().any(|p| p.is_empty()) {
         return Err(bad(format!(
