@@ -424,7 +424,7 @@ fn killed_run_leaves_no_truncated_output() {
         );
     }
 
-    // Over the outputs of an earlier run: they stay whole.
+    // Over the outputs of an earlier run (replaced only with --force): they stay whole.
     let out = tmp.path().join("earlier");
     let out_s = out.display().to_string();
     let o = sandhopper(
@@ -434,7 +434,7 @@ fn killed_run_leaves_no_truncated_output() {
     );
     assert_eq!(o.status.code(), Some(0));
     let before = std::fs::read(out.join("history.csv")).unwrap();
-    let mut args = vec!["run", scene.as_str(), "--out", out_s.as_str()];
+    let mut args = vec!["run", scene.as_str(), "--out", out_s.as_str(), "--force"];
     args.extend(long);
     assert!(kill_after(&args, tmp.path(), Duration::from_millis(300)));
     let names = outputs_are_complete(&out);

@@ -31,11 +31,29 @@ pub const TABLE1_CSV: &str = include_str!("../../../scenes/data/sakamoto_table1_
 pub enum ParamError {
     #[error("unknown hopper parameter `{key}`; allowed keys: {allowed}")]
     UnknownKey { key: String, allowed: String },
-    #[error("hopper parameter `{key}` = {value} is invalid: must be {rule}")]
+    #[error("hopper parameter `{key}` = {value:?} is invalid: must be {rule}")]
     InvalidValue {
         key: &'static str,
         value: f64,
         rule: &'static str,
+    },
+    #[error(
+        "hopper parameters ks = {ks} N/m, d = {d} m, Mb = {mb} kg: the spring's energy ks d^2 / 2 would launch the body at up to d sqrt(ks / Mb) = {speed:.4e} m/s; allowed: at most {MAX_LAUNCH_SPEED_M_PER_S} m/s (lower d or ks)"
+    )]
+    LaunchTooFast {
+        ks: f64,
+        d: f64,
+        mb: f64,
+        speed: f64,
+    },
+    #[error(
+        "hopper parameters cs = {cs} N s/m, Mb = {mb} kg, mj = {mj} kg: the damper's rate cs (1/Mb + 1/mj) = {rate:.4e} 1/s; allowed: at most {MAX_DAMPING_RATE_PER_S:e} 1/s (the explicit integrator steps within the damper's time; lower cs or raise the masses)"
+    )]
+    DampingTooStiff {
+        cs: f64,
+        mb: f64,
+        mj: f64,
+        rate: f64,
     },
     #[error("RFT coefficient number {index} is not finite")]
     NonFiniteCoefficient { index: usize },
@@ -74,31 +92,59 @@ pub enum ParamKey {
     Slope,
 }
 
-/// Validation rule of a parameter.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Rule {
-    Positive,
-    NonNegative,
-    SlopeRange,
+/// Validation rule of a parameter: a closed range `[lo, hi]`, or `(lo, hi]` with a positive
+/// lower bound excluded (`lo_excl`).
+///
+/// The upper bounds are those of the 3-D scene keys where there is one (gravity 1000 m/s^2, a
+/// depth of 10 m) and otherwise far beyond any benchtop hopper, so that the reduced model's
+/// integrator resolves the run; [`HopperParams::validate`] also bounds the launch speed (the
+/// spring's energy all in the body) by the 3-D run's limit of 300 m/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Rule {
+    lo: f64,
+    lo_excl: bool,
+    hi: f64,
+    text: &'static str,
 }
 
 impl Rule {
-    fn check(self, v: f64) -> bool {
-        v.is_finite()
-            && match self {
-                Rule::Positive => v > 0.0,
-                Rule::NonNegative => v >= 0.0,
-                Rule::SlopeRange => (0.0..=90.0).contains(&v),
-            }
-    }
-    fn text(self) -> &'static str {
-        match self {
-            Rule::Positive => "finite and > 0",
-            Rule::NonNegative => "finite and >= 0",
-            Rule::SlopeRange => "finite and in [0, 90] deg",
+    const fn positive(hi: f64, text: &'static str) -> Rule {
+        Rule {
+            lo: 0.0,
+            lo_excl: true,
+            hi,
+            text,
         }
     }
+    const fn within(lo: f64, hi: f64, text: &'static str) -> Rule {
+        Rule {
+            lo,
+            lo_excl: false,
+            hi,
+            text,
+        }
+    }
+    fn check(self, v: f64) -> bool {
+        v.is_finite()
+            && (if self.lo_excl {
+                v > self.lo
+            } else {
+                v >= self.lo
+            })
+            && v <= self.hi
+    }
+    fn text(self) -> &'static str {
+        self.text
+    }
 }
+
+/// Fastest relative motion the damper may settle, `cs (1/Mb + 1/mj)`, 1/s: the explicit
+/// DOPRI5 steps within the damper's time `1 / rate`, so a run takes of order `rate` times its
+/// length in steps (Table 1: 66 1/s; at 1e6 1/s the seven angles take about 10 s).
+pub const MAX_DAMPING_RATE_PER_S: f64 = 1e6;
+
+/// Fastest the body may leave: the 3-D run's limit (`sandhopper_scene::scene::limits`), m/s.
+pub const MAX_LAUNCH_SPEED_M_PER_S: f64 = 300.0;
 
 impl ParamKey {
     /// Every parameter, in Table 1 order (the slope last).
@@ -201,13 +247,24 @@ impl ParamKey {
 
     fn rule(self) -> Rule {
         match self {
-            ParamKey::Damping
-            | ParamKey::Precompression
-            | ParamKey::InitialSinkage
-            | ParamKey::Zeta
-            | ParamKey::StepperThickness => Rule::NonNegative,
-            ParamKey::Slope => Rule::SlopeRange,
-            _ => Rule::Positive,
+            ParamKey::Gravity => Rule::positive(1000.0, "finite, in (0, 1000] m/s^2"),
+            ParamKey::BodyMass | ParamKey::StepperMass => {
+                Rule::within(1e-4, 1e3, "finite, in [1e-4, 1000] kg")
+            }
+            ParamKey::SpringStiffness => Rule::positive(1e7, "finite, in (0, 1e7] N/m"),
+            ParamKey::Damping => Rule::within(0.0, 1e4, "finite, in [0, 1e4] N s/m"),
+            ParamKey::Precompression => Rule::within(0.0, 1.0, "finite, in [0, 1] m"),
+            ParamKey::InitialSinkage => Rule::within(0.0, 10.0, "finite, in [0, 10] m"),
+            ParamKey::StepperWidth | ParamKey::StepperHeight => {
+                Rule::positive(10.0, "finite, in (0, 10] m")
+            }
+            ParamKey::StepperThickness => Rule::within(0.0, 1.0, "finite, in [0, 1] m"),
+            ParamKey::Zeta => Rule::within(
+                0.0,
+                1e6,
+                "finite, in [0, 1e6] (1e6: the rigid-ground limit)",
+            ),
+            ParamKey::Slope => Rule::within(0.0, 90.0, "finite, in [0, 90] deg"),
         }
     }
 
@@ -375,8 +432,10 @@ impl HopperParams {
     /// `initial_spring_compression`, ...), the paper's symbol (`ks`, `Mb`, `d`, `z0`, `w`, `h0`,
     /// `zeta`, `phi`, `cs`, `g`, `mj`, `b`), or the field name (`slope_deg`, ...).
     ///
-    /// Validation: every value finite; `g`, masses, `ks`, `w`, `h0` > 0; `cs`, `d`, `z0`,
-    /// `zeta`, `b` >= 0; slope in [0, 90] deg.
+    /// Validation: every value finite and in its range (`g` in (0, 1000] m/s^2, masses in
+    /// [1e-4, 1000] kg, `ks` in (0, 1e7] N/m, `cs` in [0, 1e4] N s/m, `d` in [0, 1] m, `z0` in
+    /// [0, 10] m, `w` and `h0` in (0, 10] m, `b` in [0, 1] m, `zeta` in [0, 1e6], slope in
+    /// [0, 90] deg; the message names the range).
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
         let key = ParamKey::parse(name).ok_or_else(|| ParamError::UnknownKey {
             key: name.to_string(),
@@ -397,6 +456,25 @@ impl HopperParams {
                     rule: rule.text(),
                 });
             }
+        }
+        let speed =
+            self.precompression_m * (self.spring_stiffness_n_per_m / self.body_mass_kg).sqrt();
+        if speed > MAX_LAUNCH_SPEED_M_PER_S {
+            return Err(ParamError::LaunchTooFast {
+                ks: self.spring_stiffness_n_per_m,
+                d: self.precompression_m,
+                mb: self.body_mass_kg,
+                speed,
+            });
+        }
+        let rate = self.damping_n_s_per_m * (1.0 / self.body_mass_kg + 1.0 / self.stepper_mass_kg);
+        if rate > MAX_DAMPING_RATE_PER_S {
+            return Err(ParamError::DampingTooStiff {
+                cs: self.damping_n_s_per_m,
+                mb: self.body_mass_kg,
+                mj: self.stepper_mass_kg,
+                rate,
+            });
         }
         if let Some(index) = self
             .coefficients
@@ -579,6 +657,14 @@ mod tests {
             ("phi", 91.0),
             ("phi", -1.0),
             ("g", 0.0),
+            // Beyond the ranges: the 3-D limits (gravity 1000 m/s^2, depth 10 m) and what the
+            // integrator resolves.
+            ("zeta", 1e308),
+            ("mj", 1e-12),
+            ("d", 1e6),
+            ("g", 1001.0),
+            ("z0", 10.5),
+            ("ks", 1e8),
         ] {
             let before = p;
             assert!(
@@ -586,6 +672,41 @@ mod tests {
                 "{k}={v}"
             );
             assert_eq!(p, before);
+        }
+    }
+
+    /// `d sqrt(ks / Mb)` bounds the body's launch speed (all of `ks d^2 / 2` in the body):
+    /// Table 1 launches at most 0.037 sqrt(1025 / 0.074) = 4.35 m/s; 1 m of a 1e7 N/m spring
+    /// would launch 0.074 kg at 1.16e4 m/s, beyond the 3-D run's 300 m/s.
+    #[test]
+    fn a_spring_that_would_launch_beyond_the_runs_speed_is_refused() {
+        let mut p = HopperParams::table1();
+        assert!(p.validate().is_ok());
+        p.set("ks", 1e7).unwrap();
+        p.set("d", 1.0).unwrap();
+        let e = p.validate().unwrap_err();
+        assert!(matches!(e, ParamError::LaunchTooFast { .. }), "{e}");
+        let want = (1e7_f64 / 0.074).sqrt();
+        match e {
+            ParamError::LaunchTooFast { speed, .. } => assert!((speed - want).abs() < 1e-9 * want),
+            _ => unreachable!(),
+        }
+    }
+
+    /// The damper's rate `cs (1/Mb + 1/mj)`: Table 1's 0.87 (1/0.074 + 1/0.016) = 66.1 1/s;
+    /// 1000 N s/m on a 0.1 g stepper is 1e7 1/s, beyond what the integrator resolves.
+    #[test]
+    fn a_damper_too_fast_for_the_integrator_is_refused() {
+        let mut p = HopperParams::table1();
+        p.set("cs", 1000.0).unwrap();
+        assert!(p.validate().is_ok());
+        p.set("mj", 1e-4).unwrap();
+        match p.validate().unwrap_err() {
+            ParamError::DampingTooStiff { rate, .. } => {
+                let want = 1000.0 * (1.0 / 0.074 + 1.0 / 1e-4);
+                assert!((rate - want).abs() < 1e-9 * want);
+            }
+            e => panic!("{e}"),
         }
     }
 

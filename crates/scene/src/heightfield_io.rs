@@ -13,6 +13,7 @@
 //! and says what is allowed.
 
 use crate::SceneError;
+use crate::scene::limits::MAX_DISTANCE_M;
 use crate::scene::{LoadedScene, Terrain as TerrainKeys};
 use sandhopper_rft::terrain::{Heightfield, Plane, Terrain};
 use std::path::{Path, PathBuf};
@@ -177,6 +178,13 @@ pub fn read_csv(path: &Path) -> Result<Grid, String> {
             if !h.is_finite() {
                 return Err(format!(
                     "line {}, column {}: `{v}` is not a finite number (heights in metres)",
+                    ln + 1,
+                    col + 1
+                ));
+            }
+            if h.abs() > MAX_DISTANCE_M {
+                return Err(format!(
+                    "line {}, column {}: height {v} m is beyond the run's limit: allowed heights within [-{MAX_DISTANCE_M}, {MAX_DISTANCE_M}] m (a body farther than {MAX_DISTANCE_M} m from the origin stops the run)",
                     ln + 1,
                     col + 1
                 ));

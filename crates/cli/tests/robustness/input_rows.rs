@@ -457,6 +457,68 @@ pub fn input_rows() -> Vec<Case> {
             ],
         )
         .only(Cmds::Run),
+        // --- starts beyond the run's limits: input, refused before the run ------------------
+        case(
+            "start: the body under a 89.9 deg hillside",
+            Shipped("slope_hop.toml"),
+            &["--set", "terrain.slope_deg=89.9"],
+            2,
+            &[
+                "`terrain.slope_deg` = 89.9",
+                "the run's limit of 10 m",
+                "body's lowest point starts",
+            ],
+        ),
+        case(
+            "start: faster than the run's limit",
+            Shipped("paper_vertical.toml"),
+            &["--set", "stepper.initial_velocity_m_per_s=[0, 0, -400]"],
+            2,
+            &["`stepper.initial_velocity_m_per_s`", "at most 300 m/s"],
+        ),
+        case(
+            "start: a surface beyond the run's distance",
+            Shipped("paper_vertical.toml"),
+            &["--set", "medium.surface_z_m=2e4"],
+            2,
+            &["`medium.surface_z_m` = 20000", "[-1e4, 1e4]"],
+        ),
+        case(
+            "drag: the averaging window after the run's end",
+            Shipped("lateral_drag.toml"),
+            &["--set", "motion.average_from_s=1.0"],
+            2,
+            &["`motion.average_from_s` = 1", "stop.t_max_s = 0.2 s"],
+        ),
+        case(
+            "drag: a motion that leaves the run's distance",
+            Shipped("lateral_drag.toml"),
+            &[
+                "--set",
+                "motion.velocity_m_per_s=[300, 0, 0]",
+                "--set",
+                "stop.t_max_s=100",
+            ],
+            2,
+            &["`stop.t_max_s` = 100", "beyond the run's limit of 10000 m"],
+        ),
+        case(
+            "a trillion steps asks for --yes",
+            Shipped("paper_vertical.toml"),
+            &[
+                "--set",
+                "solver.dt_contact_s=1e-8",
+                "--set",
+                "solver.dt_flight_s=1e-8",
+                "--set",
+                "stop.at=\"time\"",
+                "--set",
+                "stop.t_max_s=1e4",
+            ],
+            2,
+            &["1.00e12 steps", "beyond the limit of 1e8 steps", "--yes"],
+        )
+        .only(Cmds::Run),
         case(
             "blow-up is fine for check",
             Shipped("paper_vertical.toml"),

@@ -312,7 +312,7 @@ pub fn scene_rows() -> Vec<Case> {
             Edit("zeta = 2.0", "zeta = 2.0\nsurface_z_m = -inf"),
             &[],
             2,
-            &["@", "`medium.surface_z_m` = -inf", "finite"],
+            &["@", "`medium.surface_z_m` = -inf", "[-1e4, 1e4]"],
         )
         .at("surface_z_m"),
         case(
@@ -449,7 +449,7 @@ pub fn scene_rows() -> Vec<Case> {
             ),
             &[],
             2,
-            &["@", "`stepper.initial_velocity_m_per_s`", "at most 400 m/s"],
+            &["@", "`stepper.initial_velocity_m_per_s`", "at most 300 m/s"],
         )
         .at("initial_velocity"),
         case(

@@ -20,8 +20,10 @@
 //! | `validate.rs` | [`Scene::validate`]: each key's range, then the checks across keys |
 //! | `mass_keys.rs` | the stepper's given centre of mass and inertia, and when they are used |
 //! | `terrain.rs` | the `[terrain]` section (the free surface: hillside, heightfield) |
+//! | [`limits`] | the run's limits (speed, depth, distance), which bound the keys that set a start |
 
 mod declare;
+pub mod limits;
 mod load;
 mod mass_keys;
 mod message;
@@ -32,9 +34,10 @@ mod table;
 mod terrain;
 mod validate;
 
+pub use limits::MAX_SPEED_M_PER_S;
 pub use load::{load, parse};
 pub use mass_keys::{inertia_tensor, stepper_mass_from_scene};
-pub use schema::{MAX_SPEED_M_PER_S, SectionSpec, allowed_of, keys_of};
+pub use schema::{SectionSpec, allowed_of, keys_of};
 pub use stepper::{OpenSurface, Opening, Shape, Stepper};
 pub use terrain::Terrain;
 
@@ -172,7 +175,7 @@ section! {
         /// Height of the free surface, m.
         pub surface_z_m: f64 = 0.0 {
             unit: "m",
-            allowed: Allowed::Number(Bounds::FINITE),
+            allowed: Allowed::Number(Bounds::within(-limits::MAX_DISTANCE_M, limits::MAX_DISTANCE_M)),
             meaning: "height of the free surface",
         }
         /// Bulk density, kg/m^3 (dynamic-rft only).
@@ -403,7 +406,7 @@ section! {
         pub average_from_s: f64 = 0.0 {
             unit: "s",
             allowed: Allowed::Number(Bounds::within(0.0, 1e4)),
-            meaning: "the mean sand force is reported over `[average_from_s, end]`; at most the longest run (`stop.t_max_s`)",
+            meaning: "the mean sand force is reported over `[average_from_s, end]`; less than `stop.t_max_s`, the run's length",
         }
     }
 }

@@ -17,6 +17,7 @@
 //! Checks that tie two keys together (a mesh file only with `shape = "mesh"`, precompression
 //! below the natural length, ...) are in `validate.rs`.
 
+use super::limits::MAX_SPEED_M_PER_S;
 use std::path::Path;
 
 use crate::SceneError;
@@ -161,11 +162,6 @@ pub enum Allowed {
     Inertia,
 }
 
-/// Fastest a body may be set moving, m/s: rapier clamps linear velocities to
-/// `IntegrationParameters::max_linear_velocity()` (400 m/s with a length unit of 1 m), so a
-/// faster scene would run at a speed other than the one asked for.
-pub const MAX_SPEED_M_PER_S: f64 = 400.0;
-
 const COUNT_WORDS: [&str; 10] = [
     "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine",
 ];
@@ -259,7 +255,7 @@ impl Allowed {
                 format!("{} whole numbers in [{min}, {max}]", count_word(*len))
             }
             Allowed::Velocity => {
-                format!("finite, speed <= {MAX_SPEED_M_PER_S} (rapier clamps faster bodies)")
+                format!("finite, speed <= {MAX_SPEED_M_PER_S} (the run's limit)")
             }
             Allowed::MeshPath => "path to `.stl`/`.obj`".into(),
             Allowed::HeightfieldPath => "path to `.csv`/`.png`".into(),
@@ -422,7 +418,7 @@ impl KeySpec {
                         key,
                         format!("[{}] (speed {} m/s)", parts.join(", "), value(speed)),
                         format!(
-                            "a speed of at most {MAX_SPEED_M_PER_S} m/s (rapier clamps faster bodies silently)"
+                            "a speed of at most {MAX_SPEED_M_PER_S} m/s (the run's limit: the run stops a faster body)"
                         ),
                     ));
                 }

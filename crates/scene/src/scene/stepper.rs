@@ -2,6 +2,7 @@
 //! with its mass and how it is mounted.
 
 use super::declare::section;
+use super::limits::MAX_DEPTH_M;
 use super::schema::{Allowed, Bounds};
 use serde::{Deserialize, Serialize};
 
@@ -149,9 +150,9 @@ section! {
         /// Depth of the stepper's lowest point below the surface at t = 0, m (negative: above).
         pub initial_sinkage_m: f64 = 0.001 {
             unit: "m",
-            allowed: Allowed::Number(Bounds::within(-10.0, 10.0)),
+            allowed: Allowed::Number(Bounds::within(-MAX_DEPTH_M, MAX_DEPTH_M)),
             note: "negative: above the surface",
-            meaning: "depth of the stepper's lowest point at t = 0 (`z0`; negative: above the surface); within 10 m: the run stops a body deeper than 10 m, and a drop from higher is better started lower with `initial_velocity_m_per_s`",
+            meaning: "depth of the stepper's lowest point at t = 0 (`z0`; negative: above the surface, a drop: a hopper's spring then fires in the air, its apex is where the body stops rising at the lock, and the rise is, as always, the highest centre of mass above its height at t = 0); within 10 m: the run stops a body deeper than 10 m, and a drop from higher is better started lower with `initial_velocity_m_per_s`",
         }
         /// Initial velocity of the stepper (and the whole hopper), m/s.
         pub initial_velocity_m_per_s: [f64; 3] = [0.0, 0.0, 0.0] {

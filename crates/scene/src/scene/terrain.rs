@@ -2,6 +2,7 @@
 //! with its defaults, the bed is flat at `medium.surface_z_m`, as always.
 
 use super::declare::section;
+use super::limits::MAX_DISTANCE_M;
 use super::schema::{Allowed, Bound, Bounds};
 
 /// `[0, 90)`: a hillside steeper than vertical is no hillside.
@@ -63,7 +64,7 @@ section! {
         /// 16-bit PNG only: the height of the value 65535 above the value 0, m.
         pub png_height_scale_m: Option<f64> = none {
             unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
+            allowed: Allowed::Number(Bounds { lo: Bound::Excl(0.0), hi: Bound::Incl(MAX_DISTANCE_M) }),
             note: "with a .png heightfield_file",
             meaning: "a 16-bit PNG's pixel value `v` is the height `v / 65535 * png_height_scale_m` (required with a `.png`, refused with a `.csv`)",
         }

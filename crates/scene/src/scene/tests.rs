@@ -358,7 +358,7 @@ fn the_allowed_text_derives_from_the_declaration() {
     );
     assert_eq!(
         allowed_of("stepper", "initial_velocity_m_per_s").unwrap(),
-        "three finite numbers (m/s), a speed of at most 400 m/s"
+        "three finite numbers (m/s), a speed of at most 300 m/s"
     );
     assert_eq!(allowed_of("stepper", "nope"), None);
     assert_eq!(Stepper::SPEC.required_keys(), "stepper.mass_kg");

@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use super::limits::MAX_DISTANCE_M;
 use super::{Guide, Scene, Shape};
 use crate::SceneError;
 
@@ -95,6 +96,33 @@ impl Scene {
         }
         if let Some(mo) = &self.motion {
             mo.check_keys(path)?;
+            if mo.average_from_s >= self.stop.t_max_s {
+                return Err(err(
+                    "motion.average_from_s",
+                    mo.average_from_s.to_string(),
+                    &format!(
+                        "less than stop.t_max_s = {} s, the run's length: the mean sand force is taken over [average_from_s, end]",
+                        self.stop.t_max_s
+                    ),
+                ));
+            }
+            let speed = mo
+                .velocity_m_per_s
+                .iter()
+                .map(|v| v * v)
+                .sum::<f64>()
+                .sqrt();
+            let travel = speed * self.stop.t_max_s;
+            if travel > MAX_DISTANCE_M {
+                return Err(err(
+                    "stop.t_max_s",
+                    self.stop.t_max_s.to_string(),
+                    &format!(
+                        "at most {} s with motion.velocity_m_per_s of {speed} m/s: the motion would carry the stepper {travel:.4e} m, beyond the run's limit of {MAX_DISTANCE_M} m",
+                        MAX_DISTANCE_M / speed
+                    ),
+                ));
+            }
         }
         if let Some(tr) = &self.traverse {
             tr.check_keys(path)?;

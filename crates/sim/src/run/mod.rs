@@ -116,13 +116,15 @@ pub fn run(ls: &LoadedScene, opts: RunOptions<'_>) -> Result<RunResult, SimError
 }
 
 /// Run a world already built from `ls` by [`world::build`] (with its import `notes`), so that a
-/// caller who validated the scene by building it does not build it twice.
+/// caller who validated the scene by building it does not build it twice. A start beyond the
+/// run's limits is refused as input ([`stop::check_start`]).
 pub fn run_built(
     ls: &LoadedScene,
     w: SimWorld,
     notes: &[String],
     mut opts: RunOptions<'_>,
 ) -> Result<RunResult, SimError> {
+    stop::check_start(&w, ls)?;
     let coupling = coupling_of(&w);
     let label = RunLabel {
         scene: &ls.scene.scene.name,

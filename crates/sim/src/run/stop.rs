@@ -12,18 +12,18 @@
 use super::summary::StopReason;
 use super::track::Tracker;
 use crate::SimError;
-use crate::coupling::{SandLoad, body_motion};
+use crate::coupling::{SandLoad, body_motion, deepest_vertex_depth_m};
 use crate::energy::EnergyBooks;
 use crate::inputs::StopRule;
 use crate::world::{SimWorld, v3};
 use rapier3d_f64::prelude::RigidBody;
-use sandhopper_scene::scene::StopAt;
+use sandhopper_scene::SceneError;
+use sandhopper_scene::scene::{LoadedScene, StopAt};
 
-/// Limits of a sensible run.
-pub const MAX_DISTANCE_M: f64 = 1e4;
-/// Below rapier's own clamp of linear speeds (400 m/s), so that the guard fires first.
-pub const MAX_SPEED_M_PER_S: f64 = 300.0;
-pub const MAX_DEPTH_M: f64 = 10.0;
+/// Limits of a sensible run, one constant each, shared with the scene keys that set a start
+/// ([`sandhopper_scene::scene::limits`]): the guard's speed is below rapier's own clamp of
+/// linear speeds (400 m/s), so that the guard fires first.
+pub use sandhopper_scene::scene::limits::{MAX_DEPTH_M, MAX_DISTANCE_M, MAX_SPEED_M_PER_S};
 /// Share of the run's energy scale by which the books may be off before the guard stops it.
 pub const ENERGY_TOLERANCE: f64 = 0.25;
 /// Time at rest after landing that counts as settled, s.
@@ -131,6 +131,72 @@ pub fn guard(
         ));
     }
     None
+}
+
+/// The start of a run against the guard's limits: a body that starts deeper than
+/// [`MAX_DEPTH_M`] below the local surface, farther than [`MAX_DISTANCE_M`] from the origin or
+/// faster than [`MAX_SPEED_M_PER_S`] would stop the run at its first step as a numerical
+/// error, although it is the scene that placed it there. Refused as input instead, naming the
+/// key that placed it (for the depth: the terrain's when the surface is not flat, else
+/// `stepper.initial_sinkage_m`).
+pub fn check_start(w: &SimWorld, ls: &LoadedScene) -> Result<(), SimError> {
+    let sc = &ls.scene;
+    let refuse = |key: &str, value: String, allowed: String| {
+        SimError::Scene(SceneError::SceneValue {
+            path: ls.path.clone(),
+            key: key.to_string(),
+            value,
+            allowed,
+        })
+    };
+    let depth_key = if let Some(f) = &sc.terrain.heightfield_file {
+        ("terrain.heightfield_file", format!("{f:?}"))
+    } else if sc.terrain.slope_deg != 0.0 {
+        ("terrain.slope_deg", sc.terrain.slope_deg.to_string())
+    } else {
+        (
+            "stepper.initial_sinkage_m",
+            sc.stepper.initial_sinkage_m.to_string(),
+        )
+    };
+    for b in &w.bodies {
+        let Some(rb) = w.phys.bodies.get(b.handle) else {
+            continue;
+        };
+        let name = b.role.name();
+        let depth = deepest_vertex_depth_m(rb, b, &w.inputs.terrain);
+        if !depth.is_finite() || depth > MAX_DEPTH_M {
+            return Err(refuse(
+                depth_key.0,
+                depth_key.1.clone(),
+                format!(
+                    "a start no deeper than the run's limit of {MAX_DEPTH_M} m below the local surface; with it the {name}'s lowest point starts {depth:.4} m below the surface"
+                ),
+            ));
+        }
+        let m = body_motion(rb, b.local_com_m);
+        let dist = v3(m.translation_m).length();
+        if !dist.is_finite() || dist > MAX_DISTANCE_M {
+            return Err(refuse(
+                "medium.surface_z_m",
+                sc.medium.surface_z_m.to_string(),
+                format!(
+                    "a start within the run's limit of {MAX_DISTANCE_M} m of the origin; the {name} starts {dist:.4e} m from it"
+                ),
+            ));
+        }
+        let speed = v3(m.linear_velocity_m_per_s).length();
+        if !speed.is_finite() || speed > MAX_SPEED_M_PER_S {
+            return Err(refuse(
+                "stepper.initial_velocity_m_per_s",
+                format!("{:?}", sc.stepper.initial_velocity_m_per_s),
+                format!(
+                    "a speed of at most {MAX_SPEED_M_PER_S} m/s (the run's limit); the {name} starts at {speed:.4e} m/s"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Whether a rapier body's position, rotation and velocities are all finite.
