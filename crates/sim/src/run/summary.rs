@@ -212,6 +212,15 @@ pub fn summarize(
         }
         _ => (None, None),
     };
+    let mut notes = label.notes.to_vec();
+    if let Some(m) = &w.inputs.motion
+        && tracker.drag_time_s <= 0.0
+    {
+        notes.push(format!(
+            "no mean sand force: no step fell in the averaging window [motion.average_from_s = {} s, end]; the run ended at t = {:.6} s",
+            m.average_from_s, end.0
+        ));
+    }
     Summary {
         scene: label.scene.to_string(),
         law: label.law.to_string(),
@@ -230,7 +239,7 @@ pub fn summarize(
         mean_drag_force_n: mean_drag,
         end_time_s: end.0,
         steps: end.1,
-        notes: label.notes.to_vec(),
+        notes,
         peak_pressure_pa: None,
         peak_mount_force_n: None,
         peak_mount_moment_n_m: None,

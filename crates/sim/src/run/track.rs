@@ -9,7 +9,12 @@
 //! stops rising (`v_z` turns from `> 0` to `<= 0`). In free flight it is refined within the
 //! step, ballistically from the previous state: `z_apex = z + v_z^2 / (2 g)` at
 //! `t_apex = t + v_z / g` (exact: the flight step is exact for the translation,
-//! [`super::sand::correct_flight_lag`]).
+//! [`super::sand::correct_flight_lag`]), if that state was already in flight with the spring
+//! locked. A hopper fired in the air (a drop: `stepper.initial_sinkage_m < 0`) stops rising at
+//! the step that locks its spring, whose momentum exchange no extrapolation of the state before
+//! it sees: its apex is the higher of the two states, as in the sand. Either way the rise is
+//! the highest centre of mass the run reached, above its height at t = 0, as `history.csv`
+//! shows it.
 //!
 //! | quantity | unit |
 //! |---|---|
@@ -48,6 +53,9 @@ pub struct Tracker {
     rising_seen: bool,
     prev_vz_m_per_s: f64,
     prev_z_m: f64,
+    /// Whether the spring was already locked (or there is no lock to wait for) before the
+    /// last step: only then was the previous state in ballistic flight.
+    prev_armed: bool,
     /// `sum F dt` and `sum dt` over the averaging window, N s and s.
     pub drag_impulse_n_s: [f64; 3],
     pub drag_time_s: f64,
@@ -78,6 +86,7 @@ impl Tracker {
             rising_seen: false,
             prev_vz_m_per_s: tb.linvel().z,
             prev_z_m: start.z,
+            prev_armed: armed(w),
             drag_impulse_n_s: [0.0; 3],
             drag_time_s: 0.0,
             left_terrain: false,
@@ -105,16 +114,16 @@ impl Tracker {
         if self.release_time_s.is_none() && w.spring.is_none() && !loads[0].in_sand && step > 1 {
             self.release_time_s = Some(t_s);
         }
-        let armed = w
-            .spring
-            .as_ref()
-            .is_none_or(|s| s.locked || !s.lock_at_natural_length);
+        let armed = armed(w);
         if vz > 0.0 {
             self.rising_seen = true;
         }
         let (prev_vz, prev_z) = (self.prev_vz_m_per_s, self.prev_z_m);
         if self.apex.is_none() && armed && self.rising_seen && prev_vz > 0.0 && vz <= 0.0 {
-            let ballistic = !any_in_sand && g > 0.0;
+            // The refinement extrapolates the previous state, which is ballistic only if the
+            // spring was locked before this step: the step that locks it exchanges momentum
+            // between the bodies (a hopper fired in the air stops rising at its lock).
+            let ballistic = !any_in_sand && g > 0.0 && self.prev_armed;
             let (z_apex, t_apex) = if ballistic {
                 let t = (t_s - dt_s + prev_vz / g).min(t_s);
                 (prev_z + prev_vz * prev_vz / (2.0 * g), t)
@@ -140,6 +149,7 @@ impl Tracker {
         }
         self.prev_vz_m_per_s = vz;
         self.prev_z_m = com.z;
+        self.prev_armed = armed;
         if w.inputs.terrain.extent_m.is_some() {
             self.left_terrain = w.bodies.iter().any(|b| {
                 w.phys
@@ -158,6 +168,13 @@ impl Tracker {
         }
         Some(())
     }
+}
+
+/// Whether the apex may be taken: the spring is locked, or nothing waits for its lock.
+fn armed(w: &SimWorld) -> bool {
+    w.spring
+        .as_ref()
+        .is_none_or(|s| s.locked || !s.lock_at_natural_length)
 }
 
 #[cfg(test)]
