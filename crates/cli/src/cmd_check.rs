@@ -58,6 +58,8 @@ pub fn load_and_build(
     } else {
         built.with_context(|| format!("--set {}", mesh_sets.join(" --set ")))?
     };
+    // A start beyond the run's limits is the scene's doing: refused here, not at step 1.
+    sandhopper_sim::run::stop::check_start(&w, &ls)?;
     Ok((ls, w, notes))
 }
 
@@ -169,8 +171,18 @@ pub fn run(a: &CheckArgs) -> Result<()> {
         );
     }
     if let Some(b) = w.bodies.first() {
-        let e = cost::estimate_for(&ls, b.mesh.triangles.len() as u64);
+        let facets = b.mesh.triangles.len() as u64;
+        let e = cost::estimate_for(&ls, facets);
         println!("estimate: {}", e.describe());
+        let whole = cost::run_estimate(&ls, facets);
+        println!(
+            "estimate of the run: {}{}",
+            whole.describe(),
+            whole
+                .beyond_limit()
+                .map(|why| format!("; {why}: `run` asks for --yes"))
+                .unwrap_or_default()
+        );
     }
     print_notes(&notes, true);
     Ok(())
