@@ -6,6 +6,10 @@
 //! | 1 | an unexpected failure (I/O, internal) |
 //! | 2 | bad input: a flag, a scene, a mesh, a parameter (also clap's usage errors) |
 //! | 3 | the run went numerically wrong (non-finite state, energy growth, body out of range); partial outputs are written and marked incomplete |
+//!
+//! A closed standard output or error (`sandhopper paper | head -1`) ends the program at once,
+//! quietly and with code 0, as a reader that has seen enough is no failure: see
+//! [`quiet_on_closed_pipe`]. Files already written stay whole (they are written atomically).
 
 use std::process::ExitCode;
 
@@ -72,13 +76,45 @@ pub fn lift<E: Classified>(e: E) -> anyhow::Error {
     }
 }
 
+/// Make a closed stdout or stderr end the program quietly (code 0) for every subcommand.
+///
+/// `println!` and `eprintln!` panic when the reader of the pipe has gone (Rust ignores
+/// `SIGPIPE`, so the write fails with `EPIPE`). The hook recognises std's message for that
+/// failure, from any thread, and exits instead of printing a panic; every other panic goes to
+/// the default hook.
+pub fn quiet_on_closed_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if info.payload_as_str().is_some_and(is_closed_pipe_panic) {
+            std::process::exit(0);
+        }
+        default(info);
+    }));
+}
+
+/// std's panic message of `print!`/`eprint!` on a pipe whose reader has gone:
+/// `failed printing to stdout: Broken pipe (os error 32)` (`EPIPE` is 32 on Linux and macOS).
+fn is_closed_pipe_panic(msg: &str) -> bool {
+    (msg.starts_with("failed printing to stdout") || msg.starts_with("failed printing to stderr"))
+        && (msg.contains("Broken pipe") || msg.contains("os error 32"))
+}
+
+/// Whether an error is a write to a closed pipe (a reader that has gone).
+fn is_closed_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
 /// Print the error once and map it to the exit code.
 pub fn finish(result: anyhow::Result<()>) -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if is_closed_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {}", message(&e));
-            let code = if e.chain().any(|c| c.is::<NumericalError>()) {
+            let code = if e.chain().any(|c| c.is::<NumericalError>()) || is_numerical(&e) {
                 3
             } else if e.chain().any(|c| c.is::<InputError>()) || is_input(&e) {
                 2
@@ -107,11 +143,28 @@ pub fn message(e: &anyhow::Error) -> String {
     out
 }
 
+/// Library errors of a run that went numerically wrong (the reduced model's integrator).
+fn is_numerical(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<sandhopper_paper::SimError>()
+            .is_some_and(|s| {
+                matches!(
+                    s,
+                    sandhopper_paper::SimError::Integrator(_)
+                        | sandhopper_paper::SimError::TooManySwitches { .. }
+                        | sandhopper_paper::SimError::Zeno { .. }
+                )
+            })
+    })
+}
+
 /// Library errors that are the user's input are classified here.
 fn is_input(e: &anyhow::Error) -> bool {
     e.chain().any(|c| {
         c.is::<sandhopper_rft::RftError>()
             || c.is::<sandhopper_paper::ParamError>()
+            || c.downcast_ref::<sandhopper_paper::SimError>()
+                .is_some_and(|s| matches!(s, sandhopper_paper::SimError::Params(_)))
             || c.is::<sandhopper_scene::SceneError>()
             || c.downcast_ref::<sandhopper_sim::SimError>()
                 .is_some_and(|s| s.is_input())

@@ -51,6 +51,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    exit::quiet_on_closed_pipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Alpha(a) => cmd_alpha::run(&a),

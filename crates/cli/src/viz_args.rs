@@ -43,6 +43,53 @@ impl VizArgs {
     }
 }
 
+/// The viewer's output path before the run: `--rrd FILE` is a file in an existing directory,
+/// not a directory, and not an earlier recording unless `force`.
+#[cfg(feature = "rerun")]
+pub fn check_paths(a: &VizArgs, force: bool) -> Result<()> {
+    let Some(p) = &a.rrd else {
+        return Ok(());
+    };
+    let bad = |why: String| {
+        crate::exit::input(format!(
+            "--rrd {}: {why}; allowed: a file path (FILE.rrd) in an existing directory",
+            p.display()
+        ))
+    };
+    if p.is_dir() {
+        return Err(bad("is a directory".into()));
+    }
+    if p.file_name().is_none() {
+        return Err(bad("names no file".into()));
+    }
+    let parent = p.parent().filter(|d| !d.as_os_str().is_empty());
+    if let Some(d) = parent
+        && !d.is_dir()
+    {
+        return Err(bad(format!("the directory {} does not exist", d.display())));
+    }
+    let mut part = p.as_os_str().to_os_string();
+    part.push(".part");
+    if std::path::Path::new(&part).is_dir() {
+        return Err(bad(format!(
+            "its temporary file {} is a directory",
+            std::path::Path::new(&part).display()
+        )));
+    }
+    if p.exists() && !force {
+        return Err(crate::exit::input(format!(
+            "--rrd {}: exists (an earlier recording); pass --force to replace it, or choose another file",
+            p.display()
+        )));
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn check_paths(_: &VizArgs, _: bool) -> Result<()> {
+    Ok(())
+}
+
 #[cfg(feature = "rerun")]
 pub fn recorder(a: &VizArgs, ls: &LoadedScene) -> Result<Option<Box<Rec>>> {
     use sandhopper_viz::Sink;

@@ -15,6 +15,16 @@ pub enum VizError {
         #[source]
         source: rerun::RecordingStreamError,
     },
+    /// No viewer answered at the address within the wait.
+    #[error(
+        "no Rerun viewer answered at {url} within {waited_s} s ({source}); start one there (`rerun`), or use --spawn or --rrd FILE"
+    )]
+    Connect {
+        url: String,
+        waited_s: f64,
+        #[source]
+        source: rerun::sink::SinkFlushError,
+    },
     /// Flushing the stream to its sink failed.
     #[error("cannot flush the Rerun recording: {0}")]
     Flush(#[source] rerun::sink::SinkFlushError),

@@ -12,6 +12,10 @@ pub const APPLICATION_ID: &str = "sandhopper";
 /// How long [`RrdStream::close`] waits for a viewer connection to take the data.
 const NETWORK_FLUSH_TIMEOUT: Duration = Duration::from_secs(30);
 
+/// How long [`RrdStream::open`] waits for a viewer to answer on `--spawn` or `--connect` (rerun's
+/// gRPC client gives up a flush after 5 s without a connection).
+pub const CONNECT_TIMEOUT: Duration = Duration::from_secs(5);
+
 /// Where a recording goes.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Sink {
@@ -22,7 +26,8 @@ pub enum Sink {
     /// to it over gRPC; a viewer already listening on the default port is reused.
     Spawn,
     /// Stream to a running viewer at this URL; `""` means the default
-    /// [`rerun::DEFAULT_CONNECT_URL`] (`rerun+http://127.0.0.1:9876/proxy`).
+    /// [`rerun::DEFAULT_CONNECT_URL`] (`rerun+http://127.0.0.1:9876/proxy`). Opening fails
+    /// after [`CONNECT_TIMEOUT`] when no viewer answers there.
     Connect(String),
 }
 
@@ -83,14 +88,23 @@ impl RrdStream {
                 let rec = builder.save(&part).map_err(VizError::Open)?;
                 (rec, Some(PendingFile { part, path }))
             }
-            Sink::Spawn => (builder.spawn().map_err(VizError::Open)?, None),
-            Sink::Connect(url) if url.is_empty() => {
-                (builder.connect_grpc().map_err(VizError::Open)?, None)
+            Sink::Spawn => {
+                let rec = builder.spawn().map_err(VizError::Open)?;
+                wait_for_viewer(&rec, rerun::DEFAULT_CONNECT_URL)?;
+                (rec, None)
             }
-            Sink::Connect(url) => (
-                builder.connect_grpc_opts(url).map_err(VizError::Open)?,
-                None,
-            ),
+            Sink::Connect(url) => {
+                let url = if url.is_empty() {
+                    rerun::DEFAULT_CONNECT_URL.to_string()
+                } else {
+                    url
+                };
+                let rec = builder
+                    .connect_grpc_opts(url.clone())
+                    .map_err(VizError::Open)?;
+                wait_for_viewer(&rec, &url)?;
+                (rec, None)
+            }
         };
         // Only simulated time matters; wall-clock `log_time` and `log_tick` would double the
         // size of the time columns and clutter the time panel.
@@ -134,6 +148,18 @@ impl RrdStream {
                 .map_err(VizError::Flush),
         }
     }
+}
+
+/// Waits until the viewer at `url` has taken what the stream holds (its blueprint), or fails
+/// after about [`CONNECT_TIMEOUT`]: rerun's gRPC client retries a connection forever, and its
+/// queue of 100 messages then blocks the run at its first frames, silently.
+fn wait_for_viewer(rec: &RecordingStream, url: &str) -> Result<(), VizError> {
+    rec.flush_with_timeout(CONNECT_TIMEOUT)
+        .map_err(|source| VizError::Connect {
+            url: url.to_string(),
+            waited_s: CONNECT_TIMEOUT.as_secs_f64(),
+            source,
+        })
 }
 
 /// `dir/name.rrd` -> `dir/name.rrd.part`.
