@@ -75,8 +75,8 @@ pub struct FitArgs {
     /// Skip the leave-one-out refits.
     #[arg(long)]
     pub no_loo: bool,
-    /// Cases run at once (default: all cores).
-    #[arg(long, short = 'j', value_name = "N")]
+    /// Cases run at once (default: all cores; never more than the cores or the cases).
+    #[arg(long, short = 'j', value_name = "N", value_parser = crate::cmd_sweep::parse_jobs)]
     pub jobs: Option<usize>,
     /// Print the report as JSON.
     #[arg(long)]
@@ -136,7 +136,11 @@ pub fn run(a: &FitArgs) -> Result<()> {
     };
     let keys: Vec<String> = problem.params.iter().map(|p| p.key.clone()).collect();
     let t0 = Instant::now();
-    let report = fit::fit(&problem, &opts, |p: &Progress<'_>| progress(&keys, p)).map_err(lift)?;
+    let weighted = !a.unweighted;
+    let report = fit::fit(&problem, &opts, |p: &Progress<'_>| {
+        progress(&keys, weighted, p)
+    })
+    .map_err(lift)?;
     let wall_s = t0.elapsed().as_secs_f64();
     eprintln!(
         "fit done in {wall_s:.1} s: {} evaluations, {} cases ({}; {})",
@@ -162,7 +166,9 @@ pub fn run(a: &FitArgs) -> Result<()> {
     Ok(())
 }
 
-fn progress(keys: &[String], p: &Progress<'_>) {
+/// One line per objective evaluation. The RMS it shows is the fit's objective, `sqrt(C)`:
+/// weighted by 1/sd^2 unless `--unweighted` (the report then gives it beside the plain RMS).
+fn progress(keys: &[String], weighted: bool, p: &Progress<'_>) {
     for f in p.failures {
         eprintln!(
             "  case {} failed (point treated as infeasible): {}",
@@ -175,10 +181,15 @@ fn progress(keys: &[String], p: &Progress<'_>) {
         .map(|(k, v)| format!("{k}={v:.6}"))
         .collect();
     eprintln!(
-        "{}: {} evaluations, {} cases; best rms {:.6} m at {}",
+        "{}: {} evaluations, {} cases; best {} {:.6} m at {}",
         p.phase,
         p.evaluations,
         p.cases,
+        if weighted {
+            "weighted rms (1/sd^2)"
+        } else {
+            "rms"
+        },
         p.best_rms_m,
         at.join(" ")
     );
@@ -202,25 +213,31 @@ fn print_report(r: &FitReport) {
     );
     for (k, v) in &r.parameters {
         let s = r.uncertainty.get(k).copied().flatten();
+        let bounds = r
+            .bounds
+            .get(k)
+            .map_or("-".to_string(), |[lo, hi]| format!("{lo}:{hi}"));
         println!(
-            "  {k} = {v:.6} +- {}   (bounds {:?})",
+            "  {k} = {v:.6} +- {}   (bounds {bounds})",
             s.map_or("-".to_string(), |s| format!("{s:.6}")),
-            r.bounds.get(k).copied().unwrap_or_default()
         );
     }
+    // The first column is as wide as its name (the match column's), never cut.
+    let w = r
+        .rows
+        .iter()
+        .map(|row| row.match_value.to_string().len())
+        .chain([r.match_column.len(), 10])
+        .max()
+        .unwrap_or(10);
     println!(
-        "{:>10}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}  used",
-        r.match_column.chars().take(10).collect::<String>(),
-        "measured",
-        "sd",
-        "predicted",
-        "difference",
-        "loo pred"
+        "{:>w$}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}  used",
+        r.match_column, "measured", "sd", "predicted", "difference", "loo pred"
     );
     let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.4}"));
     for row in &r.rows {
         println!(
-            "{:>10}  {:>10.4}  {:>10}  {:>10.4}  {:>+10.4}  {:>10}  {}",
+            "{:>w$}  {:>10.4}  {:>10}  {:>10.4}  {:>+10.4}  {:>10}  {}",
             row.match_value.to_string(),
             row.measured,
             opt(row.sd),
@@ -231,13 +248,19 @@ fn print_report(r: &FitReport) {
         );
     }
     println!(
-        "rms {:.4} m (max |d| {:.4} m) over the rows fitted; {:.4} m (max {:.4} m) over all rows; leave-one-out rms {}",
+        "rms (unweighted) {:.4} m (max |d| {:.4} m) over the rows fitted; {:.4} m (max {:.4} m) over all rows; leave-one-out rms {}",
         r.rms_m,
         r.max_abs_difference_m,
         r.rms_all_m,
         r.max_abs_difference_all_m,
         r.loo_rms_m.map_or("-".to_string(), |v| format!("{v:.4} m"))
     );
+    if r.weighted {
+        println!(
+            "weighted rms (1/sd^2, what the fit minimises and its progress shows) {:.4} m over the rows fitted",
+            r.weighted_rms_m
+        );
+    }
     println!(
         "reproduce: sandhopper run {} {}",
         r.scene,

@@ -36,6 +36,14 @@ fn bad_input_exits_2_naming_the_thing() {
     )
     .unwrap();
     let no_sd = no_sd.to_str().unwrap();
+    let twice = dir.path().join("twice.csv");
+    std::fs::write(
+        &twice,
+        "stepper_angle_deg,hop_height_mean_m,hop_height_sd_m,hop_height_mean_m\n90,0.6,0.01,0.7\n45,0.5,0.01,0.4\n",
+    )
+    .unwrap();
+    let twice = twice.to_str().unwrap();
+    let twice_want = ["--data", twice, "`hop_height_mean_m` is named twice"];
     let cases: Vec<(Vec<&str>, &[&str])> = vec![
         (vec!["--fit", "medium.nope=1:2"], &["--fit", "medium.nope"]),
         (vec!["--fit", "nosection.zeta=1:2"], &["--fit", "nosection"]),
@@ -60,6 +68,14 @@ fn bad_input_exits_2_naming_the_thing() {
         (
             vec!["--fit", "medium.zeta=1:3", "--data", "/nonexistent/x.csv"],
             &["--data", "/nonexistent/x.csv"],
+        ),
+        (
+            vec!["--fit", "medium.zeta=1:3", "--data", twice],
+            &twice_want,
+        ),
+        (
+            vec!["--fit", "medium.zeta=1:3", "--jobs", "0"],
+            &["--jobs", "at least 1"],
         ),
         (
             vec!["--fit", "medium.zeta=1:3", "--data", no_sd],
@@ -170,7 +186,10 @@ fn json_report_has_every_field_and_out_writes_files() {
         "40",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stderr(&o).contains("best rms"), "progress on stderr");
+    assert!(
+        stderr(&o).contains("best weighted rms"),
+        "progress on stderr"
+    );
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     for f in [
         "parameters",
@@ -256,4 +275,38 @@ fn json_report_has_every_field_and_out_writes_files() {
         .and_then(|x| x.as_f64())
         .unwrap();
     assert_eq!(rise, rows[0]["predicted"].as_f64().unwrap());
+}
+
+/// The console report speaks plain text: the progress says which RMS it is (the fit's
+/// objective, weighted by 1/sd^2) and the report gives both, each named; the match column's
+/// header is whole; the optimiser's termination is a sentence, not Rust debug text.
+#[test]
+fn console_report_names_each_rms_in_plain_text() {
+    let o = fit(&[
+        "--fit",
+        "medium.zeta=0.5:600",
+        "--exclude",
+        "20",
+        "--engine",
+        "reduced",
+        "--set",
+        "medium.law=paper",
+        "--no-loo",
+        "--max-evals",
+        "40",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), stderr(&o));
+    assert!(err.contains("best weighted rms"), "{err}");
+    for text in [&out as &str, &err] {
+        assert!(!text.contains('{') && !text.contains("Converged"), "{text}");
+        assert!(!text.contains("ftol") && !text.contains("xtol:"), "{text}");
+    }
+    assert!(
+        out.lines()
+            .any(|l| l.trim_start().starts_with("stepper_angle_deg ")),
+        "the match column's whole name heads the rows: {out}"
+    );
+    assert!(out.contains("weighted rms"), "{out}");
+    assert!(out.contains("unweighted"), "{out}");
 }

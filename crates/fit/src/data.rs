@@ -59,6 +59,14 @@ pub fn read_rows(path: &Path, columns: &Columns, exclude: &[String]) -> Result<V
         .headers()
         .map_err(|e| bad(format!("no header line: {e}")))?
         .clone();
+    // A name given twice leaves it unclear which column is meant.
+    for (k, h) in headers.iter().enumerate() {
+        if headers.iter().take(k).any(|g| g == h) {
+            return Err(bad(format!(
+                "the column `{h}` is named twice in the header line; give every column its own name"
+            )));
+        }
+    }
     let column = |flag: &str, name: &str| {
         headers.iter().position(|h| h == name).ok_or_else(|| {
             bad(format!(
@@ -220,5 +228,28 @@ mod tests {
         assert!(e.contains("no rows are left"), "{e}");
         let e = read_rows(Path::new("/nonexistent.csv"), &cols(true), &[]).unwrap_err();
         assert!(e.is_input() && e.to_string().contains("--data"));
+    }
+
+    /// A column named twice is refused, naming the file and the column, whether or not the
+    /// fit reads it (the first copy would otherwise be taken silently).
+    #[test]
+    fn a_column_named_twice_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("twice.csv");
+        for header in [
+            "stepper_angle_deg,hop_height_mean_m,hop_height_sd_m,hop_height_mean_m",
+            "stepper_angle_deg,hop_height_mean_m,hop_height_sd_m, note,note",
+        ] {
+            std::fs::write(&path, format!("# c\n{header}\n90,0.6,0.01,0.7\n")).unwrap();
+            let e = read_rows(&path, &cols(true), &[]).unwrap_err();
+            let text = e.to_string();
+            assert!(e.is_input(), "{text}");
+            assert!(text.contains("twice.csv"), "{text}");
+            let twice = header.rsplit(',').next().unwrap().trim();
+            assert!(
+                text.contains(&format!("`{twice}` is named twice")),
+                "{text}"
+            );
+        }
     }
 }

@@ -17,7 +17,7 @@
 //! README).
 //!
 //! Whatever the optimiser reports, the result is the best point it evaluated (its cost is
-//! cached, so it is exact), with the optimiser's own termination text.
+//! cached, so it is exact), with the optimiser's termination as a sentence.
 
 use crate::error::FitError;
 use crate::objective::{Evaluator, PENALTY_M, cost_of};
@@ -408,6 +408,38 @@ fn levenberg_marquardt(phase: &Phase<'_, '_>, u0: &[f64], opts: &FitOptions) -> 
     let (_, report) = lm.minimize(problem);
     (
         report.termination.was_successful(),
-        format!("{:?}", report.termination),
+        lm_termination_text(&report.termination, opts.rtol),
     )
+}
+
+/// Why Levenberg-Marquardt stopped, as a sentence (`rtol` is its ftol and xtol).
+fn lm_termination_text(t: &levenberg_marquardt::TerminationReason, rtol: f64) -> String {
+    use levenberg_marquardt::TerminationReason as T;
+    match t {
+        T::Converged {
+            ftol: true,
+            xtol: true,
+        } => format!(
+            "converged: the cost's relative decrease and the step's relative size both below {rtol} (--rtol)"
+        ),
+        T::Converged { ftol: true, .. } => {
+            format!("converged: the cost's relative decrease below {rtol} (--rtol)")
+        }
+        T::Converged { .. } => {
+            format!("converged: the step's relative size below {rtol} (--rtol)")
+        }
+        T::ResidualsZero => "converged: every residual is zero".into(),
+        T::Orthogonal => {
+            "converged: the residuals are orthogonal to every direction of the Jacobian".into()
+        }
+        T::LostPatience => "stopped: the evaluation budget (--max-evals) is spent".into(),
+        T::NoImprovementPossible(what) => format!(
+            "stopped: no further improvement possible at machine precision ({what}); raise --rtol"
+        ),
+        T::User(what) | T::Numerical(what) | T::WrongDimensions(what) => {
+            format!("stopped: the residuals or the Jacobian could not be computed ({what})")
+        }
+        T::NoParameters => "stopped: no parameters to fit".into(),
+        T::NoResiduals => "stopped: no rows to fit".into(),
+    }
 }
