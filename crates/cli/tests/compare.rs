@@ -1,6 +1,7 @@
 //! `sandhopper compare` through the binary: the shipped paper-plate stepper file reproduces
 //! the scene's own runs at every Table 2 angle, bit for bit; bad stepper files exit 2 naming
-//! the file and the key.
+//! the file and the key or section; a stepper file's mesh is found beside the stepper file; a
+//! comparison whose cases fail does not exit 0.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -113,6 +114,24 @@ fn bad_stepper_files_exit_2_naming_file_and_key() {
             dir.path().join("missing.toml"),
             &["missing.toml", "cannot read"],
         ),
+        (
+            write(
+                "medium.toml",
+                "[stepper]\nwidth_m = 0.1\n[medium]\nzeta = 9.0\n",
+            ),
+            &["medium.toml", "[medium]", "only a [stepper] section"],
+        ),
+        (
+            write(
+                "scene.toml",
+                "[stepper]\nwidth_m = 0.1\n[hopper]\nprecompression_m = 0.03\n",
+            ),
+            &["scene.toml", "[hopper]"],
+        ),
+        (
+            write("toplevel.toml", "zeta = 9.0\n[stepper]\nwidth_m = 0.1\n"),
+            &["toplevel.toml", "`zeta`"],
+        ),
     ];
     for (file, want) in cases {
         let o = compare(std::slice::from_ref(&file), &[]);
@@ -122,4 +141,48 @@ fn bad_stepper_files_exit_2_naming_file_and_key() {
             assert!(e.contains(w), "{}: want `{w}` in {e}", file.display());
         }
     }
+}
+
+/// A stepper file's relative `mesh_file` is the stepper file's own (here in another directory
+/// than the scene); the same file naming a mesh that is nowhere fails every case, and the
+/// comparison then exits 2 (the mesh is the user's input), saying so.
+#[test]
+fn mesh_beside_the_stepper_file_and_failed_cases_are_not_success() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        path("scenes/meshes/wedge_foot.stl"),
+        dir.path().join("foot.stl"),
+    )
+    .unwrap();
+    let good = dir.path().join("mesh_foot.toml");
+    std::fs::write(
+        &good,
+        "[stepper]\nshape = \"mesh\"\nmesh_file = \"foot.stl\"\nmass_kg = 0.016\n",
+    )
+    .unwrap();
+    let fast = ["--set", "solver.dt_contact_s=1e-4", "--json"];
+    let o = compare(std::slice::from_ref(&good), &fast);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let c: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = c["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 7);
+    assert!(rows.iter().all(|r| r["failure"].is_null()), "{c}");
+
+    let bad = dir.path().join("lost_mesh.toml");
+    std::fs::write(
+        &bad,
+        "[stepper]\nshape = \"mesh\"\nmesh_file = \"nowhere.stl\"\nmass_kg = 0.016\n",
+    )
+    .unwrap();
+    let o = compare(std::slice::from_ref(&bad), &fast);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("every case failed (7 of 7)"), "{e}");
+    let c: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(
+        c["rows"].as_array().unwrap().iter().all(|r| r["failure"]
+            .as_str()
+            .is_some_and(|f| f.contains("nowhere.stl"))),
+        "{c}"
+    );
 }

@@ -1,8 +1,10 @@
 //! `sandhopper compare`: several steppers on the same hopper, sand and Table 2 angles.
 //!
-//! A stepper file is TOML with a `[stepper]` table (a fragment, or a whole scene whose other
-//! tables are ignored); each of its keys replaces the scene's (as `--set stepper.KEY=VALUE`),
-//! the others keep the scene's values. Every stepper runs at each Table 2 angle
+//! A stepper file is TOML with a `[stepper]` table and nothing else (a `[medium]` or any other
+//! section is refused, naming the file and the section: the comparison keeps the scene's
+//! hopper and sand); each of its keys replaces the scene's (as `--set stepper.KEY=VALUE`),
+//! the others keep the scene's values. A relative `mesh_file` is the file's own: it is
+//! resolved against the stepper file's directory, not the scene's. Every stepper runs at each Table 2 angle
 //! (`stepper.slope_deg` set per angle, as `sandhopper paper --engine 3d`), all cases in one
 //! parallel batch through the sweep crate's `evaluate`, in order.
 //!
@@ -15,7 +17,7 @@ use crate::error::OptimizeError;
 use sandhopper_paper::{Measurement, experiment_table2};
 use sandhopper_plot::{Line, LinePlot, Markers, line_plot};
 use sandhopper_scene::scene;
-use sandhopper_sweep::{CaseRow, Engine, Metrics, evaluate};
+use sandhopper_sweep::{CaseRow, Engine, FailureKind, Metrics, evaluate};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -54,23 +56,37 @@ pub fn read_stepper(path: &Path) -> Result<Stepper, OptimizeError> {
         .map_err(|e: toml::de::Error| bad(e.to_string()))?;
     let Some(toml::Value::Table(st)) = table.get("stepper") else {
         return Err(bad(
-            "no [stepper] table; a stepper file is a [stepper] section (or a scene with one)"
-                .into(),
+            "no [stepper] table; a stepper file is a [stepper] section and nothing else".into(),
         ));
     };
+    if let Some(other) = table.keys().find(|k| *k != "stepper") {
+        let what = if table.get(other).is_some_and(toml::Value::is_table) {
+            format!("a [{other}] section")
+        } else {
+            format!("the top-level key `{other}`")
+        };
+        return Err(bad(format!(
+            "{what}: a stepper file holds only a [stepper] section (the comparison runs every stepper on the scene's own hopper and sand; change those in the scene or with --set)"
+        )));
+    }
     if st.is_empty() {
         return Err(bad("the [stepper] table is empty".into()));
     }
+    let dir = path.parent().unwrap_or(Path::new(""));
     let sets = st
         .iter()
-        .map(|(k, v)| {
-            if k == "slope_deg" {
-                Err(bad(
-                    "`stepper.slope_deg` is set per Table 2 angle; leave it out".into(),
-                ))
-            } else {
-                Ok(format!("stepper.{k}={v}"))
+        .map(|(k, v)| match (k.as_str(), v) {
+            ("slope_deg", _) => Err(bad(
+                "`stepper.slope_deg` is set per Table 2 angle; leave it out".into(),
+            )),
+            // The file's mesh, wherever the scene is.
+            ("mesh_file", toml::Value::String(f)) if Path::new(f).is_relative() => {
+                let full = std::path::absolute(dir.join(f))
+                    .map_err(|e| bad(format!("stepper.mesh_file `{f}`: {e}")))?;
+                let text = toml::Value::String(full.display().to_string());
+                Ok(format!("stepper.{k}={text}"))
             }
+            _ => Ok(format!("stepper.{k}={v}")),
         })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Stepper {
@@ -87,6 +103,9 @@ pub struct CompareRow {
     /// The columns' values (`None`: the case has none), in [`columns`] order.
     pub values: Vec<Option<f64>>,
     pub failure: Option<String>,
+    /// What kind of failure `failure` is (for the exit code).
+    #[serde(skip)]
+    pub failure_kind: Option<FailureKind>,
 }
 
 /// The comparison.
@@ -142,6 +161,7 @@ pub fn compare(
             stepper: s.file.clone(),
             slope_deg: m.slope_deg,
             values: cols.iter().map(|c| r.metric(c)).collect(),
+            failure_kind: r.failure.as_ref().map(|f| f.kind),
             failure: r.failure.map(|f| f.message),
         });
     }
@@ -155,6 +175,11 @@ pub fn compare(
 }
 
 impl Comparison {
+    /// The rows whose case failed.
+    pub fn failures(&self) -> impl Iterator<Item = &CompareRow> {
+        self.rows.iter().filter(|r| r.failure.is_some())
+    }
+
     /// The CSV: `stepper,slope_deg`, the columns, `failure`.
     pub fn csv(&self) -> String {
         let mut out = format!("stepper,slope_deg,{},failure\n", self.columns.join(","));
