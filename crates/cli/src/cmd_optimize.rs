@@ -42,8 +42,8 @@ pub struct OptimizeArgs {
     /// What evaluates each point.
     #[arg(long, value_enum, default_value = "3d")]
     pub engine: EngineArg,
-    /// Cases run at once (default: all cores).
-    #[arg(long, short = 'j', value_name = "N")]
+    /// Cases run at once (default: all cores; never more than the cores or the cases).
+    #[arg(long, short = 'j', value_name = "N", value_parser = crate::cmd_sweep::parse_jobs)]
     pub jobs: Option<usize>,
     /// Print the report as JSON.
     #[arg(long)]

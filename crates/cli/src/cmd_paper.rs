@@ -63,8 +63,9 @@ pub struct PaperArgs {
     /// (repeatable).
     #[arg(long = "scene-set", value_name = "KEY=VALUE")]
     pub scene_set: Vec<String>,
-    /// Angles run at once with --engine 3d (default: all cores).
-    #[arg(long, value_name = "N")]
+    /// Angles run at once with --engine 3d (default: all cores; never more than the cores or
+    /// the angles).
+    #[arg(long, value_name = "N", value_parser = crate::cmd_sweep::parse_jobs)]
     pub jobs: Option<usize>,
     /// Scaling factor of the medium (Table 1: 2.0).
     #[arg(long)]

@@ -8,21 +8,11 @@ use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use sandhopper_plot::{Line, LinePlot};
 use sandhopper_sweep::{
-    self as sweep, CaseRow, Engine, FailureKind, Shard, Sweep, SweepOptions, SweepOutcome,
+    self as sweep, CaseRow, Engine, FailureKind, RunKind, Shard, Sweep, SweepOptions, SweepOutcome,
     SweepPlan, Vary,
 };
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-
-/// Metrics drawn by `--plot`, one file each.
-const PLOT_METRICS: &[(&str, &str)] = &[
-    ("max_body_rise_m", "maximum body rise [m]"),
-    ("max_sinkage_m", "maximum stepper sinkage [m]"),
-    (
-        "horizontal_displacement_m",
-        "horizontal displacement at apex [m]",
-    ),
-];
 
 /// What evaluates the cases (`--engine`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -54,12 +44,18 @@ pub struct SweepArgs {
     /// Override a scene value in every case: --set solver.dt_contact_s=5e-5 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Cases run at once (default: all cores).
-    #[arg(long, short = 'j', value_name = "N")]
+    /// Cases run at once (default: all cores; never more than the cores or the cases).
+    #[arg(long, short = 'j', value_name = "N", value_parser = parse_jobs)]
     pub jobs: Option<usize>,
-    /// Output directory (default: sweep-<scene name>).
+    /// Output directory (default: sweep-<scene name>-<hash> in the current directory, the hash
+    /// of the scene's content, --vary, --set and --engine, so that another sweep of the scene
+    /// gets its own; the path is printed when the sweep starts).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Run a sweep of more than 100000 cases or of more than an hour's estimated wall time
+    /// (without it such a sweep stops after printing its estimate).
+    #[arg(long)]
+    pub yes: bool,
     /// Continue the sweep in DIR: skip the cases recorded in DIR/cases.jsonl, run the rest.
     #[arg(long)]
     pub resume: bool,
@@ -100,6 +96,16 @@ pub struct SweepMergeArgs {
     pub plot: Option<PathBuf>,
 }
 
+/// `--jobs N` of every command: a whole number >= 1 (0 is refused, exit code 2; the workers
+/// are then capped at the cores and the cases, [`sweep::workers`]).
+pub(crate) fn parse_jobs(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(0) => Err("must be at least 1 (leave --jobs out to use every core)".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(format!("expected a whole number >= 1: {e}")),
+    }
+}
+
 /// Refuse a plot file of another format before anything runs (`sweep`, `fit`).
 pub(crate) fn check_plot_path(plot: Option<&Path>) -> Result<()> {
     if let Some(p) = plot {
@@ -133,18 +139,38 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     let plan = SweepPlan::new(a.scene.clone(), varies, a.set.clone(), shard)
         .map_err(lift)?
         .with_engine(a.engine.into());
-    let out = a.out.clone().unwrap_or_else(|| {
-        let stem = a
-            .scene
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "scene".into());
-        PathBuf::from(format!("sweep-{stem}"))
-    });
-    let mut opts = SweepOptions::new(out.clone());
-    opts.jobs = a.jobs.unwrap_or(0);
+    let jobs = a.jobs.unwrap_or(0);
+    // The cost first, before a million cases are loaded.
+    let estimate = sweep::estimate::estimate(&plan, jobs).map_err(lift)?;
+    eprintln!("sweep: {}", estimate.describe());
+    if let Some(why) = estimate.needs_confirmation()
+        && !a.yes
+    {
+        return Err(input(format!(
+            "the sweep is large ({why}); add --yes to run it, or run fewer cases (coarser --vary, or --shard I/N on several machines). --yes is asked for above {} cases or {:.0} h of estimated wall time",
+            sweep::CONFIRM_CASES,
+            sweep::CONFIRM_WALL_S / 3600.0
+        )));
+    }
+    let mut opts = SweepOptions::new(a.out.clone());
+    opts.jobs = jobs;
     opts.resume = a.resume;
     let prepared = Sweep::prepare(plan, opts).map_err(lift)?;
+    let out = prepared.dir().to_path_buf();
+    let kind = prepared.kind();
+    if prepared.total() > prepared.resumed() {
+        eprintln!(
+            "writing {}: each case to {} as it finishes, {} and {} once all are done",
+            out.display(),
+            sweep::CASES_FILE,
+            sweep::RESULTS_CSV,
+            sweep::RESULTS_JSON
+        );
+        eprintln!(
+            "if interrupted (Ctrl-C), continue with: {}",
+            resume_command(a.out.is_none().then_some(out.as_path()))
+        );
+    }
     #[cfg(feature = "rerun")]
     let (prepared, stream) = match &a.rrd {
         Some(path) => {
@@ -203,7 +229,38 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         out.join(sweep::RESULTS_CSV).display(),
         out.join(sweep::RESULTS_JSON).display()
     );
-    report(&outcome, a.json, a.plot.as_deref())
+    report(&outcome, kind, a.json, a.plot.as_deref())
+}
+
+/// This command line with `--resume` (and `--out DIR` when the directory was the default),
+/// quoted for a POSIX shell: what continues an interrupted sweep.
+fn resume_command(default_out: Option<&Path>) -> String {
+    let mut args: Vec<String> = std::env::args_os()
+        .map(|x| x.to_string_lossy().into_owned())
+        .collect();
+    if let Some(dir) = default_out {
+        args.push("--out".into());
+        args.push(dir.display().to_string());
+    }
+    if !args.iter().any(|x| x == "--resume") {
+        args.push("--resume".into());
+    }
+    args.iter()
+        .map(|x| shell_quote(x))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// `x` as one word of a POSIX shell.
+fn shell_quote(x: &str) -> String {
+    let plain = !x.is_empty()
+        && x.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-./=:,+@%".contains(c));
+    if plain {
+        x.to_string()
+    } else {
+        format!("'{}'", x.replace('\'', "'\\''"))
+    }
 }
 
 pub fn merge(a: &SweepMergeArgs) -> Result<()> {
@@ -215,7 +272,8 @@ pub fn merge(a: &SweepMergeArgs) -> Result<()> {
         a.dirs.len(),
         a.out.join(sweep::RESULTS_CSV).display()
     );
-    report(&outcome, a.json, a.plot.as_deref())
+    let kind = outcome.kind;
+    report(&outcome, kind, a.json, a.plot.as_deref())
 }
 
 fn progress_bar(total: u64, done: u64) -> ProgressBar {
@@ -233,14 +291,14 @@ fn progress_bar(total: u64, done: u64) -> ProgressBar {
     bar
 }
 
-fn report(o: &SweepOutcome, json: bool, plot: Option<&Path>) -> Result<()> {
+fn report(o: &SweepOutcome, kind: RunKind, json: bool, plot: Option<&Path>) -> Result<()> {
     if let Some(path) = plot {
-        plots(path, o)?;
+        plots(path, o, kind)?;
     }
     if json {
         print!("{}", sweep::results_json(&o.manifest, &o.rows));
     } else {
-        print_table(o);
+        print_table(o, kind);
     }
     let failed: Vec<&CaseRow> = o.failures().collect();
     for r in &failed {
@@ -283,17 +341,20 @@ fn report(o: &SweepOutcome, json: bool, plot: Option<&Path>) -> Result<()> {
     Ok(())
 }
 
-fn print_table(o: &SweepOutcome) {
+/// The console table: the case, its values, the metrics of the scene's kind of run
+/// ([`RunKind::shown`]; every metric is in results.csv), the stop reason.
+fn print_table(o: &SweepOutcome, kind: RunKind) {
     let keys: Vec<&str> = o.manifest.varies.iter().map(|v| v.key.as_str()).collect();
     let widths: Vec<usize> = keys.iter().map(|k| k.len().max(8)).collect();
+    let shown = kind.shown();
     let mut head = format!("{:>6}", "case");
     for (k, w) in keys.iter().zip(&widths) {
         head.push_str(&format!("  {k:>w$}"));
     }
-    head.push_str(&format!(
-        "  {:>12}  {:>12}  {:>12}  stop",
-        "rise m", "sinkage m", "horiz m"
-    ));
+    for m in shown {
+        head.push_str(&format!("  {:>15}", m.heading));
+    }
+    head.push_str("  stop");
     println!("{head}");
     let num = |r: &CaseRow, m: &str| {
         r.metric(m)
@@ -304,13 +365,10 @@ fn print_table(o: &SweepOutcome) {
         for (v, w) in r.values.iter().zip(&widths) {
             line.push_str(&format!("  {v:>w$}"));
         }
-        line.push_str(&format!(
-            "  {:>12}  {:>12}  {:>12}  {}",
-            num(r, "max_body_rise_m"),
-            num(r, "max_sinkage_m"),
-            num(r, "horizontal_displacement_m"),
-            r.metrics.stop_reason
-        ));
+        for m in shown {
+            line.push_str(&format!("  {:>15}", num(r, m.metric)));
+        }
+        line.push_str(&format!("  {}", r.metrics.stop_reason));
         println!("{line}");
     }
 }
@@ -328,19 +386,20 @@ fn metric_path(path: &Path, metric: &str) -> PathBuf {
     path.with_file_name(name)
 }
 
-fn plots(path: &Path, o: &SweepOutcome) -> Result<()> {
+fn plots(path: &Path, o: &SweepOutcome, kind: RunKind) -> Result<()> {
     let varies = &o.manifest.varies;
     let x_key = varies.first().map(|v| v.key.clone()).unwrap_or_default();
     let scene = Path::new(&o.manifest.scene)
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    for (metric, label) in PLOT_METRICS {
+    for shown in kind.shown() {
+        let (metric, label) = (shown.metric, shown.label);
         let series = sweep::plot_series(varies, &o.rows, metric).map_err(lift)?;
         let fig = LinePlot {
             title: format!("{metric} against {x_key} ({scene})"),
             x_label: x_key.clone(),
-            y_label: (*label).to_string(),
+            y_label: label.to_string(),
             x_range: None,
             y_range: None,
             lines: series

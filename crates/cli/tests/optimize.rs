@@ -345,3 +345,34 @@ fn bad_input_exits_2_naming_the_flag() {
         assert!(!e.contains("panicked"), "{e}");
     }
 }
+
+/// The journal is keyed on the scene's content, not its path: the same scene reached as
+/// `./s.toml` resumes every evaluation, an edited zeta (the file changed under the same name)
+/// is refused as another optimisation, naming the scene's content.
+#[test]
+fn journal_is_keyed_on_the_scene_content() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(scene("paper_vertical.toml")).unwrap();
+    std::fs::write(dir.path().join("s.toml"), &text).unwrap();
+    let run = |scene: &str| {
+        let mut a = REDUCED.to_vec();
+        a.extend(["--budget", "12", "--out", "o"]);
+        Command::new(BIN)
+            .current_dir(dir.path())
+            .args(["optimize", scene])
+            .args(&a)
+            .output()
+            .unwrap()
+    };
+    let first = json(&run("s.toml"));
+    let n = first["evaluations"].as_u64().unwrap();
+    let again = json(&run("./s.toml"));
+    assert_eq!(again["resumed"].as_u64().unwrap(), n, "another spelling");
+    let edited = text.replace("zeta = 2.0", "zeta = 4.0");
+    assert_ne!(edited, text);
+    std::fs::write(dir.path().join("s.toml"), &edited).unwrap();
+    let o = run("s.toml");
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("scene's content"), "{e}");
+}

@@ -100,11 +100,12 @@ fn killed_and_resumed_sweep_equals_uninterrupted() {
     let dt = "2e-6";
     sweep_into(&full, dt, &["--jobs", "2"]);
 
+    let log = t.path().join("cut.log");
     let mut child = Command::new(BIN)
         .args(sweep_args(dt))
         .args(["--out", cut.to_str().unwrap(), "--jobs", "1"])
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
+        .stderr(std::fs::File::create(&log).unwrap())
         .spawn()
         .unwrap();
     let cases = cut.join("cases.jsonl");
@@ -129,7 +130,25 @@ fn killed_and_resumed_sweep_equals_uninterrupted() {
     child.wait().unwrap();
     let done = read(&cases).lines().count();
     assert!((2..6).contains(&done), "{done} cases recorded at the kill");
-
+    // An unfinished sweep has no result files: nothing looks complete.
+    for f in ["results.csv", "results.json"] {
+        assert!(!cut.join(f).exists(), "{f} of an unfinished sweep");
+    }
+    // What the sweep printed when it started continues it.
+    let printed = read(&log);
+    let resume = printed
+        .lines()
+        .find_map(|l| l.strip_prefix("if interrupted (Ctrl-C), continue with: "))
+        .unwrap_or_else(|| panic!("no resume command in: {printed}"));
+    assert!(resume.ends_with(" --resume"), "{resume}");
+    let o = Command::new("sh").args(["-c", resume]).output().unwrap();
+    ok(&o);
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains(&format!("{done} of 6 cases already done")),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // Resuming a finished sweep runs nothing and writes the same files.
     sweep_into(&cut, dt, &["--jobs", "2", "--resume"]);
     assert_eq!(
         read(&full.join("results.csv")),
@@ -256,4 +275,230 @@ fn paper_engine_3d_matches_reduced_model_with_paper_law() {
         );
         assert!(c["experiment_mean_m"].as_f64().unwrap() > 0.0);
     }
+}
+
+/// The reduced engine's 3-case sweep, into `out` in `cwd`, with `extra` flags.
+fn reduced(cwd: &Path, scene: &str, extra: &[&str]) -> Output {
+    Command::new(BIN)
+        .current_dir(cwd)
+        .args(["sweep", scene, "--engine", "reduced"])
+        .args(["--vary", "stepper.slope_deg=30,60,90"])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// `--resume` is keyed on the scene's content: the same file as `./edit.toml` resumes; the
+/// file edited under its name (zeta), or another folder's file of the same name, is refused as
+/// a different sweep, so that no results mix two scenes.
+#[test]
+fn resume_is_keyed_on_the_scene_content_not_its_path() {
+    let t = tempfile::tempdir().unwrap();
+    let (a, b) = (t.path().join("a"), t.path().join("b"));
+    std::fs::create_dir_all(&a).unwrap();
+    std::fs::create_dir_all(&b).unwrap();
+    let text = read(&scene());
+    let edited = text.replace("zeta = 2.0", "zeta = 4.0");
+    assert_ne!(edited, text, "the scene sets zeta = 2.0");
+    std::fs::write(a.join("edit.toml"), &text).unwrap();
+    std::fs::write(b.join("edit.toml"), &edited).unwrap();
+    ok(&reduced(&a, "edit.toml", &["--out", "sw"]));
+    let csv = read(&a.join("sw/results.csv"));
+    let o = reduced(&a, "./edit.toml", &["--out", "sw", "--resume"]);
+    ok(&o);
+    assert!(
+        stderr(&o).contains("3 of 3 cases already done"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(read(&a.join("sw/results.csv")), csv);
+    // Another folder's edit.toml, another zeta.
+    let o = reduced(&b, "edit.toml", &["--out", "../a/sw", "--resume"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("different sweep"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("scene's content"), "{}", stderr(&o));
+    // The same file, edited.
+    std::fs::write(a.join("edit.toml"), &edited).unwrap();
+    let o = reduced(&a, "edit.toml", &["--out", "sw", "--resume"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("scene's content"), "{}", stderr(&o));
+    assert_eq!(read(&a.join("sw/results.csv")), csv, "untouched");
+}
+
+/// Without `--out` the directory depends on what makes the sweep different: the README's
+/// gravity sweep with and without `--engine reduced` writes two directories, each named on
+/// stderr; the same sweep again says to add --resume, and --resume finds its directory.
+#[test]
+fn default_directory_depends_on_the_sweep() {
+    let t = tempfile::tempdir().unwrap();
+    let scene = scene();
+    let gravity = |extra: &[&str]| {
+        Command::new(BIN)
+            .current_dir(t.path())
+            .arg("sweep")
+            .arg(&scene)
+            .args(["--vary", "world.gravity_m_per_s2=9.81,3.71,1.62,0.0057"])
+            .args(["--set", "stepper.subdivisions=[4,3]"])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let three_d = gravity(&[]);
+    ok(&three_d);
+    let reduced = gravity(&["--engine", "reduced"]);
+    ok(&reduced);
+    let dirs: Vec<String> = std::fs::read_dir(t.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(dirs.len(), 2, "{dirs:?}");
+    for d in &dirs {
+        assert!(d.starts_with("sweep-paper_vertical-"), "{d}");
+        assert!(t.path().join(d).join("results.csv").is_file());
+        assert!(
+            stderr(&three_d).contains(d.as_str()) || stderr(&reduced).contains(d.as_str()),
+            "{d} is not named"
+        );
+    }
+    let again = gravity(&["--engine", "reduced"]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(
+        stderr(&again).contains("add --resume"),
+        "{}",
+        stderr(&again)
+    );
+    let resumed = gravity(&["--engine", "reduced", "--resume"]);
+    ok(&resumed);
+    assert!(stderr(&resumed).contains("4 of 4 cases already done"));
+}
+
+/// `--jobs 0` is refused by every command that takes it; a huge `--jobs` runs on no more
+/// workers than cores and cases (it once started that many threads).
+#[test]
+fn jobs_zero_is_refused_and_huge_jobs_are_capped() {
+    let t = tempfile::tempdir().unwrap();
+    let s = scene();
+    let s = s.to_str().unwrap();
+    for args in [
+        vec!["sweep", s, "--vary", "medium.zeta=1,2", "--jobs", "0"],
+        vec!["fit", s, "--fit", "medium.zeta=1:3", "--jobs", "0"],
+        vec![
+            "optimize",
+            s,
+            "--param",
+            "medium.zeta=1:3",
+            "--objective",
+            "max_body_rise_m",
+            "--jobs",
+            "0",
+        ],
+        vec!["compare", s, "--stepper", "x.toml", "--jobs", "0"],
+        vec!["paper", "--engine", "3d", "--jobs", "0"],
+    ] {
+        let o = Command::new(BIN)
+            .current_dir(t.path())
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("at least 1"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+    let t0 = Instant::now();
+    let o = reduced(t.path(), s, &["--jobs", "99999999999", "--out", "huge"]);
+    ok(&o);
+    let cores = std::thread::available_parallelism().unwrap().get();
+    let want = format!("3 cases on {} worker", cores.min(3));
+    assert!(
+        stderr(&o).contains(&want),
+        "want `{want}` in {}",
+        stderr(&o)
+    );
+    assert!(t0.elapsed() < Duration::from_secs(60), "{:?}", t0.elapsed());
+}
+
+/// A million-case sweep prints its size and estimate and stops, before loading the cases,
+/// unless given --yes; nothing is written.
+#[test]
+fn a_million_cases_wait_for_yes() {
+    let t = tempfile::tempdir().unwrap();
+    let t0 = Instant::now();
+    let o = Command::new(BIN)
+        .current_dir(t.path())
+        .arg("sweep")
+        .arg(scene())
+        .args(["--vary", "medium.zeta=1:1000:1"])
+        .args(["--vary", "hopper.damping_n_s_per_m=0:0.999:0.001"])
+        .output()
+        .unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("1000000 cases on"), "{e}");
+    assert!(e.contains("--yes"), "{e}");
+    assert!(t0.elapsed() < Duration::from_secs(20), "{:?}", t0.elapsed());
+    assert_eq!(
+        std::fs::read_dir(t.path()).unwrap().count(),
+        0,
+        "nothing written"
+    );
+}
+
+/// The console table shows the metrics of the scene's kind of run: a traverse its distance and
+/// cost of transport, a drag its mean force, a hop its rise.
+#[test]
+fn console_table_shows_the_metrics_of_the_run_kind() {
+    let t = tempfile::tempdir().unwrap();
+    let table = |scene: &str, extra: &[&str]| {
+        let o = Command::new(BIN)
+            .current_dir(t.path())
+            .arg("sweep")
+            .arg(
+                Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join("../../scenes")
+                    .join(scene),
+            )
+            .args(extra)
+            .output()
+            .unwrap();
+        ok(&o);
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let traverse = table(
+        "traverse_flat.toml",
+        &[
+            "--vary",
+            "hopper.launch_tilt_deg=10",
+            "--set",
+            "traverse.hops=1",
+        ],
+    );
+    let head = traverse.lines().next().unwrap();
+    assert!(
+        head.contains("distance m") && head.contains("cost of transp."),
+        "{traverse}"
+    );
+    assert!(!head.contains("rise m"), "{traverse}");
+    let row = traverse.lines().nth(1).unwrap();
+    assert!(
+        !row.contains(" - "),
+        "a traverse has a distance and a cost: {traverse}"
+    );
+    let drag = table("lateral_drag.toml", &["--vary", "medium.zeta=2"]);
+    let head = drag.lines().next().unwrap();
+    assert!(
+        head.contains("drag force N") && !head.contains("rise m"),
+        "{drag}"
+    );
+    let hop = table(
+        "paper_vertical.toml",
+        &["--vary", "medium.zeta=2", "--engine", "reduced"],
+    );
+    assert!(hop.lines().next().unwrap().contains("rise m"), "{hop}");
 }

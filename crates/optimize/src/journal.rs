@@ -23,7 +23,13 @@ pub const MANIFEST_FORMAT: &str = "sandhopper-optimize/1";
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
     pub format: String,
+    /// The scene path as given when the journal started (not compared when both manifests
+    /// carry a digest: the same scene may be reached by another spelling of its path).
     pub scene: String,
+    /// What the scene is (`sandhopper_sweep::digest`: its values and the files it names, with
+    /// the `--set`s applied); absent in a journal written without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene_digest: Option<String>,
     pub sets: Vec<String>,
     /// `KEY=LO:HI`, as parsed.
     pub params: Vec<(String, f64, f64)>,
@@ -63,12 +69,21 @@ impl Journal {
                         line: e.line(),
                         reason: e.to_string(),
                     })?;
-                if &old != manifest {
-                    let a = serde_json::to_value(&old).unwrap_or_default();
-                    let b = serde_json::to_value(manifest).unwrap_or_default();
+                // Keyed on the scene's content where both have it, not on its path's spelling.
+                let keyed = |m: &Manifest| {
+                    let mut m = m.clone();
+                    if old.scene_digest.is_some() && manifest.scene_digest.is_some() {
+                        m.scene = String::new();
+                    }
+                    m
+                };
+                if keyed(&old) != keyed(manifest) {
+                    let a = serde_json::to_value(keyed(&old)).unwrap_or_default();
+                    let b = serde_json::to_value(keyed(manifest)).unwrap_or_default();
                     let fields: Vec<String> = [
                         "format",
                         "scene",
+                        "scene_digest",
                         "sets",
                         "params",
                         "objectives",
@@ -78,7 +93,13 @@ impl Journal {
                     ]
                     .iter()
                     .filter(|f| a.get(**f) != b.get(**f))
-                    .map(|f| f.to_string())
+                    .map(|f| match *f {
+                        "scene_digest" => format!(
+                            "the scene's content (`{}` as the journal started, now `{}`: a value in it, the --set values, or a mesh or heightfield it names)",
+                            old.scene, manifest.scene
+                        ),
+                        other => other.to_string(),
+                    })
                     .collect();
                     return Err(OptimizeError::Resume {
                         dir: dir.to_path_buf(),

@@ -125,6 +125,13 @@ pub fn optimize(
     let manifest = Manifest {
         format: MANIFEST_FORMAT.into(),
         scene: problem.scene_path.display().to_string(),
+        scene_digest: match &opts.out {
+            Some(_) => Some(sandhopper_sweep::digest::scene_file_digest(
+                &problem.scene_path,
+                &problem.sets,
+            )?),
+            None => None,
+        },
         sets: problem.sets.clone(),
         params: problem
             .params

@@ -229,14 +229,15 @@ pub fn evaluate_scene(
     })
 }
 
-/// Evaluate every scene with `engine` on `jobs` threads (0: all cores); the outcomes in the
+/// Evaluate every scene with `engine` on `jobs` threads (0: all cores; never more than the
+/// cores or the cases, [`crate::execute::workers`]); the outcomes in the
 /// order of `cases`, identical for any `jobs`. The error is only the thread pool's.
 pub fn evaluate(
     cases: &[LoadedScene],
     engine: Engine,
     jobs: usize,
 ) -> Result<Vec<Outcome>, SweepError> {
-    let pool = pool(jobs).map_err(|reason| SweepError::Threads { reason })?;
+    let pool = pool(jobs, cases.len()).map_err(|reason| SweepError::Threads { reason })?;
     let mut out: Vec<Option<Outcome>> = vec![None; cases.len()];
     for_each_parallel(
         &pool,

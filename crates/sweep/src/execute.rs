@@ -10,10 +10,25 @@ use crate::error::SweepError;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// A pool of `jobs` worker threads (0: one per core).
-pub(crate) fn pool(jobs: usize) -> Result<rayon::ThreadPool, String> {
+/// The cores of this machine (1 when the system cannot tell).
+pub fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+}
+
+/// The worker threads that run `items` cases when `jobs` are asked for (0: one per core):
+/// never more than the cores nor than the cases, at least 1. More threads than cores only
+/// share the cores (and a huge `--jobs` would start that many threads); more than the cases
+/// would idle.
+pub fn workers(jobs: usize, items: usize) -> usize {
+    let cores = cores();
+    let asked = if jobs == 0 { cores } else { jobs };
+    asked.min(cores).min(items).max(1)
+}
+
+/// A pool of worker threads for `items` cases with `jobs` asked for ([`workers`]).
+pub(crate) fn pool(jobs: usize, items: usize) -> Result<rayon::ThreadPool, String> {
     rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
+        .num_threads(workers(jobs, items))
         .build()
         .map_err(|e| format!("cannot start the worker threads: {e}"))
 }
@@ -76,7 +91,7 @@ mod tests {
     fn every_item_once_with_its_position() {
         let items: Vec<u64> = (0..50).collect();
         for jobs in [1, 2, 3] {
-            let p = pool(jobs).unwrap();
+            let p = pool(jobs, items.len()).unwrap();
             let mut seen = vec![None; items.len()];
             for_each_parallel(
                 &p,
@@ -94,10 +109,24 @@ mod tests {
         }
     }
 
+    /// `--jobs 99999999999` starts no more threads than cores or cases; 0 means the cores.
+    #[test]
+    fn workers_are_capped_at_cores_and_cases() {
+        let c = cores();
+        assert_eq!(workers(99_999_999_999, 3), c.min(3));
+        assert_eq!(workers(10_000, 1_000_000), c);
+        assert_eq!(workers(0, 1_000_000), c);
+        assert_eq!(workers(0, 1), 1);
+        assert_eq!(workers(5, 0), 1);
+        assert_eq!(workers(1, 100), 1);
+        let p = pool(99_999_999_999, 3).unwrap();
+        assert_eq!(p.current_num_threads(), c.min(3));
+    }
+
     #[test]
     fn a_failing_consumer_stops_the_rest() {
         let items: Vec<u64> = (0..1000).collect();
-        let p = pool(1).unwrap();
+        let p = pool(1, items.len()).unwrap();
         let mut n = 0;
         let r = for_each_parallel(
             &p,

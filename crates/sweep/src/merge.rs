@@ -5,7 +5,7 @@ use crate::error::{SweepError, io_err};
 use crate::journal::{
     CASES_FILE, MANIFEST_FILE, read_cases, read_manifest, write_cases_file, write_manifest,
 };
-use crate::metrics::CaseRow;
+use crate::metrics::{CaseRow, RunKind};
 use crate::plan::Manifest;
 use crate::results::write_results;
 use crate::run::SweepOutcome;
@@ -98,8 +98,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome, SweepError> {
     let list: Vec<&CaseRow> = rows.values().map(|(r, _)| r).collect();
     write_cases_file(&out.join(CASES_FILE), &list)?;
     write_results(out, &manifest, &list)?;
+    let rows: Vec<CaseRow> = rows.into_values().map(|(r, _)| r).collect();
     Ok(SweepOutcome {
-        rows: rows.into_values().map(|(r, _)| r).collect(),
+        kind: RunKind::of_rows(&rows),
+        rows,
         resumed: 0,
         ran: 0,
         manifest,

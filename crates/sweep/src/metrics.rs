@@ -143,6 +143,102 @@ impl Metrics {
     }
 }
 
+/// What kind of run a scene is, and so which metrics tell its cases apart: the columns of the
+/// `sweep` console table and the metrics its `--plot` draws (`results.csv` has them all).
+///
+/// | kind | scene | metrics |
+/// |---|---|---|
+/// | [`RunKind::Hop`] | a hopper without `[traverse]` | `max_body_rise_m`, `max_sinkage_m`, `horizontal_displacement_m` |
+/// | [`RunKind::Traverse`] | `[traverse]` | `total_distance_m`, `cost_of_transport`, `max_sinkage_m` |
+/// | [`RunKind::Drag`] | prescribed `[motion]` | `mean_drag_force_n`, `max_sinkage_m` |
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunKind {
+    Hop,
+    Traverse,
+    Drag,
+}
+
+/// A metric shown for a [`RunKind`]: its name, a short column heading, an axis label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shown {
+    pub metric: &'static str,
+    pub heading: &'static str,
+    pub label: &'static str,
+}
+
+impl RunKind {
+    /// The kind of a scene's run.
+    pub fn of_scene(scene: &sandhopper_scene::scene::Scene) -> RunKind {
+        if scene.motion.is_some() {
+            RunKind::Drag
+        } else if scene.traverse.is_some() {
+            RunKind::Traverse
+        } else {
+            RunKind::Hop
+        }
+    }
+
+    /// The kind told by the metrics the rows carry (when no scene is at hand, e.g. merged
+    /// shards): a distance is a traverse's, a drag force a drag's.
+    pub fn of_rows<'a>(rows: impl IntoIterator<Item = &'a CaseRow>) -> RunKind {
+        let mut kind = RunKind::Hop;
+        for r in rows {
+            if r.metrics.total_distance_m.is_some() {
+                return RunKind::Traverse;
+            }
+            if r.metrics.mean_drag_force_n.is_some() {
+                kind = RunKind::Drag;
+            }
+        }
+        kind
+    }
+
+    /// The metrics that matter for this kind, in the order shown.
+    pub fn shown(self) -> &'static [Shown] {
+        const SINKAGE: Shown = Shown {
+            metric: "max_sinkage_m",
+            heading: "sinkage m",
+            label: "maximum stepper sinkage [m]",
+        };
+        match self {
+            RunKind::Hop => &[
+                Shown {
+                    metric: "max_body_rise_m",
+                    heading: "rise m",
+                    label: "maximum body rise [m]",
+                },
+                SINKAGE,
+                Shown {
+                    metric: "horizontal_displacement_m",
+                    heading: "horiz m",
+                    label: "horizontal displacement at apex [m]",
+                },
+            ],
+            RunKind::Traverse => &[
+                Shown {
+                    metric: "total_distance_m",
+                    heading: "distance m",
+                    label: "distance travelled [m]",
+                },
+                Shown {
+                    metric: "cost_of_transport",
+                    heading: "cost of transp.",
+                    label: "cost of transport [-]",
+                },
+                SINKAGE,
+            ],
+            RunKind::Drag => &[
+                Shown {
+                    metric: "mean_drag_force_n",
+                    heading: "drag force N",
+                    label: "mean drag force [N]",
+                },
+                SINKAGE,
+            ],
+        }
+    }
+}
+
 /// Why a case failed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

@@ -92,8 +92,15 @@ pub fn check_key(flag: &'static str, key: &str) -> Result<(), SweepError> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
     pub format: String,
-    /// The scene path as given.
+    /// The scene path as given when the sweep started (kept when it is resumed from another
+    /// spelling of the path: the result files name it).
     pub scene: String,
+    /// What the scene is: [`crate::digest::scene_digest`] of the scene's values and of the
+    /// files its cases name. Two sweeps are of the same scene when their digests agree,
+    /// whatever the path's spelling. Absent in a directory written without it (then the path
+    /// is compared).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene_digest: Option<String>,
     pub varies: Vec<Vary>,
     pub sets: Vec<String>,
     pub shard: Option<Shard>,
@@ -107,11 +114,23 @@ impl Manifest {
     /// How `other` differs from `self`, shard aside (empty: the same sweep).
     pub fn differences(&self, other: &Manifest) -> Vec<String> {
         let mut d = Vec::new();
-        if self.scene != other.scene {
-            d.push(format!(
-                "scene (stored `{}`, now `{}`)",
-                self.scene, other.scene
-            ));
+        match (&self.scene_digest, &other.scene_digest) {
+            (Some(a), Some(b)) => {
+                if a != b {
+                    d.push(format!(
+                        "the scene's content (the scene `{}` as the sweep started, now `{}`: a value in it, or a mesh or heightfield it names, differs; digest stored {a}, now {b})",
+                        self.scene, other.scene
+                    ));
+                }
+            }
+            _ => {
+                if self.scene != other.scene {
+                    d.push(format!(
+                        "scene (stored `{}`, now `{}`)",
+                        self.scene, other.scene
+                    ));
+                }
+            }
         }
         let vary_text = |v: &[Vary]| {
             v.iter()
@@ -169,6 +188,15 @@ pub struct SweepPlan {
     pub shard: Option<Shard>,
     /// What evaluates the cases (the 3-D sandbox unless [`SweepPlan::with_engine`]).
     pub engine: Engine,
+}
+
+/// Every case of a plan loaded and checked ([`SweepPlan::load_all`]).
+#[derive(Debug, Clone)]
+pub struct LoadedCases {
+    /// The cases of the plan's shard, in case order.
+    pub cases: Vec<PreparedCase>,
+    /// [`crate::digest::scene_digest`] of the scene and of the files every case names.
+    pub digest: String,
 }
 
 /// A case ready to run.
@@ -274,23 +302,42 @@ impl SweepPlan {
     /// Load and validate the scene of **every** case (all shards, so that a bad value fails
     /// before anything runs); keep those of this shard.
     pub fn load_cases(&self) -> Result<Vec<PreparedCase>, SweepError> {
-        let text = std::fs::read_to_string(&self.scene).map_err(|e| SweepError::Case {
+        Ok(self.load_all()?.cases)
+    }
+
+    fn scene_text(&self) -> Result<String, SweepError> {
+        std::fs::read_to_string(&self.scene).map_err(|e| SweepError::Case {
             index: 0,
             assignment: "the scene".into(),
             error: Box::new(SimError::from(SceneError::SceneRead {
                 path: self.scene.clone(),
                 reason: e.to_string(),
             })),
-        })?;
+        })
+    }
+
+    fn parse_case(&self, text: &str, index: usize) -> Result<LoadedScene, SweepError> {
+        scene::parse(text, &self.scene, &self.overrides(index)).map_err(|error| SweepError::Case {
+            index,
+            assignment: self.assignments(index).join(" "),
+            error: Box::new(SimError::from(error)),
+        })
+    }
+
+    /// The scene of case `index` alone (e.g. for an estimate before every case is loaded).
+    pub fn load_case(&self, index: usize) -> Result<LoadedScene, SweepError> {
+        self.parse_case(&self.scene_text()?, index)
+    }
+
+    /// As [`SweepPlan::load_cases`], with the digest of the scene and of the files every case
+    /// (of every shard) names.
+    pub fn load_all(&self) -> Result<LoadedCases, SweepError> {
+        let text = self.scene_text()?;
         let mut out = Vec::new();
+        let mut files = std::collections::BTreeSet::new();
         for index in 0..self.total_cases() {
-            let ls = scene::parse(&text, &self.scene, &self.overrides(index)).map_err(|error| {
-                SweepError::Case {
-                    index,
-                    assignment: self.assignments(index).join(" "),
-                    error: Box::new(SimError::from(error)),
-                }
-            })?;
+            let ls = self.parse_case(&text, index)?;
+            files.extend(crate::digest::named_files(&ls));
             if self.shard.is_none_or(|s| s.contains(index)) {
                 out.push(PreparedCase {
                     index,
@@ -299,13 +346,52 @@ impl SweepPlan {
                 });
             }
         }
-        Ok(out)
+        let digest = crate::digest::digest_of_files(&self.scene, &text, files);
+        Ok(LoadedCases { cases: out, digest })
     }
 
+    /// The directory a sweep writes to without `--out`: `sweep-<scene stem>-<8 hex digits>`
+    /// (and `-shard<I>of<N>`), the digits a hash of what makes the sweep what it is (the
+    /// scene's `digest`, `--vary`, `--set`, the engine), so that another sweep of the same
+    /// scene gets its own directory and the same sweep (resumed) finds its own.
+    pub fn default_out_dir(&self, digest: &str) -> PathBuf {
+        let stem = self
+            .scene
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scene".into());
+        let mut h = crate::digest::Fnv128::default();
+        h.field(digest.as_bytes());
+        for v in &self.varies {
+            h.field(v.key.as_bytes());
+            for x in &v.values {
+                h.field(x.as_bytes());
+            }
+        }
+        h.field(b"sets");
+        for s in &self.sets {
+            h.field(s.as_bytes());
+        }
+        h.field(self.engine.to_string().as_bytes());
+        let hex = h.hex();
+        let mut name = format!("sweep-{stem}-{}", &hex[..8]);
+        if let Some(s) = self.shard {
+            name.push_str(&format!("-shard{}of{}", s.index, s.count));
+        }
+        PathBuf::from(name)
+    }
+
+    /// The manifest without a scene digest.
     pub fn manifest(&self) -> Manifest {
+        self.manifest_with(None)
+    }
+
+    /// The manifest with the scene's digest ([`LoadedCases::digest`]).
+    pub fn manifest_with(&self, scene_digest: Option<String>) -> Manifest {
         Manifest {
             format: MANIFEST_FORMAT.into(),
             scene: self.scene.display().to_string(),
+            scene_digest,
             varies: self.varies.clone(),
             sets: self.sets.clone(),
             shard: self.shard,
