@@ -162,9 +162,13 @@ impl Sweep {
                 let same = old.differences(&manifest).is_empty() && old.shard == manifest.shard;
                 return Err(SweepError::Resume {
                     dir: dir.clone(),
-                    reason: if same {
+                    reason: if same && dir.join(RESULTS_CSV).exists() {
                         format!(
-                            "already holds this sweep ({MANIFEST_FILE}); add --resume to finish it (finished cases are not run again), or choose another --out"
+                            "already holds this sweep, finished ({RESULTS_CSV}); add --resume to print its results again (nothing is run), or choose another --out"
+                        )
+                    } else if same {
+                        format!(
+                            "already holds this sweep, unfinished ({MANIFEST_FILE}); add --resume to finish it (finished cases are not run again), or choose another --out"
                         )
                     } else {
                         format!(
