@@ -13,7 +13,8 @@
 #   * the viewer, whose version must match the SDK (0.36.x):
 #       pip install rerun-sdk==0.36.*        # provides the `rerun` binary
 #       rerun analytics disable              # optional: no usage data
-#   * a Vulkan driver; on a machine without a GPU, Mesa's software one (llvmpipe):
+#   * a Vulkan driver; on a machine without a GPU, Mesa's software one (lavapipe, Debian's
+#     package mesa-vulkan-drivers; without it the viewer panics "Failed to get render context"):
 #       apt-get update && apt-get install -y mesa-vulkan-drivers
 #     (the viewer warns "Software rasterizer detected"; that is expected and harmless here).
 # Also handy: `rerun rrd verify FILE.rrd` checks that a recording loads.
@@ -78,12 +79,29 @@ fi
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$work}
 export XDG_DATA_HOME=$work/data XDG_CONFIG_HOME=$work/config XDG_CACHE_HOME=$work/cache
 mkdir -p "$XDG_DATA_HOME" "$XDG_CONFIG_HOME" "$XDG_CACHE_HOME"
-if [[ -n $step ]] && ! rerun rrd print "$input" 2>/dev/null | grep -q "Blueprint"; then
-    echo "error: the part of $rrd before step $step lost the recording's layout (blueprint)" >&2
-    exit 1
+# The listing goes to a file, not into `grep -q`: grep would stop reading at the first match and
+# `rerun` die of the broken pipe (exit 102), which `pipefail` turns into a failure.
+if [[ -n $step ]]; then
+    if ! rerun rrd print "$input" >"$work/print.txt" 2>"$work/print.log"; then
+        echo "error: \`rerun rrd print\` could not read the part of $rrd before step $step; its log:" >&2
+        cat "$work/print.log" >&2
+        exit 1
+    fi
+    if ! grep -q "Blueprint" "$work/print.txt"; then
+        echo "error: the part of $rrd before step $step lost the recording's layout (blueprint)" >&2
+        exit 1
+    fi
 fi
 # `--port auto`: a viewer already listening on the default port must not take the file instead.
 if ! rerun --headless --port auto "$input" --screenshot-to "$out" --window-size "$size" >"$work/viewer.log" 2>&1; then
+    if grep -q "Failed to get render context" "$work/viewer.log"; then
+        # No Vulkan driver: wgpu found no adapter it can render with.
+        echo "error: the viewer found no Vulkan driver (\"Failed to get render context\")." >&2
+        echo "       On a machine without a GPU, install Mesa's software Vulkan driver (lavapipe):" >&2
+        echo "           apt-get update && apt-get install -y mesa-vulkan-drivers" >&2
+        echo "       (Debian/Ubuntu; it puts lvp_icd.*.json in /usr/share/vulkan/icd.d)." >&2
+        exit 1
+    fi
     echo "error: the viewer failed; its log:" >&2
     cat "$work/viewer.log" >&2
     exit 1

@@ -10,10 +10,12 @@ use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct AlphaArgs {
-    /// Attack angle beta, degrees (plate against the horizontal). Any value.
+    /// Attack angle beta, degrees (plate against the horizontal). Any finite value, reduced
+    /// by whole turns exactly.
     #[arg(long, allow_negative_numbers = true, required_unless_present = "map")]
     pub beta_deg: Option<f64>,
     /// Intrusion angle gamma, degrees (velocity against the horizontal, +90 = straight down).
+    /// Any finite value, reduced by whole turns exactly.
     #[arg(long, allow_negative_numbers = true, required_unless_present = "map")]
     pub gamma_deg: Option<f64>,
     /// Coefficient set: generic, lp-poppy or cp-poppy.
@@ -67,8 +69,12 @@ pub fn run(a: &AlphaArgs) -> Result<()> {
         eprintln!("wrote {}", path.display());
     }
     if let (Some(b), Some(g)) = (a.beta_deg, a.gamma_deg) {
-        if !b.is_finite() || !g.is_finite() {
-            return Err(input("--beta-deg and --gamma-deg must be finite numbers"));
+        for (flag, v) in [("--beta-deg", b), ("--gamma-deg", g)] {
+            if !v.is_finite() {
+                return Err(input(format!(
+                    "{flag} {v}: allowed: a finite number of degrees (of any size: it is reduced by whole turns exactly)"
+                )));
+            }
         }
         let al = c.alpha_deg(b, g);
         if a.json {

@@ -22,7 +22,23 @@ pub struct Alpha {
     pub z: f64,
 }
 
-/// Wrap an angle to `(-pi, pi]`.
+/// Wrap an angle in degrees to `(-180, 180]`, exactly: the floating-point remainder by 360
+/// (an integer, so exactly representable) has no rounding error, and the shift by 360 that
+/// follows is exact too (Sterbenz), whatever the size of the angle. Not finite: NaN.
+pub fn wrap_180_deg(a_deg: f64) -> f64 {
+    let w = a_deg % 360.0; // (-360, 360), exact
+    if w > 180.0 {
+        w - 360.0
+    } else if w <= -180.0 {
+        w + 360.0
+    } else {
+        w
+    }
+}
+
+/// Wrap an angle to `(-pi, pi]`. The remainder by the `f64` nearest `2 pi` is off by about
+/// `2.4e-16` rad per turn, so beyond about 1e6 rad the wrapped angle carries that error
+/// (1e-10 rad); angles in degrees are better wrapped exactly with [`wrap_180_deg`].
 pub fn wrap_pi(a: f64) -> f64 {
     let two_pi = 2.0 * PI;
     let mut w = a % two_pi; // (-2pi, 2pi)
@@ -89,9 +105,15 @@ impl Coefficients {
         }
     }
 
-    /// `alpha` with the angles in degrees (the command line's unit).
+    /// `alpha` with the angles in degrees (the command line's unit), for any finite value:
+    /// each angle is first reduced to `(-180, 180]` deg exactly ([`wrap_180_deg`]), so a
+    /// huge angle gives the same numbers as its remainder (converting it to radians first
+    /// would keep none of its digits below a turn).
     pub fn alpha_deg(&self, beta_deg: f64, gamma_deg: f64) -> Alpha {
-        self.alpha(beta_deg.to_radians(), gamma_deg.to_radians())
+        self.alpha(
+            wrap_180_deg(beta_deg).to_radians(),
+            wrap_180_deg(gamma_deg).to_radians(),
+        )
     }
 }
 
@@ -134,6 +156,40 @@ mod tests {
             let a1 = c.alpha(b + PI, g);
             assert!(close(a0.x, a1.x, 1e-12) && close(a0.z, a1.z, 1e-12));
         }
+    }
+
+    /// Angles in degrees reduce exactly: `30 + 360 k` deg (exact in `f64` for `k = 2^40`) is
+    /// 30 deg, and `1e300` deg is its remainder by 360 computed in integers (`1e300` is
+    /// `m 2^e` with `e` >= 3, so the remainder by `360 = 8 x 45` is `(m 2^e mod 45)` times
+    /// the factor that makes it `0 mod 8`, found by the Chinese remainder theorem).
+    #[test]
+    fn huge_angles_in_degrees_reduce_exactly() {
+        let c = Coefficients::GENERIC;
+        let k = 2f64.powi(40);
+        for (b, g) in [(30.0, 60.0), (-75.0, 135.0), (10.0, -170.0)] {
+            let far = c.alpha_deg(b + 360.0 * k, g - 360.0 * k);
+            let near = c.alpha_deg(b, g);
+            assert_eq!(far, near, "beta {b}, gamma {g}");
+        }
+        // 1e300 = m 2^e exactly; its residue mod 360 by integer arithmetic.
+        let x = 1e300f64;
+        let bits = x.to_bits();
+        let m = (bits & ((1u64 << 52) - 1)) | (1u64 << 52);
+        let e = ((bits >> 52) & 0x7ff) as i64 - 1075;
+        assert!(e >= 3);
+        let mut pow = 1u64; // 2^e mod 45
+        for _ in 0..e {
+            pow = pow * 2 % 45;
+        }
+        let r45 = m % 45 * pow % 45;
+        // r = 0 mod 8 and r = r45 mod 45, 0 <= r < 360.
+        let r = (0..360u64).find(|r| r % 8 == 0 && r % 45 == r45).unwrap_or(0) as f64;
+        let r = if r > 180.0 { r - 360.0 } else { r };
+        assert_eq!(wrap_180_deg(x), r);
+        assert_eq!(c.alpha_deg(x, x), c.alpha_deg(r, r));
+        assert_eq!(wrap_180_deg(-180.0), 180.0);
+        assert_eq!(wrap_180_deg(540.0), 180.0);
+        assert!(wrap_180_deg(f64::INFINITY).is_nan());
     }
 
     /// The extension is continuous across the edges of the fitted square at gamma = +-pi/2.

@@ -312,3 +312,151 @@ fn given_mass_properties_turn_with_the_body() {
         [[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 3.0]]
     );
 }
+
+// ----- duplicate triangles and the size of the messages ----------------------------------------
+
+/// The sand force on a mesh translating straight down at 0.01 m/s with its lowest vertex
+/// `depth_m` below a flat surface: the per-facet kernel, quasi-static law `rft` (generic
+/// coefficients, `zeta = 2`).
+fn force_going_down(m: &ImportedMesh, depth_m: f64) -> [f64; 3] {
+    use sandhopper_rft::CoefficientSet;
+    use sandhopper_rft::kernel::{BodyMotion, FacetMesh, KernelScratch, Terrain, integrate};
+    use sandhopper_rft::law::li2013::Li2013;
+    let law = Li2013::new(CoefficientSet::Generic.coefficients(), 2.0);
+    let lowest = m
+        .mesh
+        .vertices
+        .iter()
+        .map(|v| v[2])
+        .fold(f64::INFINITY, f64::min);
+    let motion = BodyMotion {
+        rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        translation_m: [0.0, 0.0, -depth_m - lowest],
+        reference_point_m: [0.0; 3],
+        linear_velocity_m_per_s: [0.0, 0.0, -0.01],
+        angular_velocity_rad_per_s: [0.0; 3],
+    };
+    let w = integrate(
+        &law,
+        &FacetMesh::from_trimesh(&m.mesh),
+        &motion,
+        &Terrain::flat(0.0),
+        &mut KernelScratch::default(),
+        None,
+    );
+    w.force_n
+}
+
+/// The right tetrahedron of legs `l` at the origin, outward: its only face that leads going
+/// straight down is the horizontal one (`z = 0`, area `l^2 / 2`).
+fn tetrahedron(l: f64) -> Vec<Tri> {
+    let (o, x, y, z) = ([0.0; 3], [l, 0.0, 0.0], [0.0, l, 0.0], [0.0, 0.0, l]);
+    vec![[o, y, x], [o, x, z], [o, z, y], [x, y, z]]
+}
+
+/// Every triangle listed twice (the copies with their corners rotated, so wound the same way) is
+/// the same body: the copies are merged with one warning giving their count, and the sand
+/// force is that on the tetrahedron once. Closed form: going straight down only the horizontal
+/// face `l^2 / 2` at depth `d` leads, with `alpha_z(0, 90 deg) = 1 N/cm^3` (generic), so
+/// `F_z = zeta 1e6 d l^2 / 2` = 2e6 x 0.025 x 0.00125 = 62.5 N for `l` = 5 cm, `d` = 2.5 cm.
+#[test]
+fn a_doubled_tetrahedron_feels_the_force_of_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let (l, d) = (0.05, 0.025);
+    let once = tetrahedron(l);
+    let mut twice = once.clone();
+    twice.extend(once.iter().map(|t| [t[1], t[2], t[0]]));
+    let p1 = write_file(dir.path(), "tetra.stl", ascii_stl(&once).as_bytes());
+    let p2 = write_file(dir.path(), "tetra_twice.stl", ascii_stl(&twice).as_bytes());
+    let m1 = load_mesh(&p1, &lenient()).unwrap();
+    let m2 = load_mesh(&p2, &lenient()).unwrap();
+    let closed_form = 2.0e6 * d * l * l / 2.0;
+    let f1 = force_going_down(&m1, d);
+    assert!(close(f1[2], closed_form, 1e-9), "{f1:?} against {closed_form}");
+    let f2 = force_going_down(&m2, d);
+    assert_eq!(f2, f1, "the doubled mesh feels {f2:?}, the single one {f1:?}");
+    assert_eq!((m2.facet_count, m2.vertex_count), (4, 4));
+    assert_eq!(m2.mesh, m1.mesh);
+    assert!((solid_volume(&m2) - l * l * l / 6.0).abs() < 1e-15);
+    assert_eq!(m2.warnings.len(), 1, "{:?}", m2.warnings);
+    let w = &m2.warnings[0];
+    assert!(
+        w.contains("merged 4 duplicate triangle(s)")
+            && w.contains("triangle 4 (line 30) repeats triangle 0 (line 2)"),
+        "{w}"
+    );
+    // The strict import refuses the copies, naming them.
+    let (e, msg) = load_err(&p2, &strict());
+    assert!(
+        matches!(e, MeshError::DuplicateTriangles { count: 4, .. }),
+        "{e:?}"
+    );
+    assert!(msg.contains("triangle 5 (line 37) repeats triangle 1"), "{msg}");
+}
+
+/// A triangle and its copy wound the other way: a sheet of zero thickness, both kept, each
+/// side facing out. Going straight down only the side facing down leads: the force is that on
+/// one horizontal plate, `zeta 1e6 d A` (area `A = l^2 / 2`).
+#[test]
+fn a_triangle_and_its_reverse_are_a_two_sided_sheet() {
+    let dir = tempfile::tempdir().unwrap();
+    let (l, d) = (0.05, 0.025);
+    let down: Tri = [[0.0; 3], [0.0, l, 0.0], [l, 0.0, 0.0]];
+    let p = write_file(
+        dir.path(),
+        "sheet.stl",
+        ascii_stl(&[down, flipped(down)]).as_bytes(),
+    );
+    let m = load_mesh(&p, &lenient()).unwrap();
+    assert_eq!(m.facet_count, 2);
+    let w = m.warnings.join("\n");
+    assert!(
+        w.contains("1 triangle(s) lie on the three vertices of an earlier triangle wound the other way")
+            && w.contains("triangle 1 (line 9) reverses triangle 0 (line 2)")
+            && w.contains("zero thickness"),
+        "{w}"
+    );
+    let f = force_going_down(&m, d);
+    assert!(close(f[2], 2.0e6 * d * l * l / 2.0, 1e-9), "{f:?}");
+}
+
+/// A fan of `n` triangles on one edge, each listed twice: one warning line per finding, with
+/// counts and a few examples, never the list of every triangle (which would be megabytes).
+#[test]
+fn mesh_messages_stay_short_for_a_large_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let n = 200_000usize;
+    let mut obj = String::from("v 0 0 0\nv 1 0 0\n");
+    for k in 0..n {
+        let a = std::f64::consts::PI * (k as f64 + 0.5) / n as f64;
+        obj.push_str(&format!("v 0.5 {:?} {:?}\n", a.cos(), a.sin()));
+    }
+    let faces: String = (0..n).map(|k| format!("f 1 2 {}\n", k + 3)).collect();
+    let p = write_file(dir.path(), "fan.obj", obj.clone().as_bytes());
+    std::fs::write(&p, format!("{obj}{faces}")).unwrap();
+    let doubled = write_file(
+        dir.path(),
+        "fan_twice.obj",
+        format!("{obj}{faces}{faces}").as_bytes(),
+    );
+    for path in [&p, &doubled] {
+        let m = load_mesh(path, &lenient()).unwrap();
+        assert_eq!(m.facet_count, n);
+        let w = m.warnings.join("\n");
+        assert!(w.contains(&format!("used by {n} triangles, among them [0, 1, 2]")), "{w}");
+        for line in &m.warnings {
+            assert!(!line.contains('\n') && line.len() < 1000, "{} bytes", line.len());
+        }
+        assert!(m.warnings.len() <= 4, "{:?}", m.warnings);
+        let (_, msg) = load_err(path, &strict());
+        assert!(!msg.contains('\n') && msg.len() < 1000, "{} bytes: {msg:.300}", msg.len());
+    }
+    let m = load_mesh(&doubled, &lenient()).unwrap();
+    assert!(
+        m.warnings
+            .iter()
+            .any(|w| w.contains(&format!("merged {n} duplicate triangle(s)"))),
+        "{:?}",
+        m.warnings
+    );
+}

@@ -36,29 +36,15 @@ pub(crate) fn entity_name(name: &str, k: usize) -> String {
     }
 }
 
-/// The layout a viewer shows unless the user changed it: the 3-D world on the left, the four
-/// groups of `plots/` on the right, `sim_time` selected.
+/// The layout a stream carries from its opening, until its first recorder sends the run's own
+/// ([`crate::layout`]): the 3-D world on the left, the four groups of `plots/` every run has on
+/// the right, `sim_time` selected.
 pub(crate) fn default_blueprint() -> Blueprint {
-    let plots = Vertical::new([
-        TimeSeriesView::new("body height (m)")
-            .with_origin(PLOT_HEIGHT)
-            .into(),
-        TimeSeriesView::new("stepper depth, spring deflection (m)")
-            .with_origin(PLOT_STEPPER)
-            .into(),
-        TimeSeriesView::new("sand force on the stepper (N)")
-            .with_origin(PLOT_FORCE)
-            .into(),
-        TimeSeriesView::new("energy (J)")
-            .with_origin(PLOT_ENERGY)
-            .into(),
-        TimeSeriesView::new("mount force (N), with output.foot_loads")
-            .with_origin(PLOT_MOUNT_FORCE)
-            .into(),
-        TimeSeriesView::new("mount moment (N m), with output.foot_loads")
-            .with_origin(PLOT_MOUNT_MOMENT)
-            .into(),
-    ]);
+    let plots = Vertical::new(
+        crate::layout::PANELS[..4]
+            .iter()
+            .map(|p| TimeSeriesView::new(p.title).with_origin(p.group).into()),
+    );
     let root = Horizontal::new([
         Spatial3DView::new("world").with_origin("/world").into(),
         plots.into(),

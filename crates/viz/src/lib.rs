@@ -46,21 +46,29 @@
 //! | `W/stepper/foot_loads` | `Mesh3D` | static, at the end (`output.foot_loads`) | the stepper's facets coloured by their normal impulse (`recorder/foot_loads.rs`) |
 //! | `plots/mount_n/<prefix>/{x,y,z,magnitude}`, `plots/mount_n_m/<prefix>/...` | `Scalars` | every step, at the end (`output.foot_loads`) | the mount's force (N) and moment (N m) |
 //!
-//! Every `plots/` entity also has a static `SeriesLines` naming its series (prefixed by the
-//! entity prefix). Streams opened here carry a default blueprint: the 3-D view of `world`
-//! beside one time-series view per `plots/` group, with `sim_time` selected.
+//! Every `plots/` entity also has a static `SeriesLines` naming its series (the case is named
+//! by its tab, not in its series' names).
+//!
+//! # Layout
+//!
+//! Each recorder adds its run to the recording's layout (blueprint) when it begins: the 3-D view
+//! of `world` beside one time-series view per `plots/` group, `sim_time` selected; the mount
+//! force and moment panels appear only once a run logged them (`output.foot_loads`). Legends sit
+//! in the corner a hop leaves empty, and a panel of one series has none. Cases under entity
+//! prefixes (a sweep) get one tab each, showing only that case. Details in `layout.rs`.
 //!
 //! # Sweeps
 //!
 //! Open one [`RrdStream`] and make a recorder per case with [`RrdStream::recorder`] (or
 //! [`RerunRecorder::new_with_stream`] on any `rerun::RecordingStream`), each with its own
-//! `entity_prefix` such as `cases/slope_45` and, to see them side by side, an
-//! `origin_offset_m`. Each case's timelines start at its own t = 0, so the cases play together.
+//! `entity_prefix` such as `cases/slope_45`; the layout shows each case in its own tab. Each
+//! case's timelines start at its own t = 0, so the cases play together.
 //! The time is set per thread (Rerun's time is thread-local), so cases may run in parallel.
 
 mod entities;
 mod error;
 mod geometry;
+mod layout;
 mod recorder;
 mod stream;
 mod style;

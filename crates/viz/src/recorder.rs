@@ -117,8 +117,6 @@ pub struct RerunRecorder {
     world: EntityPath,
     /// Prefix parts (empty without a prefix).
     prefix: Vec<EntityPathPart>,
-    /// Series-name prefix (`"<prefix> "` or empty).
-    label: String,
     surface_z_m: f64,
     /// The terrain to draw instead of the flat surface (a hillside or a heightfield).
     terrain: Option<TerrainMesh>,
@@ -165,13 +163,6 @@ impl RerunRecorder {
                     .collect()
             })
             .unwrap_or_default();
-        let label = opts
-            .entity_prefix
-            .as_deref()
-            .map(|p| p.trim_matches('/'))
-            .filter(|p| !p.is_empty())
-            .map(|p| format!("{p} "))
-            .unwrap_or_default();
         let mut world = vec![EntityPathPart::from("world")];
         world.extend(prefix.iter().cloned());
         RerunRecorder {
@@ -180,7 +171,6 @@ impl RerunRecorder {
             opts,
             world: EntityPath::new(world),
             prefix,
-            label,
             surface_z_m: 0.0,
             terrain: None,
             terrain_changes: false,
@@ -242,6 +232,19 @@ impl RerunRecorder {
         self.keep(path, r);
     }
 
+    /// Add this recorder's case (its prefix) to the recording's layout, with its mount panels
+    /// if `foot_loads` ([`crate::layout::show`]).
+    pub(crate) fn show_layout(&mut self, foot_loads: bool) {
+        let prefix = self
+            .prefix
+            .iter()
+            .map(|p| p.escaped_string())
+            .collect::<Vec<_>>()
+            .join("/");
+        let r = crate::layout::show(&self.rec, &prefix, foot_loads);
+        self.keep(&EntityPath::from("blueprint"), r);
+    }
+
     fn world_path(&self, parts: &[&str]) -> EntityPath {
         let mut v = self.world.to_vec();
         v.extend(parts.iter().map(|p| EntityPathPart::from(*p)));
@@ -279,7 +282,7 @@ impl RerunRecorder {
     fn log_series_styles(&mut self) {
         for (group, leaf, name) in self.series() {
             let path = self.plot_path(group, leaf);
-            let style = SeriesLines::new().with_names([format!("{}{name}", self.label)]);
+            let style = SeriesLines::new().with_names([name]);
             self.log_static(&path, &style);
         }
         self.series_logged = true;
@@ -506,6 +509,7 @@ impl Recorder for RerunRecorder {
             self.bodies.push(state);
         }
         self.log_series_styles();
+        self.show_layout(false);
     }
 
     fn snapshot(&mut self, frame: &Snapshot<'_>) {

@@ -99,13 +99,25 @@ pub enum MeshError {
         triangle: usize,
     },
     /// Edges used by more than two triangles.
-    #[error("`{}` is not manifold: {edges} edge(s) shared by more than two triangles, e.g. the edge between vertex {} {} and vertex {} {} used by triangles {:?}", .path.display(), .edge[0], fmt_point(.edge_coordinates_m[0]), .edge[1], fmt_point(.edge_coordinates_m[1]), .triangles)]
+    #[error("`{}` is not manifold: {edges} edge(s) shared by more than two triangles, e.g. the edge between vertex {} {} and vertex {} {} used by {}", .path.display(), .edge[0], fmt_point(.edge_coordinates_m[0]), .edge[1], fmt_point(.edge_coordinates_m[1]), fmt_triangles(.triangles, *.uses))]
     NonManifold {
         path: PathBuf,
         edges: usize,
         edge: [u32; 2],
         edge_coordinates_m: [[f64; 3]; 2],
+        /// The first few triangles that use the edge.
         triangles: Vec<usize>,
+        /// How many triangles use it.
+        uses: usize,
+    },
+    /// A triangle repeats an earlier one (the same three vertices, wound the same way):
+    /// refused with `require_closed` (else merged with a warning).
+    #[error("`{}` has {count} duplicate triangle(s) (the same three vertices as an earlier triangle, wound the same way), e.g. {}", .path.display(), fmt_pairs(.examples, "repeats"))]
+    DuplicateTriangles {
+        path: PathBuf,
+        count: usize,
+        /// The first few (copy, the earlier triangle it repeats), as `triangle 7 (line 44)`.
+        examples: Vec<(String, String)>,
     },
     /// Neighbouring triangles traverse their shared edge in the same direction.
     #[error("`{}` has inconsistent winding: {edges} edge(s) traversed in the same direction by both of their triangles, e.g. vertex {} {} -> vertex {} {} in triangles {} and {}; set fix_winding = true to re-orient them", .path.display(), .edge[0], fmt_point(.edge_coordinates_m[0]), .edge[1], fmt_point(.edge_coordinates_m[1]), .triangles[0], .triangles[1])]
@@ -211,4 +223,22 @@ pub(super) fn fmt_num(x: f64) -> String {
 
 pub(super) fn fmt_point(p: [f64; 3]) -> String {
     format!("({}, {}, {})", fmt_num(p[0]), fmt_num(p[1]), fmt_num(p[2]))
+}
+
+/// `triangles [3, 8, 9]` or `12 triangles, among them [3, 8, 9]`.
+pub(super) fn fmt_triangles(shown: &[usize], total: usize) -> String {
+    if shown.len() >= total {
+        format!("triangles {shown:?}")
+    } else {
+        format!("{total} triangles, among them {shown:?}")
+    }
+}
+
+/// `triangle 7 repeats triangle 2; triangle 9 repeats triangle 4`.
+pub(super) fn fmt_pairs(pairs: &[(String, String)], verb: &str) -> String {
+    pairs
+        .iter()
+        .map(|(a, b)| format!("{a} {verb} {b}"))
+        .collect::<Vec<_>>()
+        .join("; ")
 }

@@ -19,6 +19,7 @@
 //! | scale | coordinates times [`MeshImportOptions::scale`] | [`MeshError::InvalidScale`], [`MeshError::NonFiniteVertex`] |
 //! | weld | vertices closer than `1e-9` x bounding-box diagonal merge (STL has no shared vertices) | - |
 //! | facets | zero area, a repeated vertex or area below `1e-12` x diagonal^2: dropped (a warning); a sliver still joins its neighbours for the winding | [`MeshError::Degenerate`] when every triangle is |
+//! | duplicates | a triangle on the three vertices of an earlier one (any order): wound the same way it is the same facet again, merged (a warning with the count), else the sand would push on it twice; wound the other way the pair is a sheet of zero thickness, both kept (a warning): each side faces the sand, the leading one feels it | [`MeshError::DuplicateTriangles`] with `require_closed` |
 //! | edges | boundary (one triangle) and non-manifold (more than two) edges: a warning each | - |
 //! | winding | neighbours across a manifold edge traverse it in opposite directions (minority flipped, a note); each component that is closed on its own is made to enclose positive volume; an open one keeps the file's winding | [`MeshError::NonOrientable`] (a Moebius-like surface) |
 //! | solid | the whole is balanced (closed and oriented) with volume > 0: [`ImportedMesh::enclosure`] | - |
@@ -27,8 +28,11 @@
 //! With [`MeshImportOptions::fix_winding`] off, inconsistent or inward winding is refused
 //! ([`MeshError::InconsistentWinding`], [`MeshError::InwardFacing`]); with
 //! [`MeshImportOptions::require_closed`] on, what a closed manifold solid would not have is
-//! refused ([`MeshError::Degenerate`], [`MeshError::NonManifold`], [`MeshError::OpenMesh`],
-//! [`MeshError::ZeroVolume`]).
+//! refused ([`MeshError::Degenerate`], [`MeshError::DuplicateTriangles`],
+//! [`MeshError::NonManifold`], [`MeshError::OpenMesh`], [`MeshError::ZeroVolume`]).
+//!
+//! Every warning and error is one line: counts, and at most three example triangles or one
+//! example edge, however large the mesh.
 //!
 //! Vertex and triangle indices in messages are 0-based and refer to the welded mesh (triangles
 //! keep their file order; OBJ polygons count one triangle per fan triangle); line numbers are
@@ -82,11 +86,13 @@ use std::path::Path;
 
 use sandhopper_rft::mesh::TriMesh;
 
-use error::{fmt_num, fmt_point};
+use error::{fmt_num, fmt_pairs, fmt_point, fmt_triangles};
 use mass::signed_volume;
 use obj::parse_obj;
 use stl::parse_stl;
-use topology::{balanced, check_degenerate, edge_use, find_degenerate, orient, weld};
+use topology::{
+    balanced, check_degenerate, edge_use, find_degenerate, find_duplicates, orient, weld,
+};
 use vec::{bbox, norm, sub};
 
 /// Vertices closer than this times the bounding-box diagonal are merged.
@@ -111,8 +117,9 @@ pub struct MeshImportOptions {
     /// that face inward (with a note); when `false` such a file is refused.
     pub fix_winding: bool,
     /// Refuse what the per-facet kernel can use but a closed manifold solid would not have
-    /// (degenerate triangles, boundary and non-manifold edges, closed surfaces enclosing no
-    /// volume); when `false` (the default) they are accepted with a warning.
+    /// (degenerate and duplicate triangles, boundary and non-manifold edges, closed surfaces
+    /// enclosing no volume); when `false` (the default) they are accepted with a warning
+    /// (duplicates wound the same way merged).
     pub require_closed: bool,
 }
 
@@ -153,7 +160,8 @@ pub struct ImportedMesh {
     /// What the import changed (re-oriented triangles, merged or dropped vertices).
     pub notes: Vec<String>,
     /// Things that look wrong but were accepted (implausible size, trailing bytes, dropped
-    /// degenerate triangles, boundary and non-manifold edges).
+    /// degenerate and merged duplicate triangles, two-sided sheets, boundary and non-manifold
+    /// edges), one line each.
     pub warnings: Vec<String>,
     /// Number of triangles.
     pub facet_count: usize,
@@ -344,22 +352,38 @@ fn finish(path: &Path, raw: RawMesh, opts: &MeshImportOptions) -> Result<Importe
 
     let degenerate = find_degenerate(&raw, &vertices, &triangles, diag);
     check_degenerate(path, &degenerate, triangles.len(), opts.require_closed)?;
-    // The topology of the triangles with three distinct corners, indexed through `kept`.
+    let duplicates = find_duplicates(&triangles, &degenerate.repeated);
+    let pairs = |examples: &[(usize, usize)]| -> Vec<(String, String)> {
+        examples
+            .iter()
+            .map(|&(t, u)| (raw.triangle_label(t), raw.triangle_label(u)))
+            .collect()
+    };
+    if opts.require_closed && duplicates.repeats > 0 {
+        return Err(MeshError::DuplicateTriangles {
+            path: path.to_path_buf(),
+            count: duplicates.repeats,
+            examples: pairs(&duplicates.repeat_examples),
+        });
+    }
+    // The topology of the triangles with three distinct corners, each facet once, indexed
+    // through `kept`.
     let kept: Vec<usize> = (0..triangles.len())
-        .filter(|&t| !degenerate.repeated[t])
+        .filter(|&t| !degenerate.repeated[t] && !duplicates.repeat[t])
         .collect();
     let mut tris: Vec<[u32; 3]> = kept.iter().map(|&t| triangles[t]).collect();
     let label = |i: usize| kept.get(i).copied().unwrap_or(i);
     let topo = edge_use(&tris);
     let edge_at = |e: [u32; 2]| e.map(|v| vertices[v as usize]);
     if opts.require_closed {
-        if let Some((edge, ts)) = &topo.nonmanifold_example {
+        if let Some((edge, ts, uses)) = &topo.nonmanifold_example {
             return Err(MeshError::NonManifold {
                 path: path.to_path_buf(),
                 edges: topo.nonmanifold_edges,
                 edge: *edge,
                 edge_coordinates_m: edge_at(*edge),
                 triangles: ts.iter().map(|&t| label(t)).collect(),
+                uses: *uses,
             });
         }
         if let Some((edge, t)) = topo.boundary_example {
@@ -407,15 +431,30 @@ fn finish(path: &Path, raw: RawMesh, opts: &MeshImportOptions) -> Result<Importe
             degenerate.count
         ));
     }
-    if let Some((edge, ts)) = &topo.nonmanifold_example {
+    if duplicates.repeats > 0 {
+        warnings.push(format!(
+            "`{name}`: merged {} duplicate triangle(s) (the same three vertices as an earlier triangle, wound the same way: the same facet again, which the sand would push on twice), e.g. {}; each facet is used once",
+            duplicates.repeats,
+            fmt_pairs(&pairs(&duplicates.repeat_examples), "repeats"),
+        ));
+    }
+    if duplicates.opposite > 0 {
+        warnings.push(format!(
+            "`{name}`: {} triangle(s) lie on the three vertices of an earlier triangle wound the other way (e.g. {}); each such pair is kept as a sheet of zero thickness whose two sides both face the sand (the leading side feels it); if the part is a solid, delete one triangle of each pair",
+            duplicates.opposite,
+            fmt_pairs(&pairs(&duplicates.opposite_examples), "reverses"),
+        ));
+    }
+    if let Some((edge, ts, uses)) = &topo.nonmanifold_example {
         let ts: Vec<usize> = ts.iter().map(|&t| label(t)).collect();
         warnings.push(format!(
-            "`{name}`: {} shared by more than two triangles (e.g. the edge between vertex {} {} and vertex {} {}, used by triangles {ts:?}); per-facet RFT needs only oriented facets, so the mesh is used as it is",
+            "`{name}`: {} shared by more than two triangles (e.g. the edge between vertex {} {} and vertex {} {}, used by {}); per-facet RFT needs only oriented facets, so the mesh is used as it is",
             edges_are(topo.nonmanifold_edges),
             edge[0],
             fmt_point(vertices[edge[0] as usize]),
             edge[1],
             fmt_point(vertices[edge[1] as usize]),
+            fmt_triangles(&ts, *uses),
         ));
     }
     if let Some((edge, t)) = topo.boundary_example {

@@ -159,6 +159,67 @@ pub(super) fn check_degenerate(
     }
 }
 
+/// At most this many example triangles in a message (a count gives the rest).
+pub(super) const MAX_EXAMPLES: usize = 3;
+
+/// Triangles with the same three vertices (after welding) as an earlier one, in any order.
+#[derive(Debug, Default)]
+pub(super) struct Duplicates {
+    /// A later copy of an earlier triangle wound the same way: the same facet twice, left out
+    /// (else the sand would push on it twice).
+    pub(super) repeat: Vec<bool>,
+    pub(super) repeats: usize,
+    /// (copy, the earlier triangle it repeats), the first [`MAX_EXAMPLES`].
+    pub(super) repeat_examples: Vec<(usize, usize)>,
+    /// Triangles on the vertices of an earlier one wound the other way: the pair is a sheet of
+    /// zero thickness, both of whose sides face out; both are kept.
+    pub(super) opposite: usize,
+    /// (triangle, the earlier one of opposite winding), the first [`MAX_EXAMPLES`].
+    pub(super) opposite_examples: Vec<(usize, usize)>,
+}
+
+/// Find the duplicate triangles among those not `skip`ped. A triangle is keyed by its vertex
+/// set; its winding is the parity of its corners' order against the sorted one. The first
+/// triangle of each winding is kept; a later one of a winding already seen is a repeat.
+pub(super) fn find_duplicates(triangles: &[[u32; 3]], skip: &[bool]) -> Duplicates {
+    let mut d = Duplicates {
+        repeat: vec![false; triangles.len()],
+        ..Duplicates::default()
+    };
+    // Vertex set -> the first triangle of each winding.
+    let mut first: HashMap<[u32; 3], [Option<usize>; 2]> = HashMap::with_capacity(triangles.len());
+    for (t, tri) in triangles.iter().enumerate() {
+        if skip[t] {
+            continue;
+        }
+        // Rotate the smallest corner first (a rotation keeps the winding); the winding is then
+        // whether the other two are in increasing order.
+        let k = (0..3).min_by_key(|&k| tri[k]).unwrap_or(0);
+        let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
+        let winding = usize::from(b > c);
+        let seen = first.entry([a, b.min(c), b.max(c)]).or_default();
+        match (seen[winding], seen[1 - winding]) {
+            (Some(earlier), _) => {
+                d.repeat[t] = true;
+                d.repeats += 1;
+                if d.repeat_examples.len() < MAX_EXAMPLES {
+                    d.repeat_examples.push((t, earlier));
+                }
+            }
+            (None, other) => {
+                seen[winding] = Some(t);
+                if let Some(earlier) = other {
+                    d.opposite += 1;
+                    if d.opposite_examples.len() < MAX_EXAMPLES {
+                        d.opposite_examples.push((t, earlier));
+                    }
+                }
+            }
+        }
+    }
+    d
+}
+
 /// How the triangles use their edges. Triangle indices are those of the list passed to
 /// [`edge_use`]; the caller maps them back to the file's.
 #[derive(Debug)]
@@ -173,8 +234,8 @@ pub(super) struct Topology {
     /// A boundary edge (as its triangle traverses it) and its triangle.
     pub(super) boundary_example: Option<([u32; 2], usize)>,
     pub(super) nonmanifold_edges: usize,
-    /// A non-manifold edge and the triangles that use it.
-    pub(super) nonmanifold_example: Option<([u32; 2], Vec<usize>)>,
+    /// A non-manifold edge, the first [`MAX_EXAMPLES`] triangles that use it and how many do.
+    pub(super) nonmanifold_example: Option<([u32; 2], Vec<usize>, usize)>,
 }
 
 pub(super) fn edge_use(triangles: &[[u32; 3]]) -> Topology {
@@ -221,7 +282,8 @@ pub(super) fn edge_use(triangles: &[[u32; 3]]) -> Topology {
             _ => {
                 topo.nonmanifold_edges += 1;
                 if topo.nonmanifold_example.is_none() {
-                    topo.nonmanifold_example = Some(([a, b], group.iter().map(|u| u.2).collect()));
+                    let ts = group.iter().take(MAX_EXAMPLES).map(|u| u.2).collect();
+                    topo.nonmanifold_example = Some(([a, b], ts, group.len()));
                 }
             }
         }

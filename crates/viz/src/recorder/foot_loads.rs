@@ -63,7 +63,7 @@ impl RerunRecorder {
         ] {
             for leaf in leaves {
                 let path = self.plot_path(group, leaf);
-                let style = SeriesLines::new().with_names([format!("{}{what} {leaf}", self.label)]);
+                let style = SeriesLines::new().with_names([format!("{what} {leaf}")]);
                 self.log_static(&path, &style);
             }
         }
@@ -82,5 +82,7 @@ impl RerunRecorder {
                 self.log(path, &Scalars::single(v));
             }
         }
+        // The mount panels join the layout now that they have data.
+        self.show_layout(true);
     }
 }
