@@ -70,6 +70,14 @@ if [[ -n $step ]]; then
         echo "error: \`rerun rrd split\` wrote no part before step $step" >&2
         exit 1
     fi
+    # The part lists each layout's activation before the layout itself, and a viewer that
+    # activates an empty layout shows no view; `rrd merge` writes each layout whole, then its
+    # activation.
+    if ! rerun rrd merge "$input" -o "$work/before_step.rrd" >"$work/merge.log" 2>&1; then
+        cat "$work/merge.log" >&2
+        exit 1
+    fi
+    input=$work/before_step.rrd
 fi
 
 # XDG_RUNTIME_DIR silences a warning of the windowing layer on headless machines. The viewer's

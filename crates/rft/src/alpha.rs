@@ -183,7 +183,9 @@ mod tests {
         }
         let r45 = m % 45 * pow % 45;
         // r = 0 mod 8 and r = r45 mod 45, 0 <= r < 360.
-        let r = (0..360u64).find(|r| r % 8 == 0 && r % 45 == r45).unwrap_or(0) as f64;
+        let r = (0..360u64)
+            .find(|r| r % 8 == 0 && r % 45 == r45)
+            .unwrap_or(0) as f64;
         let r = if r > 180.0 { r - 360.0 } else { r };
         assert_eq!(wrap_180_deg(x), r);
         assert_eq!(c.alpha_deg(x, x), c.alpha_deg(r, r));

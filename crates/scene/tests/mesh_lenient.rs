@@ -372,9 +372,15 @@ fn a_doubled_tetrahedron_feels_the_force_of_one() {
     let m2 = load_mesh(&p2, &lenient()).unwrap();
     let closed_form = 2.0e6 * d * l * l / 2.0;
     let f1 = force_going_down(&m1, d);
-    assert!(close(f1[2], closed_form, 1e-9), "{f1:?} against {closed_form}");
+    assert!(
+        close(f1[2], closed_form, 1e-9),
+        "{f1:?} against {closed_form}"
+    );
     let f2 = force_going_down(&m2, d);
-    assert_eq!(f2, f1, "the doubled mesh feels {f2:?}, the single one {f1:?}");
+    assert_eq!(
+        f2, f1,
+        "the doubled mesh feels {f2:?}, the single one {f1:?}"
+    );
     assert_eq!((m2.facet_count, m2.vertex_count), (4, 4));
     assert_eq!(m2.mesh, m1.mesh);
     assert!((solid_volume(&m2) - l * l * l / 6.0).abs() < 1e-15);
@@ -391,7 +397,10 @@ fn a_doubled_tetrahedron_feels_the_force_of_one() {
         matches!(e, MeshError::DuplicateTriangles { count: 4, .. }),
         "{e:?}"
     );
-    assert!(msg.contains("triangle 5 (line 37) repeats triangle 1"), "{msg}");
+    assert!(
+        msg.contains("triangle 5 (line 37) repeats triangle 1"),
+        "{msg}"
+    );
 }
 
 /// A triangle and its copy wound the other way: a sheet of zero thickness, both kept, each
@@ -411,8 +420,9 @@ fn a_triangle_and_its_reverse_are_a_two_sided_sheet() {
     assert_eq!(m.facet_count, 2);
     let w = m.warnings.join("\n");
     assert!(
-        w.contains("1 triangle(s) lie on the three vertices of an earlier triangle wound the other way")
-            && w.contains("triangle 1 (line 9) reverses triangle 0 (line 2)")
+        w.contains(
+            "1 triangle(s) lie on the three vertices of an earlier triangle wound the other way"
+        ) && w.contains("triangle 1 (line 9) reverses triangle 0 (line 2)")
             && w.contains("zero thickness"),
         "{w}"
     );
@@ -443,13 +453,24 @@ fn mesh_messages_stay_short_for_a_large_mesh() {
         let m = load_mesh(path, &lenient()).unwrap();
         assert_eq!(m.facet_count, n);
         let w = m.warnings.join("\n");
-        assert!(w.contains(&format!("used by {n} triangles, among them [0, 1, 2]")), "{w}");
+        assert!(
+            w.contains(&format!("used by {n} triangles, among them [0, 1, 2]")),
+            "{w}"
+        );
         for line in &m.warnings {
-            assert!(!line.contains('\n') && line.len() < 1000, "{} bytes", line.len());
+            assert!(
+                !line.contains('\n') && line.len() < 1000,
+                "{} bytes",
+                line.len()
+            );
         }
         assert!(m.warnings.len() <= 4, "{:?}", m.warnings);
         let (_, msg) = load_err(path, &strict());
-        assert!(!msg.contains('\n') && msg.len() < 1000, "{} bytes: {msg:.300}", msg.len());
+        assert!(
+            !msg.contains('\n') && msg.len() < 1000,
+            "{} bytes: {msg:.300}",
+            msg.len()
+        );
     }
     let m = load_mesh(&doubled, &lenient()).unwrap();
     assert!(

@@ -1,10 +1,5 @@
-//! Entity paths and the default layout of a recording: where each thing is logged (the table
-//! in the crate docs) and the blueprint that shows it.
-
-use rerun::blueprint::components::PanelState;
-use rerun::blueprint::{
-    Blueprint, Horizontal, SelectionPanel, Spatial3DView, TimePanel, TimeSeriesView, Vertical,
-};
+//! Entity paths of a recording: where each thing is logged (the table in the crate docs);
+//! `layout.rs` shows them.
 
 /// Group of the body-height series.
 pub(crate) const PLOT_HEIGHT: &str = "/plots/height_m";
@@ -34,25 +29,6 @@ pub(crate) fn entity_name(name: &str, k: usize) -> String {
     } else {
         base
     }
-}
-
-/// The layout a stream carries from its opening, until its first recorder sends the run's own
-/// ([`crate::layout`]): the 3-D world on the left, the four groups of `plots/` every run has on
-/// the right, `sim_time` selected.
-pub(crate) fn default_blueprint() -> Blueprint {
-    let plots = Vertical::new(
-        crate::layout::PANELS[..4]
-            .iter()
-            .map(|p| TimeSeriesView::new(p.title).with_origin(p.group).into()),
-    );
-    let root = Horizontal::new([
-        Spatial3DView::new("world").with_origin("/world").into(),
-        plots.into(),
-    ])
-    .with_column_shares([3.0, 2.0]);
-    Blueprint::new(root)
-        .with_time_panel(TimePanel::new().with_timeline("sim_time"))
-        .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
 }
 
 #[cfg(test)]

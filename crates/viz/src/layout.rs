@@ -14,8 +14,9 @@
 //! one recording (a sweep's cases, on any thread) share it through a registry keyed by the
 //! recording's store id: each adds what it brings (its tab, later its mount panels) and
 //! re-activates the store, so the file grows by one case's views per case and the last
-//! activation shows every case. The layout [`crate::entities::default_blueprint`] sends when a
-//! stream opens is the fallback until the first recorder begins.
+//! activation shows every case. It is the recording's only blueprint: with a second one (such
+//! as the SDK's default layout), tools that rewrite a file (`rerun rrd split`, `merge`) may
+//! leave the other one active.
 
 use std::collections::{BTreeMap, HashMap};
 use std::sync::{LazyLock, Mutex};
@@ -153,19 +154,28 @@ fn view_path(id: Uuid) -> String {
 /// Show the case logged under `prefix` (`""`: none) in the layout of the recording `rec`, with
 /// its mount panels if `foot_loads`; sends what is new and activates the layout. A disabled
 /// stream has no layout.
-pub(crate) fn show(rec: &RecordingStream, prefix: &str, foot_loads: bool) -> RecordingStreamResult<()> {
+pub(crate) fn show(
+    rec: &RecordingStream,
+    prefix: &str,
+    foot_loads: bool,
+) -> RecordingStreamResult<()> {
     let Some(info) = rec.store_info() else {
         return Ok(());
     };
     // Poisoned: a recorder panicked while sending; the layout is still consistent enough.
     let mut layouts = LAYOUTS.lock().unwrap_or_else(|e| e.into_inner());
-    let layout = layouts.entry(info.store_id.clone()).or_insert_with(|| Layout {
-        blueprint: Uuid::new_v4().to_string(),
-        root: Uuid::new_v4(),
-        cases: BTreeMap::new(),
-        started: false,
-    });
-    let case = layout.cases.entry(prefix.to_string()).or_insert_with(Case::new);
+    let layout = layouts
+        .entry(info.store_id.clone())
+        .or_insert_with(|| Layout {
+            blueprint: Uuid::new_v4().to_string(),
+            root: Uuid::new_v4(),
+            cases: BTreeMap::new(),
+            started: false,
+        });
+    let case = layout
+        .cases
+        .entry(prefix.to_string())
+        .or_insert_with(Case::new);
     if case.logged && (case.foot_loads || !foot_loads) {
         return Ok(());
     }

@@ -1,6 +1,5 @@
 //! Opening and closing a Rerun recording stream: [`Sink`], [`RrdStream`].
 
-use crate::entities::default_blueprint;
 use crate::error::VizError;
 use rerun::RecordingStream;
 use std::path::PathBuf;
@@ -32,8 +31,8 @@ struct PendingFile {
     path: PathBuf,
 }
 
-/// An open recording stream with a default layout (3-D view beside four time-series views,
-/// `sim_time` timeline selected), plus what is needed to finish its sink properly.
+/// An open recording stream (its recorders give it its layout: `layout.rs`), plus what is
+/// needed to finish its sink properly.
 ///
 /// [`crate::RerunRecorder::new`] opens one of these for a single run. For a sweep, open one yourself,
 /// make a recorder per case with [`RrdStream::recorder`] (each with its own
@@ -70,9 +69,8 @@ impl RrdStream {
         sink: Sink,
         recording_id: Option<&str>,
     ) -> Result<RrdStream, VizError> {
-        let mut builder = rerun::RecordingStreamBuilder::new(APPLICATION_ID)
-            .recording_name(recording_name)
-            .with_default_blueprint(default_blueprint());
+        let mut builder =
+            rerun::RecordingStreamBuilder::new(APPLICATION_ID).recording_name(recording_name);
         if let Some(id) = recording_id {
             builder = builder.recording_id(id);
         }

@@ -6,14 +6,14 @@
 //! * a legend on every panel of several series, in a corner; none on the body height (one
 //!   series);
 //! * cases under prefixes (a sweep): one tab per case, each showing that case only, so that
-//!   no panel draws two cases' curves or lists two cases' series.
+//!   no panel draws two cases' curves or lists two cases' series;
+//! * one blueprint store in the file.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use re_log_encoding::DecoderApp;
 use rerun::blueprint::components::{
-    ContainerKind, Corner2D, IncludedContent, QueryExpression, RootContainer, ViewClass,
-    ViewOrigin,
+    ContainerKind, Corner2D, IncludedContent, QueryExpression, RootContainer, ViewClass, ViewOrigin,
 };
 use rerun::components::Visible;
 use rerun::external::re_sdk_types::blueprint::archetypes::{
@@ -72,7 +72,9 @@ fn blueprint_chunks(path: &Path) -> (BTreeMap<String, Vec<Chunk>>, String) {
             _ => {}
         }
     }
-    let shown = active.or(default).expect("a blueprint is activated or the default");
+    let shown = active
+        .or(default)
+        .expect("a blueprint is activated or the default");
     (stores, shown)
 }
 
@@ -96,10 +98,11 @@ fn one<C: Clone>(m: &BTreeMap<String, Vec<C>>, path: &str) -> Option<C> {
 
 fn read_layout(path: &Path) -> Layout {
     let (stores, active) = blueprint_chunks(path);
+    // One layout: with two, tools that rewrite the file may activate the other one.
+    assert_eq!(stores.len(), 1, "blueprint stores: {:?}", stores.keys());
     let chunks = &stores[&active];
     let kinds = latest::<ContainerKind>(chunks, ContainerBlueprint::descriptor_container_kind());
-    let contents =
-        latest::<IncludedContent>(chunks, ContainerBlueprint::descriptor_contents());
+    let contents = latest::<IncludedContent>(chunks, ContainerBlueprint::descriptor_contents());
     let classes = latest::<ViewClass>(chunks, ViewBlueprint::descriptor_class_identifier());
     let origins = latest::<ViewOrigin>(chunks, ViewBlueprint::descriptor_space_origin());
     let queries = latest::<QueryExpression>(chunks, ViewContents::descriptor_query());
@@ -118,7 +121,12 @@ fn read_layout(path: &Path) -> Layout {
             .unwrap_or_default()
     };
     let view = |p: &str| View {
-        class: one(&classes, p).expect("a view class").0.0.as_str().to_owned(),
+        class: one(&classes, p)
+            .expect("a view class")
+            .0
+            .0
+            .as_str()
+            .to_owned(),
         origin: one(&origins, p).expect("an origin").0.0.as_str().to_owned(),
         queries: queries
             .get(&format!("{p}/ViewContents"))
@@ -244,7 +252,11 @@ fn assert_run_views(views: &[View], world_queries: &[&str], origins: &[String]) 
     assert_eq!(views[0].origin, "/world");
     assert_eq!(views[0].queries, world_queries);
     for (v, origin) in views[1..].iter().zip(origins) {
-        assert_eq!((v.class.as_str(), &v.origin), ("TimeSeries", origin), "{v:?}");
+        assert_eq!(
+            (v.class.as_str(), &v.origin),
+            ("TimeSeries", origin),
+            "{v:?}"
+        );
         assert_eq!(v.queries, ["$origin/**"], "{v:?}");
         let one_series = origin.starts_with("/plots/height_m");
         match v.legend {
