@@ -8,6 +8,7 @@ mod cmd_mesh;
 mod cmd_optimize;
 mod cmd_paper;
 mod cmd_run;
+mod cmd_run_general;
 mod cmd_sweep;
 mod exit;
 mod hop_progress;

@@ -6,6 +6,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`inputs`] | the scene resolved once: angles in radians, the stress law built, step sizes, stop rule |
+//! | [`assembly`] | the general world: any number of bodies, joints and drives, each sand body coupled as the stepper |
 //! | [`world`] | building the rapier world from the inputs: bodies, spring joint, guide, sand joints |
 //! | [`coupling`] | the RFT force hook: explicit elastic law, implicit resistive law |
 //! | [`run`] | the step as a pipeline of named stages (step size, sand, rapier, books, sampling, lock, stop and guard), the summary |
@@ -24,6 +25,7 @@
 //! World frame: `+z` up, sand below the free surface (`[terrain]`: flat at `medium.surface_z_m`
 //! by default; depth measured vertically); SI units throughout.
 
+pub mod assembly;
 pub mod cells;
 pub mod cost;
 pub mod coupling;

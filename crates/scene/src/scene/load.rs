@@ -27,6 +27,14 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<LoadedScene, SceneError
 /// Every error names the file (with line and column when the value is in it) or the `--set`
 /// argument it came from, the key, and what is allowed.
 pub fn parse(text: &str, path: &Path, overrides: &[String]) -> Result<LoadedScene, SceneError> {
+    if super::assembly::is_general(text) {
+        return Err(SceneError::SceneValue {
+            path: path.to_path_buf(),
+            key: "body".into(),
+            value: "[[body]] (a general scene)".into(),
+            allowed: "a hopper scene ([stepper], with [body] and [hopper]) here; a general scene ([[body]], [[joint]], [[drive]]) runs with `sandhopper run`".into(),
+        });
+    }
     // The document with the spans of its keys and values, for messages.
     let doc = toml::de::DeTable::parse(text).map_err(|e| syntax_error(path, text, &e))?;
     let doc = doc.get_ref();

@@ -20,7 +20,10 @@
 //! | `validate.rs` | [`Scene::validate`]: each key's range, then the checks across keys |
 //! | `mass_keys.rs` | the stepper's given centre of mass and inertia, and when they are used |
 //! | `terrain.rs` | the `[terrain]` section (the free surface: hillside, heightfield) |
+//! | `assembly.rs`, `assembly_check.rs` | the general world: `[[body]]`, `[[joint]]`, `[[drive]]` ([`GeneralScene`]) |
 
+pub mod assembly;
+mod assembly_check;
 mod declare;
 mod load;
 mod mass_keys;
@@ -32,6 +35,8 @@ mod table;
 mod terrain;
 mod validate;
 
+pub use assembly::{GeneralScene, LoadedGeneral, is_general, load_general, parse_general};
+pub use assembly_check::WORLD;
 pub use load::{load, parse};
 pub use mass_keys::{inertia_tensor, stepper_mass_from_scene};
 pub use schema::{MAX_SPEED_M_PER_S, SectionSpec, allowed_of, keys_of};

@@ -1,0 +1,692 @@
+//! The general world: any number of bodies (`[[body]]`), joints between them or to the world
+//! (`[[joint]]`) and drives on the joints (`[[drive]]`), in the sand of the scene's `[medium]`
+//! and `[terrain]`.
+//!
+//! A general scene is a file with `[[body]]` (an array of tables; `[body]`, a single table,
+//! is the hopper's body). It shares the sections `[scene]`, `[world]`, `[medium]`,
+//! `[terrain]`, `[solver]`, `[stop]` and `[output]` with the hopper scenes, checked by the
+//! same declarations; it has no `[stepper]`, `[hopper]`, `[motion]` or `[traverse]`.
+//!
+//! Every key of `[[body]]`, `[[joint]]` and `[[drive]]` is declared once below (unit,
+//! default, range, meaning), as the other sections' are; `scenes/README.md` has their tables
+//! and `tests/readme_general.rs` checks them. Messages name the entry: `body.foot.mass_kg`,
+//! `joint.hip.parent`, `drive.wheel.target` (a drive is named by its joint). `--set` reaches
+//! them by the same names ([`parse_general`]).
+//!
+//! | file | what |
+//! |---|---|
+//! | `assembly.rs` | the three sections, [`GeneralScene`], loading and `--set` |
+//! | `assembly_check.rs` | the checks across entries: names, joints' bodies, cycles, axes, drives |
+
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+use super::declare::section;
+use super::schema::{Allowed, Bounds, KeySpec, SectionSpec};
+use super::{LoadedScene, Medium, Output, Scene, SceneInfo, Solver, Stop, StopAt, Terrain, World};
+use crate::SceneError;
+
+/// What moves a body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PartKind {
+    /// Moved by forces: gravity, joints, drives, the sand.
+    Dynamic,
+    /// Does not move (part of the world).
+    Fixed,
+    /// Moves as prescribed: at its initial velocity, or along `trajectory_file`.
+    Kinematic,
+}
+
+impl PartKind {
+    pub const NAMES: [&'static str; 3] = ["dynamic", "fixed", "kinematic"];
+}
+
+/// A body's geometry: a box, a sphere, a capsule, a mesh file, or a shape of the stepper's
+/// library ([`crate::shapes`]) from the same keys.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PartShape {
+    Box,
+    Sphere,
+    Capsule,
+    Mesh,
+    Plate,
+    Disk,
+    Cylinder,
+    Cone,
+    Wedge,
+    Shell,
+    Cup,
+    RibbedPlate,
+    Prongs,
+}
+
+impl PartShape {
+    pub const NAMES: [&'static str; 13] = [
+        "box",
+        "sphere",
+        "capsule",
+        "mesh",
+        "plate",
+        "disk",
+        "cylinder",
+        "cone",
+        "wedge",
+        "shell",
+        "cup",
+        "ribbed-plate",
+        "prongs",
+    ];
+
+    /// The stepper library's shape of the same name (`None` for box, sphere, capsule, mesh).
+    pub fn library(self) -> Option<super::Shape> {
+        use super::Shape as S;
+        Some(match self {
+            PartShape::Box | PartShape::Sphere | PartShape::Capsule | PartShape::Mesh => {
+                return None;
+            }
+            PartShape::Plate => S::Plate,
+            PartShape::Disk => S::Disk,
+            PartShape::Cylinder => S::Cylinder,
+            PartShape::Cone => S::Cone,
+            PartShape::Wedge => S::Wedge,
+            PartShape::Shell => S::Shell,
+            PartShape::Cup => S::Cup,
+            PartShape::RibbedPlate => S::RibbedPlate,
+            PartShape::Prongs => S::Prongs,
+        })
+    }
+}
+
+/// A joint's kind: which relative motions it leaves free.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum JointKind {
+    /// No relative motion.
+    Fixed,
+    /// Rotation about `axis` through `anchor_m`.
+    Revolute,
+    /// Translation along `axis`.
+    Prismatic,
+    /// Any rotation about `anchor_m` (a ball joint; no spring, no drive).
+    Spherical,
+}
+
+impl JointKind {
+    pub const NAMES: [&'static str; 4] = ["fixed", "revolute", "prismatic", "spherical"];
+}
+
+/// What a drive prescribes along its joint's axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DriveMode {
+    /// A servo to the target position: `stiffness (target - x) - damping v`, capped.
+    Position,
+    /// A servo to the target velocity: `damping (target - v)`, capped.
+    Velocity,
+    /// The target itself, a force or torque, equal and opposite on the two bodies.
+    Torque,
+}
+
+impl DriveMode {
+    pub const NAMES: [&'static str; 3] = ["position", "velocity", "torque"];
+}
+
+section! {
+    /// One body of a general scene.
+    pub struct Part in "body" {
+        pub name: String = required {
+            unit: "-",
+            allowed: Allowed::Text,
+            meaning: "the body's name (unique; not `world`): joints, outputs and `--set body.NAME.key` use it",
+        }
+        pub kind: PartKind = (PartKind::Dynamic) {
+            unit: "-",
+            allowed: Allowed::Choice(&PartKind::NAMES),
+            meaning: "`dynamic`: moved by gravity, joints, drives and the sand; `fixed`: does not move; `kinematic`: moves at its `velocity_m_per_s` and `angular_velocity_rad_per_s`, or along `trajectory_file`, whatever acts on it (no drive on its joints)",
+        }
+        pub shape: PartShape = (PartShape::Box) {
+            unit: "-",
+            allowed: Allowed::Choice(&PartShape::NAMES),
+            meaning: "`box` (`size_m`), `sphere` (`radius_m`), `capsule` (`radius_m`, `length_m` of its straight part along `z`), `mesh` (`mesh_file`), or a shape of the stepper library from the same keys as `[stepper]`'s (README \"Stepper shapes\"); each closed, its origin at the centre of its bounding box",
+        }
+        pub size_m: [f64; 3] = [0.1, 0.1, 0.05] {
+            unit: "m",
+            allowed: Allowed::Numbers { len: 3, each: Bounds::POSITIVE },
+            meaning: "`box`: full side lengths along the body's `x`, `y`, `z`",
+        }
+        pub radius_m: f64 = 0.03 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`sphere`, `capsule`, and the library's round shapes (as `stepper.radius_m`)",
+        }
+        pub length_m: f64 = 0.03 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`capsule`: its cylinder between the two hemispheres; `cone`, `wedge`, `prongs` as `stepper.length_m`",
+        }
+        pub width_m: f64 = 0.08 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "library shapes: as `stepper.width_m` (along `y`)",
+        }
+        pub height_m: f64 = 0.06 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "library shapes: as `stepper.height_m` (along `x`)",
+        }
+        pub thickness_m: f64 = 0.004 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "library shapes: as `stepper.thickness_m` (along `z` for a plate)",
+        }
+        pub subdivisions: [usize; 2] = [8, 6] {
+            unit: "-",
+            allowed: Allowed::Wholes { len: 2, min: 1, max: 2000 },
+            meaning: "`plate` and the library's prisms: as `stepper.subdivisions`",
+        }
+        pub segments: usize = 32 {
+            unit: "-",
+            allowed: Allowed::Whole { min: 3, max: 4096 },
+            meaning: "round shapes (`sphere`, `capsule` and the library's): sides of the polygon standing for a circle",
+        }
+        pub arc_deg: f64 = 120.0 {
+            unit: "deg",
+            allowed: Allowed::Number(Bounds::within(1.0, 350.0)),
+            meaning: "`shell`, `cup`: as `stepper.arc_deg`",
+        }
+        pub opening: super::Opening = (super::Opening::Up) {
+            unit: "-",
+            allowed: Allowed::Choice(&["up", "down"]),
+            meaning: "`shell`, `cup`: as `stepper.opening`",
+        }
+        pub rib_count: usize = 4 {
+            unit: "-",
+            allowed: Allowed::Whole { min: 1, max: 1000 },
+            meaning: "`ribbed-plate`: as `stepper.rib_count`",
+        }
+        pub rib_height_m: f64 = 0.005 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`ribbed-plate`: as `stepper.rib_height_m`",
+        }
+        pub rib_thickness_m: f64 = 0.003 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`ribbed-plate`: as `stepper.rib_thickness_m`",
+        }
+        pub prong_count: [usize; 2] = [2, 2] {
+            unit: "-",
+            allowed: Allowed::Wholes { len: 2, min: 1, max: 100 },
+            meaning: "`prongs`: as `stepper.prong_count`",
+        }
+        pub prong_width_m: f64 = 0.006 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`prongs`: as `stepper.prong_width_m`",
+        }
+        pub prong_tip_m: f64 = 0.0 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::NON_NEGATIVE),
+            meaning: "`prongs`: as `stepper.prong_tip_m`",
+        }
+        pub mesh_file: Option<String> = none {
+            unit: "-",
+            allowed: Allowed::MeshPath,
+            note: "relative to the scene file",
+            meaning: "with `shape = \"mesh\"`: a closed, oriented STL or OBJ mesh, relative to the scene file",
+        }
+        pub mesh_scale: f64 = 1.0 {
+            unit: "-",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            note: "file units to metres: 0.001 for mm",
+            meaning: "with `shape = \"mesh\"`: file units to metres",
+        }
+        pub mass_kg: Option<f64> = none {
+            unit: "kg",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "the body's mass; a `dynamic` body needs it or `density_kg_per_m3` (not both); the centre of mass and inertia follow from its volume at uniform density unless given",
+        }
+        pub density_kg_per_m3: Option<f64> = none {
+            unit: "kg/m^3",
+            allowed: Allowed::Number(Bounds::within(1e-3, 1e5)),
+            meaning: "uniform density instead of `mass_kg`",
+        }
+        pub center_of_mass_m: Option<[f64; 3]> = none {
+            unit: "m",
+            allowed: Allowed::Numbers { len: 3, each: Bounds::FINITE },
+            note: "body frame, with inertia_kg_m2",
+            meaning: "centre of mass in the body's frame (the shape's axes, origin at the centre of its bounding box), with `inertia_kg_m2`: they replace the volume's",
+        }
+        pub inertia_kg_m2: Option<Vec<f64>> = none {
+            unit: "kg m^2",
+            allowed: Allowed::Inertia,
+            note: "about the centre of mass, body axes, with center_of_mass_m",
+            meaning: "inertia about the centre of mass in body axes, with `center_of_mass_m`: `[Ixx, Iyy, Izz]`, `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` or nine entries row by row; a real body's (as `stepper.inertia_kg_m2`)",
+        }
+        pub position_m: [f64; 3] = [0.0, 0.0, 0.0] {
+            unit: "m",
+            allowed: Allowed::Numbers { len: 3, each: Bounds::within(-1e4, 1e4) },
+            meaning: "where the body's origin is at t = 0 (world)",
+        }
+        pub rotation_deg: [f64; 3] = [0.0, 0.0, 0.0] {
+            unit: "deg",
+            allowed: Allowed::Numbers { len: 3, each: Bounds::within(-360.0, 360.0) },
+            meaning: "`[roll, pitch, yaw]` at t = 0: turns about the world `x`, then `y`, then `z` axis (`R = Rz(yaw) Ry(pitch) Rx(roll)`)",
+        }
+        pub velocity_m_per_s: [f64; 3] = [0.0, 0.0, 0.0] {
+            unit: "m/s",
+            allowed: Allowed::Velocity,
+            meaning: "velocity of the body's origin at t = 0 (a `kinematic` body keeps it)",
+        }
+        pub angular_velocity_rad_per_s: [f64; 3] = [0.0, 0.0, 0.0] {
+            unit: "rad/s",
+            allowed: Allowed::Numbers { len: 3, each: Bounds::within(-1e4, 1e4) },
+            meaning: "angular velocity at t = 0 (world axes)",
+        }
+        pub sand: bool = true {
+            unit: "-",
+            allowed: Allowed::Bool,
+            meaning: "the sand acts on the body (per-facet RFT of `medium.law`, `rft`, `dynamic-rft` or `rft3d`, made implicit through its own resistance joint); `false`: it passes through the sand",
+        }
+        pub trajectory_file: Option<String> = none {
+            unit: "-",
+            allowed: Allowed::Text,
+            note: "relative to the scene file",
+            meaning: "`kinematic` only: a CSV of rows `t_s, x, y, z, qx, qy, qz, qw` (the origin's position in m and the rotation as a unit quaternion, times increasing), followed linearly in position and by shortest-arc interpolation in rotation, held at the last row after its end",
+        }
+    }
+}
+
+section! {
+    /// A joint between two bodies, or a body and the world.
+    pub struct Joint in "joint" {
+        pub name: String = required {
+            unit: "-",
+            allowed: Allowed::Text,
+            meaning: "the joint's name (unique): drives, outputs and `--set joint.NAME.key` use it",
+        }
+        pub kind: JointKind = required {
+            unit: "-",
+            allowed: Allowed::Choice(&JointKind::NAMES),
+            meaning: "`fixed`, `revolute` (about `axis`), `prismatic` (along `axis`) or `spherical` (a ball joint about `anchor_m`)",
+        }
+        pub parent: String = required {
+            unit: "-",
+            allowed: Allowed::Text,
+            meaning: "a body's name, or `\"world\"` (the fixed ground)",
+        }
+        pub child: String = required {
+            unit: "-",
+            allowed: Allowed::Text,
+            meaning: "a body's name, other than the parent; the joints form a tree (no cycles)",
+        }
+        pub anchor_m: [f64; 3] = [0.0, 0.0, 0.0] {
+            unit: "m",
+            allowed: Allowed::Numbers { len: 3, each: Bounds::within(-1e4, 1e4) },
+            meaning: "the joint's point in the world at t = 0; each body carries it from there",
+        }
+        pub axis: [f64; 3] = [0.0, 0.0, 1.0] {
+            unit: "-",
+            allowed: Allowed::Numbers { len: 3, each: Bounds::FINITE },
+            meaning: "`revolute`, `prismatic`: the joint's axis in the world at t = 0 (any length but zero; normalised); positions and velocities are counted about or along it, right-handed, child relative to parent",
+        }
+        pub limits: Option<[f64; 2]> = none {
+            unit: "m or rad",
+            allowed: Allowed::Numbers { len: 2, each: Bounds::FINITE },
+            meaning: "`revolute`, `prismatic`: `[lo, hi]` of the joint's position (rad or m, 0 at t = 0), `lo <= hi`; unset: free",
+        }
+        pub stiffness: f64 = 0.0 {
+            unit: "N/m or N m/rad",
+            allowed: Allowed::Number(Bounds::NON_NEGATIVE),
+            meaning: "`revolute`, `prismatic`: a spring along or about the axis towards `rest` (implicit, as the hopper's spring)",
+        }
+        pub damping: f64 = 0.0 {
+            unit: "N s/m or N m s/rad",
+            allowed: Allowed::Number(Bounds::NON_NEGATIVE),
+            meaning: "`revolute`, `prismatic`: a damper on the joint's velocity (with or without the spring)",
+        }
+        pub rest: f64 = 0.0 {
+            unit: "m or rad",
+            allowed: Allowed::Number(Bounds::FINITE),
+            meaning: "the spring's rest position (0: the position at t = 0)",
+        }
+    }
+}
+
+section! {
+    /// A drive on a joint's axis.
+    pub struct Drive in "drive" {
+        pub joint: String = required {
+            unit: "-",
+            allowed: Allowed::Text,
+            meaning: "the `revolute` or `prismatic` joint it drives (one drive per joint, none on a kinematic body's joint); `--set drive.JOINT.key` names the drive by it",
+        }
+        pub mode: DriveMode = required {
+            unit: "-",
+            allowed: Allowed::Choice(&DriveMode::NAMES),
+            meaning: "`position`: force `stiffness (target - x) - damping v` (implicit); `velocity`: force `damping (target - v)` (implicit; `damping = 0`: as hard as the solver holds it), both at most `max_force`; `torque`: the target is the force (N) or torque (N m) itself, on the child and equal and opposite on the parent",
+        }
+        pub target: Option<f64> = none {
+            unit: "m, rad, m/s, rad/s, N or N m",
+            allowed: Allowed::Number(Bounds::FINITE),
+            meaning: "the drive's constant target (position, velocity or force by `mode`); or `target_file`, not both",
+        }
+        pub target_file: Option<String> = none {
+            unit: "-",
+            allowed: Allowed::Text,
+            note: "relative to the scene file",
+            meaning: "a CSV of rows `t_s, value`, times increasing: the target, linear in between, held at the first row's value before it and the last's after",
+        }
+        pub stiffness: f64 = 0.0 {
+            unit: "N/m or N m/rad",
+            allowed: Allowed::Number(Bounds::NON_NEGATIVE),
+            meaning: "`position`: the servo's stiffness (> 0)",
+        }
+        pub damping: f64 = 0.0 {
+            unit: "N s/m or N m s/rad",
+            allowed: Allowed::Number(Bounds::NON_NEGATIVE),
+            meaning: "`position`, `velocity`: the servo's damping",
+        }
+        pub max_force: Option<f64> = none {
+            unit: "N or N m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "the largest force (prismatic) or torque (revolute) the drive applies; unset: no limit (a `torque` drive is clipped to it)",
+        }
+    }
+}
+
+super::schema::view_other!(PartKind, PartShape, JointKind, DriveMode);
+
+/// The sections of the general world, for the README and `--set`.
+pub const GENERAL_SECTIONS: &[SectionSpec] = &[Part::SPEC, Joint::SPEC, Drive::SPEC];
+
+/// The declaration of a general section (`body`, `joint`, `drive`).
+pub fn general_section(section: &str) -> Option<&'static SectionSpec> {
+    GENERAL_SECTIONS.iter().find(|s| s.name == section)
+}
+
+/// The declaration of `section.key` of a general section.
+pub fn spec_of_general(section: &str, key: &str) -> Option<&'static KeySpec> {
+    general_section(section).and_then(|s| s.key(key))
+}
+
+/// The sections a general scene shares with the hopper scenes.
+pub const COMMON_SECTIONS: &[&str] = &[
+    "scene", "world", "medium", "terrain", "solver", "stop", "output",
+];
+
+/// A general scene (module docs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeneralScene {
+    #[serde(default)]
+    pub scene: SceneInfo,
+    #[serde(default)]
+    pub world: World,
+    #[serde(default)]
+    pub medium: Medium,
+    #[serde(default)]
+    pub terrain: Terrain,
+    #[serde(default)]
+    pub body: Vec<Part>,
+    #[serde(default)]
+    pub joint: Vec<Joint>,
+    #[serde(default)]
+    pub drive: Vec<Drive>,
+    #[serde(default)]
+    pub solver: Solver,
+    #[serde(default)]
+    pub stop: Stop,
+    #[serde(default)]
+    pub output: Output,
+}
+
+/// A general scene with the file it came from.
+#[derive(Debug, Clone)]
+pub struct LoadedGeneral {
+    pub scene: GeneralScene,
+    pub path: PathBuf,
+}
+
+impl LoadedGeneral {
+    /// Directory that relative paths in the scene refer to.
+    pub fn base_dir(&self) -> PathBuf {
+        self.path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."))
+    }
+
+    /// The shared sections as a hopper-less [`LoadedScene`] (its `[stepper]` the section's
+    /// defaults, never built): the medium, the terrain, the steps and the sampling resolve
+    /// from it exactly as for a hopper scene.
+    pub fn common(&self) -> Result<LoadedScene, SceneError> {
+        Ok(LoadedScene {
+            scene: self.scene.common_scene(&self.path)?,
+            path: self.path.clone(),
+        })
+    }
+}
+
+impl GeneralScene {
+    /// The shared sections as a [`Scene`] with a default stepper (see [`LoadedGeneral::common`]).
+    pub fn common_scene(&self, path: &Path) -> Result<Scene, SceneError> {
+        let mut t = toml::Table::new();
+        t.insert("mass_kg".into(), toml::Value::Float(1.0));
+        let stepper = super::Stepper::deserialize(toml::Value::Table(t)).map_err(|e| {
+            SceneError::SceneValue {
+                path: path.to_path_buf(),
+                key: "stepper".into(),
+                value: "(the default)".into(),
+                allowed: format!("the section's defaults: {e}"),
+            }
+        })?;
+        Ok(Scene {
+            scene: self.scene.clone(),
+            world: self.world.clone(),
+            medium: self.medium.clone(),
+            terrain: self.terrain.clone(),
+            body: None,
+            stepper,
+            hopper: None,
+            motion: None,
+            traverse: None,
+            solver: self.solver.clone(),
+            stop: self.stop.clone(),
+            output: self.output.clone(),
+        })
+    }
+
+    /// The body named `name`.
+    pub fn part(&self, name: &str) -> Option<&Part> {
+        self.body.iter().find(|b| b.name == name)
+    }
+}
+
+/// Whether a scene text is a general scene: `body` is an array of tables (`[[body]]`), or it
+/// has `[[joint]]` or `[[drive]]`. A text that is not TOML is not (its loader says why).
+pub fn is_general(text: &str) -> bool {
+    let Ok(t) = toml::from_str::<toml::Table>(text) else {
+        return false;
+    };
+    matches!(t.get("body"), Some(toml::Value::Array(_)))
+        || t.contains_key("joint")
+        || t.contains_key("drive")
+}
+
+/// Read a general scene file, apply `--set` overrides, check it.
+pub fn load_general(path: &Path, overrides: &[String]) -> Result<LoadedGeneral, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::SceneRead {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    })?;
+    parse_general(&text, path, overrides)
+}
+
+/// The line and column (1-based) of a byte offset.
+fn line_col(text: &str, pos: usize) -> (usize, usize) {
+    let before = &text[..pos.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// Parse a general scene (named `path` in messages), apply overrides, check it.
+///
+/// `--set` takes `section.key=value` for the shared sections and `body.NAME.key=value`,
+/// `joint.NAME.key=value`, `drive.JOINT.key=value` for the entries.
+pub fn parse_general(
+    text: &str,
+    path: &Path,
+    overrides: &[String],
+) -> Result<LoadedGeneral, SceneError> {
+    let syntax = |e: toml::de::Error| {
+        let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((0, 0));
+        SceneError::SceneSyntax {
+            path: path.to_path_buf(),
+            line,
+            column,
+            reason: super::message::plain(e.message()),
+        }
+    };
+    let mut table: toml::Table = toml::from_str(text).map_err(syntax)?;
+    for (k, v) in &table {
+        let entries = ["body", "joint", "drive"].contains(&k.as_str());
+        if entries && !matches!(v, toml::Value::Array(_)) {
+            return Err(value_error(
+                path,
+                k,
+                "(a single table)",
+                &format!("an array of tables, each written `[[{k}]]`, in a general scene"),
+            ));
+        }
+        if !entries && !COMMON_SECTIONS.contains(&k.as_str()) {
+            return Err(value_error(
+                path,
+                k,
+                "(present)",
+                &format!(
+                    "a general scene's sections: {}, and [[body]], [[joint]], [[drive]] ([stepper], [hopper], [motion] and [traverse] are the hopper scenes')",
+                    COMMON_SECTIONS.join(", ")
+                ),
+            ));
+        }
+    }
+    // Errors of the file as written carry its line and column.
+    let mut scene: GeneralScene = toml::from_str(text).map_err(syntax)?;
+    if !overrides.is_empty() {
+        for o in overrides {
+            general_override(&mut table, o)?;
+            scene = GeneralScene::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
+                SceneError::Override {
+                    spec: o.clone(),
+                    reason: super::message::plain(e.message()),
+                }
+            })?;
+        }
+    }
+    // A general scene runs to `stop.t_max_s` unless it says otherwise.
+    let stop_at_given = table.get("stop").and_then(|s| s.get("at")).is_some();
+    if !stop_at_given {
+        scene.stop.at = StopAt::Time;
+    }
+    scene.check(path)?;
+    Ok(LoadedGeneral {
+        scene,
+        path: path.to_path_buf(),
+    })
+}
+
+pub(super) fn value_error(path: &Path, key: &str, value: &str, allowed: &str) -> SceneError {
+    SceneError::SceneValue {
+        path: path.to_path_buf(),
+        key: key.to_string(),
+        value: value.to_string(),
+        allowed: allowed.to_string(),
+    }
+}
+
+/// The name an entry of `section` goes by: a body's and a joint's `name`, a drive's `joint`.
+fn entry_name(section: &str, entry: &toml::Value) -> Option<String> {
+    let key = if section == "drive" { "joint" } else { "name" };
+    entry.get(key).and_then(|v| v.as_str()).map(str::to_string)
+}
+
+/// Apply one `--set` to a general scene's table.
+fn general_override(table: &mut toml::Table, spec: &str) -> Result<(), SceneError> {
+    let bad = |reason: String| SceneError::Override {
+        spec: spec.to_string(),
+        reason,
+    };
+    let Some((key, raw)) = spec.split_once('=') else {
+        return Err(bad(
+            "expected key=value, e.g. body.foot.mass_kg=0.02 or solver.dt_contact_s=1e-5".into(),
+        ));
+    };
+    let parts: Vec<&str> = key.trim().split('.').collect();
+    match parts.as_slice() {
+        [section, _] if COMMON_SECTIONS.contains(section) => {
+            super::overrides::apply_override(table, spec).map(|_| ())
+        }
+        [section, name, field] if ["body", "joint", "drive"].contains(section) => {
+            let Some(kspec) = spec_of_general(section, field) else {
+                let keys = general_section(section).map_or(&[][..], |s| s.key_names);
+                return Err(bad(format!(
+                    "unknown key `{field}`; allowed in [[{section}]]: {}",
+                    keys.join(", ")
+                )));
+            };
+            let raw = raw.trim();
+            let parsed = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
+                Ok(mut t) => match t.remove("v") {
+                    Some(toml::Value::String(s)) => toml::Value::String(s),
+                    Some(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
+                    Some(v) => v,
+                    None => toml::Value::String(raw.to_string()),
+                },
+                Err(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
+                Err(e) => {
+                    return Err(bad(format!(
+                        "`{raw}` is not a TOML value ({}); `{section}.{name}.{field}` allows {}",
+                        e.message().trim(),
+                        kspec.allowed_text()
+                    )));
+                }
+            };
+            let Some(toml::Value::Array(entries)) = table.get_mut(*section) else {
+                return Err(bad(format!("the scene has no [[{section}]] entries")));
+            };
+            let names: Vec<String> = entries
+                .iter()
+                .filter_map(|e| entry_name(section, e))
+                .collect();
+            let Some(entry) = entries
+                .iter_mut()
+                .find(|e| entry_name(section, e).as_deref() == Some(*name))
+            else {
+                return Err(bad(format!(
+                    "no [[{section}]] named `{name}`; the scene has: {}",
+                    if names.is_empty() {
+                        "none".to_string()
+                    } else {
+                        names.join(", ")
+                    }
+                )));
+            };
+            match entry {
+                toml::Value::Table(t) => {
+                    t.insert((*field).to_string(), parsed);
+                    Ok(())
+                }
+                _ => Err(bad(format!("[[{section}]] `{name}` is not a table"))),
+            }
+        }
+        _ => Err(bad(format!(
+            "the key must be section.key (sections: {}) or body.NAME.key, joint.NAME.key, drive.JOINT.key; got `{}`",
+            COMMON_SECTIONS.join(", "),
+            key.trim()
+        ))),
+    }
+}

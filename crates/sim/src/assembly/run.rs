@@ -1,0 +1,699 @@
+//! The general world's run: one pass per step, in stages, to `stop.t_max_s` (or, with
+//! `stop.at = "settle"`, until every dynamic body has been slower than
+//! `stop.settle_speed_m_per_s` for 50 ms).
+//!
+//! | stage | what |
+//! |---|---|
+//! | step | `solver.dt_contact_s` while a sand body is within `solver.flight_margin_m` (plus two flight steps of its travel) of the surface, `dt_flight_s` otherwise |
+//! | prescribe | kinematic trajectories' next pose; the drives' targets at the step's end |
+//! | forces | every user force reset; the sand coupling on the sand bodies ([`crate::coupling`], each with its own resistance joint); torque drives, equal and opposite on the joint's two bodies at the child's anchor |
+//! | rapier | one rapier step |
+//! | books | the sand's work, each motor's work `J (u_start + u_end) / 2` (drives, joint springs), torque drives' `tau dt (u_start + u_end) / 2`, kinetic and gravitational energy |
+//! | track | each body's rise and sinkage, its sand force and torque summed over time, each joint's peak force |
+//! | sample | a history row every `output.history_dt_s` near the sand, `history_flight_dt_s` away |
+//!
+//! The books: `residual = (T - T0) + (V - V0) - W_sand - W_drives - W_springs`, zero for exact
+//! books (the work of the joints' constraints, which is zero for ideal joints, is what is left);
+//! the energy put in is `T0` plus the gravitational energy released at most, the drives'
+//! positive work and the springs' energy at t = 0.
+
+use super::build::{GeneralWorld, PartJoint, build_general};
+use super::state;
+use crate::coupling::{Coupling, SandLoad, clearance_m};
+use crate::{SimError, run::coupling_of};
+use rapier3d_f64::glamx::DVec3;
+use rapier3d_f64::prelude::*;
+use sandhopper_scene::scene::StopAt;
+use sandhopper_scene::scene::assembly::{DriveMode, JointKind, LoadedGeneral, PartKind};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Largest rotation of a body in one step, rad: rapier clamps angular velocities to a quarter
+/// turn per step (`pi / 4 / dt`), which breaks the conservation of angular momentum silently;
+/// a step that turns a body by at most 0.05 rad keeps far from it (and from the error of
+/// integrating a rotation by its angular velocity over a step).
+pub const MAX_TURN_PER_STEP_RAD: f64 = 0.05;
+
+/// How long every dynamic body must stay slow for `stop.at = "settle"`, s.
+const SETTLE_HOLD_S: f64 = 0.05;
+
+/// One body at the end of a run.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct BodyReport {
+    /// Origin of the body frame, m.
+    pub position_m: [f64; 3],
+    /// Rotation `[x, y, z, w]`.
+    pub rotation_quat: [f64; 4],
+    /// Velocity of the centre of mass, m/s.
+    pub velocity_m_per_s: [f64; 3],
+    /// Highest rise of the centre of mass above its start, m (>= 0).
+    pub max_rise_m: f64,
+    /// Deepest any point of the body went below the surface, m (0: never in the sand).
+    pub max_sinkage_m: f64,
+    /// Time average of the sand's force over the run, N.
+    pub mean_sand_force_n: [f64; 3],
+    /// Time average of the sand's torque about the centre of mass, N m.
+    pub mean_sand_torque_n_m: [f64; 3],
+}
+
+/// One joint at the end of a run.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct JointReport {
+    /// Along (m) or about (rad, unwrapped) the axis, from 0 at t = 0.
+    pub position: f64,
+    /// Child relative to parent, m/s or rad/s.
+    pub velocity: f64,
+    /// Largest force the joint carried (its constraint's linear part, N).
+    pub peak_force: f64,
+}
+
+/// The general world's energy books, J (module docs).
+#[derive(Debug, Clone, Copy, Serialize, PartialEq, Default)]
+pub struct GeneralBooks {
+    pub kinetic0_j: f64,
+    pub kinetic_j: f64,
+    /// Gravitational energy now minus at t = 0.
+    pub potential_j: f64,
+    /// Work of the sand on every sand body (<= 0 for a resistive law).
+    pub sand_work_j: f64,
+    /// Net work of the drives on the bodies.
+    pub drive_work_j: f64,
+    /// The drives' positive work (energy put in).
+    pub drive_in_j: f64,
+    /// Net work of the joints' springs and dampers.
+    pub spring_work_j: f64,
+    /// Energy the springs hold now minus at t = 0.
+    pub spring_stored_j: f64,
+    /// Dissipated by the joints' dampers: `-spring_work_j - spring_stored_j`.
+    pub damper_j: f64,
+    /// Energy put in (module docs).
+    pub energy_in_j: f64,
+    pub residual_j: f64,
+}
+
+/// The summary of a general run.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct GeneralSummary {
+    pub scene: String,
+    pub law: String,
+    pub end_time_s: f64,
+    pub steps: u64,
+    /// `time` or `settle`.
+    pub stop_reason: String,
+    pub bodies: BTreeMap<String, BodyReport>,
+    pub joints: BTreeMap<String, JointReport>,
+    pub energy: GeneralBooks,
+}
+
+/// One row of the history: the column names are [`GeneralRun::columns`].
+pub type GeneralRow = Vec<f64>;
+
+/// A general run's result.
+#[derive(Debug, Clone)]
+pub struct GeneralResult {
+    pub summary: GeneralSummary,
+    pub columns: Vec<String>,
+    pub rows: Vec<GeneralRow>,
+}
+
+/// Per-joint bookkeeping.
+#[derive(Debug, Clone, Copy, Default)]
+struct JointTrack {
+    position: f64,
+    last_raw: f64,
+    rate0: f64,
+    peak_force: f64,
+    torque: f64,
+}
+
+/// Per-body bookkeeping.
+#[derive(Debug, Clone, Copy, Default)]
+struct BodyTrack {
+    z0: f64,
+    max_rise_m: f64,
+    max_sinkage_m: f64,
+    force_dt: [f64; 3],
+    torque_dt: [f64; 3],
+    load: SandLoad,
+}
+
+/// A general world and its run state.
+pub struct GeneralRun {
+    pub world: GeneralWorld,
+    coupling: Coupling,
+    pub t_s: f64,
+    pub steps: u64,
+    books: GeneralBooks,
+    potential0_j: f64,
+    spring0_j: f64,
+    joints: Vec<JointTrack>,
+    bodies: Vec<BodyTrack>,
+}
+
+impl std::fmt::Debug for GeneralRun {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GeneralRun")
+            .field("t_s", &self.t_s)
+            .field("steps", &self.steps)
+            .finish_non_exhaustive()
+    }
+}
+
+fn spring_energy(j: &PartJoint, x: f64) -> f64 {
+    j.spring
+        .map_or(0.0, |[k, _, rest]| 0.5 * k * (x - rest) * (x - rest))
+}
+
+/// The free axis of a joint as rapier's.
+fn axis_of(kind: JointKind) -> Option<JointAxis> {
+    match kind {
+        JointKind::Revolute => Some(JointAxis::AngX),
+        JointKind::Prismatic => Some(JointAxis::LinX),
+        _ => None,
+    }
+}
+
+/// The impulse a joint's motor on `axis` gave the child along it over the last step.
+fn motor_impulse(phys: &PhysicsWorld, h: ImpulseJointHandle, axis: JointAxis) -> f64 {
+    phys.impulse_joints
+        .get(h)
+        .map_or(0.0, |j| -j.data.motors[axis as usize].impulse)
+}
+
+impl GeneralRun {
+    /// Build the world of a loaded general scene and set its books at t = 0.
+    pub fn new(lg: &LoadedGeneral) -> Result<Self, SimError> {
+        let world = build_general(lg)?;
+        Ok(Self::of(world))
+    }
+
+    /// Start a run of a built world.
+    pub fn of(world: GeneralWorld) -> Self {
+        let coupling = coupling_of(&world.world);
+        let bodies = world
+            .parts
+            .iter()
+            .map(|p| BodyTrack {
+                z0: state::com(&world, p).z,
+                max_sinkage_m: state::deepest_m(&world, p).max(0.0),
+                ..BodyTrack::default()
+            })
+            .collect();
+        let joints = world.joints.iter().map(|_| JointTrack::default()).collect();
+        let spring0_j = world.joints.iter().map(|j| spring_energy(j, 0.0)).sum();
+        let kinetic0_j = state::kinetic_j(&world);
+        let potential0_j = state::potential_j(&world);
+        GeneralRun {
+            coupling,
+            t_s: 0.0,
+            steps: 0,
+            books: GeneralBooks {
+                kinetic0_j,
+                kinetic_j: kinetic0_j,
+                energy_in_j: kinetic0_j + spring0_j,
+                ..GeneralBooks::default()
+            },
+            potential0_j,
+            spring0_j,
+            joints,
+            bodies,
+            world,
+        }
+    }
+
+    /// The next step: the contact step near the sand, the flight step away from it; never
+    /// one in which a body turns by more than [`MAX_TURN_PER_STEP_RAD`].
+    pub fn step_size(&self) -> f64 {
+        let w = &self.world.world;
+        let spin = self
+            .world
+            .parts
+            .iter()
+            .filter_map(|p| w.phys.bodies.get(p.handle))
+            .map(|rb| rb.angvel().length())
+            .fold(0.0, f64::max);
+        let dt = self.step_by_sand();
+        if spin * dt > MAX_TURN_PER_STEP_RAD {
+            MAX_TURN_PER_STEP_RAD / spin
+        } else {
+            dt
+        }
+    }
+
+    fn step_by_sand(&self) -> f64 {
+        let w = &self.world.world;
+        let steps = w.inputs.steps;
+        for b in &w.bodies {
+            let Some(rb) = w.phys.bodies.get(b.handle) else {
+                continue;
+            };
+            let speed = rb.linvel().length() + rb.angvel().length() * b.facets.radius_m();
+            let g = w.inputs.gravity_m_per_s2;
+            let need = steps.flight_margin_m
+                + 2.0 * steps.flight_s * speed
+                + g * steps.flight_s * steps.flight_s;
+            if clearance_m(rb, b, &w.inputs.terrain, need) < need {
+                return steps.contact_s;
+            }
+        }
+        steps.flight_s
+    }
+
+    /// Advance one step of length `dt_s`.
+    pub fn step(&mut self, dt_s: f64) {
+        let t1 = self.t_s + dt_s;
+        let gw = &mut self.world;
+        // Prescribe: kinematic trajectories, drive targets.
+        for p in &gw.parts {
+            if let (Some(tr), Some(rb)) = (&p.trajectory, gw.world.phys.bodies.get_mut(p.handle)) {
+                let (x, q) = super::files::pose_at(tr, t1);
+                rb.set_next_kinematic_position(Pose::from_parts(x, q));
+            }
+        }
+        for j in &gw.joints {
+            let (Some(d), Some(ax)) = (&j.drive, axis_of(j.kind)) else {
+                continue;
+            };
+            let (Some(h), super::build::Target::Series(_)) = (d.handle, &d.target) else {
+                continue;
+            };
+            let target = d.target.at(t1);
+            if let Some(joint) = gw.world.phys.impulse_joints.get_mut(h, false) {
+                match d.mode {
+                    DriveMode::Position => {
+                        joint
+                            .data
+                            .set_motor_position(ax, target, d.stiffness, d.damping);
+                    }
+                    DriveMode::Velocity => {
+                        let c = joint.data.motors[ax as usize].damping;
+                        joint.data.set_motor_velocity(ax, target, c);
+                    }
+                    DriveMode::Torque => {}
+                }
+            }
+        }
+        // Forces: reset, sand, torque drives.
+        for p in &gw.parts {
+            if let Some(rb) = gw.world.phys.bodies.get_mut(p.handle) {
+                rb.reset_forces(false);
+                rb.reset_torques(false);
+            }
+        }
+        self.coupling.before_step(&mut gw.world, dt_s, None);
+        let t0 = self.t_s;
+        for (k, j) in gw.joints.iter().enumerate() {
+            let (axis, anchor, rate) = state::joint_axis_and_rate(gw, j);
+            self.joints[k].rate0 = rate;
+            self.joints[k].torque = 0.0;
+            let Some(d) = j.drive.as_ref().filter(|d| d.mode == DriveMode::Torque) else {
+                continue;
+            };
+            let cap = d.max_force.unwrap_or(f64::INFINITY);
+            let tau = d.target.at(t0).clamp(-cap, cap);
+            self.joints[k].torque = tau;
+            let mut push = |body: Option<usize>, sign: f64| {
+                let Some(i) = body else { return };
+                let Some(rb) = gw.world.phys.bodies.get_mut(gw.parts[i].handle) else {
+                    return;
+                };
+                if j.kind == JointKind::Revolute {
+                    rb.add_torque(axis * (sign * tau), false);
+                } else {
+                    rb.add_force_at_point(axis * (sign * tau), anchor, false);
+                }
+            };
+            push(Some(j.child), 1.0);
+            push(j.parent, -1.0);
+        }
+        // Rapier.
+        gw.world.phys.integration_parameters.dt = dt_s;
+        gw.world.phys.step();
+        let loads = self.coupling.after_step(&gw.world, dt_s);
+        self.t_s = t1;
+        self.steps += 1;
+        // Books and tracks.
+        let b = &mut self.books;
+        b.sand_work_j += loads.iter().map(|l| l.work_j).sum::<f64>();
+        for (k, j) in gw.joints.iter().enumerate() {
+            let tr = &mut self.joints[k];
+            let (_, _, rate1) = state::joint_axis_and_rate(gw, j);
+            let mean = 0.5 * (tr.rate0 + rate1);
+            if let Some(ax) = axis_of(j.kind) {
+                if j.spring.is_some() {
+                    b.spring_work_j += motor_impulse(&gw.world.phys, j.handle, ax) * mean;
+                }
+                if let Some(d) = &j.drive {
+                    let w = match d.handle {
+                        Some(h) => motor_impulse(&gw.world.phys, h, ax) * mean,
+                        None => tr.torque * dt_s * mean,
+                    };
+                    b.drive_work_j += w;
+                    b.drive_in_j += w.max(0.0);
+                }
+                let raw = state::joint_position_raw(gw, j);
+                tr.position = if j.kind == JointKind::Revolute {
+                    let a = unwrap_delta(tr.position, tr.last_raw, raw);
+                    tr.last_raw = raw;
+                    a
+                } else {
+                    raw
+                };
+            }
+            if let Some(joint) = gw.world.phys.impulse_joints.get(j.handle) {
+                let f = DVec3::new(joint.impulses[0], joint.impulses[1], joint.impulses[2])
+                    .length()
+                    / dt_s;
+                tr.peak_force = tr.peak_force.max(f);
+            }
+        }
+        for (k, p) in gw.parts.iter().enumerate() {
+            let tr = &mut self.bodies[k];
+            let rise = state::com(gw, p).z - tr.z0;
+            tr.max_rise_m = tr.max_rise_m.max(rise);
+            let depth = match p.sand {
+                Some(s) => {
+                    let l = loads[s];
+                    tr.load = l;
+                    for i in 0..3 {
+                        tr.force_dt[i] += l.force_n[i] * dt_s;
+                        tr.torque_dt[i] += l.torque_n_m[i] * dt_s;
+                    }
+                    if l.in_sand {
+                        l.depth_m
+                    } else {
+                        state::deepest_m(gw, p)
+                    }
+                }
+                None => state::deepest_m(gw, p),
+            };
+            tr.max_sinkage_m = tr.max_sinkage_m.max(depth);
+        }
+        b.kinetic_j = state::kinetic_j(gw);
+        b.potential_j = state::potential_j(gw) - self.potential0_j;
+        let stored: f64 = gw
+            .joints
+            .iter()
+            .zip(&self.joints)
+            .map(|(j, tr)| spring_energy(j, tr.position))
+            .sum();
+        b.spring_stored_j = stored - self.spring0_j;
+        b.damper_j = -b.spring_work_j - b.spring_stored_j;
+        let released = (-b.potential_j).max(0.0);
+        b.energy_in_j = b
+            .energy_in_j
+            .max(b.kinetic0_j + self.spring0_j + b.drive_in_j + released);
+        b.residual_j = b.kinetic_j - b.kinetic0_j + b.potential_j
+            - b.sand_work_j
+            - b.drive_work_j
+            - b.spring_work_j;
+    }
+
+    /// The books so far.
+    pub fn books(&self) -> GeneralBooks {
+        self.books
+    }
+
+    /// A joint's position and velocity now (by index in [`GeneralWorld::joints`]).
+    pub fn joint_state(&self, k: usize) -> (f64, f64) {
+        let j = &self.world.joints[k];
+        (
+            self.joints[k].position,
+            state::joint_axis_and_rate(&self.world, j).2,
+        )
+    }
+
+    /// The last step's sand load on a body (by index in [`GeneralWorld::parts`]).
+    pub fn sand_load(&self, k: usize) -> SandLoad {
+        self.bodies[k].load
+    }
+
+    /// Names of the history's columns.
+    pub fn columns(&self) -> Vec<String> {
+        let mut c = vec!["t_s".to_string()];
+        for p in &self.world.parts {
+            for s in [
+                "x_m",
+                "y_m",
+                "z_m",
+                "qx",
+                "qy",
+                "qz",
+                "qw",
+                "vx_m_per_s",
+                "vy_m_per_s",
+                "vz_m_per_s",
+                "sand_fx_n",
+                "sand_fy_n",
+                "sand_fz_n",
+                "sand_tx_n_m",
+                "sand_ty_n_m",
+                "sand_tz_n_m",
+                "depth_m",
+            ] {
+                c.push(format!("{}.{s}", p.name));
+            }
+        }
+        for j in &self.world.joints {
+            for s in ["position", "velocity"] {
+                c.push(format!("{}.{s}", j.name));
+            }
+        }
+        for s in [
+            "kinetic_j",
+            "potential_j",
+            "sand_work_j",
+            "drive_work_j",
+            "spring_work_j",
+            "residual_j",
+        ] {
+            c.push(s.to_string());
+        }
+        c
+    }
+
+    /// The history row now.
+    pub fn row(&self) -> GeneralRow {
+        let gw = &self.world;
+        let mut r = vec![self.t_s];
+        for (k, p) in gw.parts.iter().enumerate() {
+            let Some(rb) = gw.world.phys.bodies.get(p.handle) else {
+                r.extend([f64::NAN; 17]);
+                continue;
+            };
+            let x = rb.translation();
+            let q = rb.rotation();
+            let v = rb.linvel();
+            let l = self.bodies[k].load;
+            r.extend([x.x, x.y, x.z, q.x, q.y, q.z, q.w, v.x, v.y, v.z]);
+            r.extend(l.force_n);
+            r.extend(l.torque_n_m);
+            r.push(match p.sand {
+                Some(_) if l.in_sand => l.depth_m,
+                _ => state::deepest_m(gw, p),
+            });
+        }
+        for k in 0..gw.joints.len() {
+            let (x, v) = self.joint_state(k);
+            r.extend([x, v]);
+        }
+        let b = &self.books;
+        r.extend([
+            b.kinetic_j,
+            b.potential_j,
+            b.sand_work_j,
+            b.drive_work_j,
+            b.spring_work_j,
+            b.residual_j,
+        ]);
+        r
+    }
+
+    /// The summary now.
+    pub fn summary(&self, scene: &str, stop_reason: &str) -> GeneralSummary {
+        let gw = &self.world;
+        let t = self.t_s.max(f64::MIN_POSITIVE);
+        let mut bodies = BTreeMap::new();
+        for (k, p) in gw.parts.iter().enumerate() {
+            let Some(rb) = gw.world.phys.bodies.get(p.handle) else {
+                continue;
+            };
+            let tr = &self.bodies[k];
+            let x = rb.translation();
+            let v = rb.linvel();
+            bodies.insert(
+                p.name.clone(),
+                BodyReport {
+                    position_m: [x.x, x.y, x.z],
+                    rotation_quat: rb.rotation().to_array(),
+                    velocity_m_per_s: [v.x, v.y, v.z],
+                    max_rise_m: tr.max_rise_m,
+                    max_sinkage_m: tr.max_sinkage_m,
+                    mean_sand_force_n: tr.force_dt.map(|f| f / t),
+                    mean_sand_torque_n_m: tr.torque_dt.map(|f| f / t),
+                },
+            );
+        }
+        let mut joints = BTreeMap::new();
+        for (k, j) in gw.joints.iter().enumerate() {
+            let (position, velocity) = self.joint_state(k);
+            joints.insert(
+                j.name.clone(),
+                JointReport {
+                    position,
+                    velocity,
+                    peak_force: self.joints[k].peak_force,
+                },
+            );
+        }
+        GeneralSummary {
+            scene: scene.to_string(),
+            law: self.coupling.law_name().to_string(),
+            end_time_s: self.t_s,
+            steps: self.steps,
+            stop_reason: stop_reason.to_string(),
+            bodies,
+            joints,
+            energy: self.books,
+        }
+    }
+
+    /// Whether any number of the state is not finite (the run went wrong).
+    fn blown(&self) -> Option<String> {
+        let gw = &self.world;
+        for p in &gw.parts {
+            let Some(rb) = gw.world.phys.bodies.get(p.handle) else {
+                continue;
+            };
+            let ok =
+                rb.translation().is_finite() && rb.linvel().is_finite() && rb.angvel().is_finite();
+            if !ok {
+                return Some(p.name.clone());
+            }
+        }
+        None
+    }
+}
+
+/// The unwrapped angle after a step: the previous unwrapped angle plus the raw change brought
+/// within half a turn.
+fn unwrap_delta(prev: f64, prev_raw: f64, raw: f64) -> f64 {
+    prev + state::unwrap_near(raw - prev_raw, 0.0)
+}
+
+/// Options of a general run.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct GeneralOptions {
+    /// Keep the history rows.
+    pub record_history: bool,
+}
+
+/// Run a loaded general scene to its stop rule.
+pub fn run_general(lg: &LoadedGeneral, opts: GeneralOptions) -> Result<GeneralResult, SimError> {
+    run_general_built(lg, GeneralRun::new(lg)?, opts)
+}
+
+/// Run a general world built from `lg` ([`GeneralRun::new`]) to its stop rule.
+pub fn run_general_built(
+    lg: &LoadedGeneral,
+    mut run: GeneralRun,
+    opts: GeneralOptions,
+) -> Result<GeneralResult, SimError> {
+    let stop = run.world.world.inputs.stop;
+    let sampling = run.world.world.inputs.sampling;
+    let columns = run.columns();
+    let mut rows = Vec::new();
+    if opts.record_history {
+        rows.push(run.row());
+    }
+    let mut next_sample = 0.0;
+    let mut slow_since: Option<f64> = None;
+    let mut reason = "time";
+    while stop.t_max_s - run.t_s > 1e-12 {
+        let dt = run.step_size().min(stop.t_max_s - run.t_s);
+        run.step(dt);
+        if let Some(name) = run.blown() {
+            return Err(SimError::Numerical {
+                t_s: run.t_s,
+                body: format!("body `{name}`"),
+                quantity: "position or velocity is not finite".into(),
+                hint: "a smaller solver.dt_contact_s or solver.dt_flight_s, or softer joints and drives".into(),
+            });
+        }
+        if opts.record_history {
+            let interval = if dt < run.world.world.inputs.steps.flight_s {
+                sampling.contact_s
+            } else {
+                sampling.flight_s
+            };
+            if run.t_s + 1e-12 >= next_sample + interval {
+                rows.push(run.row());
+                next_sample = run.t_s;
+            }
+        }
+        if stop.at == StopAt::Settle {
+            let gw = &run.world;
+            let slow = gw
+                .parts
+                .iter()
+                .filter(|p| p.kind == PartKind::Dynamic)
+                .all(|p| {
+                    gw.world
+                        .phys
+                        .bodies
+                        .get(p.handle)
+                        .is_none_or(|rb| rb.linvel().length() < stop.settle_speed_m_per_s)
+                });
+            slow_since = if slow {
+                slow_since.or(Some(run.t_s))
+            } else {
+                None
+            };
+            if slow_since.is_some_and(|t0| run.t_s - t0 >= SETTLE_HOLD_S) {
+                reason = "settle";
+                break;
+            }
+        }
+    }
+    if opts.record_history && rows.last().is_none_or(|r| r[0] != run.t_s) {
+        rows.push(run.row());
+    }
+    let name = if lg.scene.scene.name.is_empty() {
+        lg.path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    } else {
+        lg.scene.scene.name.clone()
+    };
+    Ok(GeneralResult {
+        summary: run.summary(&name, reason),
+        columns,
+        rows,
+    })
+}
+
+/// The history as CSV text (round-trip exact numbers).
+pub fn history_csv(columns: &[String], rows: &[GeneralRow]) -> String {
+    let mut s = columns.join(",");
+    s.push('\n');
+    for r in rows {
+        let cells: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
+        s.push_str(&cells.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+/// Write `history.csv` and `summary.json` of a general run into `dir` (atomically).
+pub fn write_general(dir: &std::path::Path, result: &GeneralResult) -> Result<(), SimError> {
+    let json = serde_json::to_string_pretty(&result.summary).map_err(|e| SimError::Output {
+        path: dir.join("summary.json"),
+        reason: e.to_string(),
+    })?;
+    crate::output::write_atomic(
+        &dir.join("history.csv"),
+        history_csv(&result.columns, &result.rows).as_bytes(),
+    )?;
+    crate::output::write_atomic(&dir.join("summary.json"), json.as_bytes())
+}

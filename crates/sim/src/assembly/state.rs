@@ -1,0 +1,144 @@
+//! What the general world's names mean in rapier's terms: a body's centre of mass and twist,
+//! a joint's position and velocity along or about its axis, the kinetic and potential energy.
+
+use super::build::{GeneralWorld, PartBody, PartJoint};
+use crate::world::v3;
+use rapier3d_f64::glamx::{DMat3, DVec3};
+use rapier3d_f64::prelude::*;
+use sandhopper_scene::scene::assembly::{JointKind, PartKind};
+
+/// A body's centre of mass in the world, m.
+pub fn com(w: &GeneralWorld, p: &PartBody) -> DVec3 {
+    w.world.phys.bodies.get(p.handle).map_or(DVec3::ZERO, |rb| {
+        rb.position() * v3(p.mass.center_of_mass_m)
+    })
+}
+
+/// The world pose of a joint's frame on one side (`None`: the world).
+fn frame(w: &GeneralWorld, body: Option<usize>, local: &Pose) -> Pose {
+    match body {
+        Some(i) => w
+            .world
+            .phys
+            .bodies
+            .get(w.parts[i].handle)
+            .map_or(*local, |rb| *rb.position() * *local),
+        None => *local,
+    }
+}
+
+/// Velocity of the material point of `body` at `p` (zero for the world), m/s.
+fn point_velocity(w: &GeneralWorld, body: Option<usize>, p: DVec3) -> (DVec3, DVec3) {
+    let Some(i) = body else {
+        return (DVec3::ZERO, DVec3::ZERO);
+    };
+    let part = &w.parts[i];
+    match w.world.phys.bodies.get(part.handle) {
+        Some(rb) => {
+            let c = rb.position() * v3(part.mass.center_of_mass_m);
+            (rb.linvel() + rb.angvel().cross(p - c), rb.angvel())
+        }
+        None => (DVec3::ZERO, DVec3::ZERO),
+    }
+}
+
+/// A joint's world axis (the parent's frame's `x`), its anchor on the child, and the child's
+/// velocity relative to the parent along or about the axis (m/s or rad/s).
+pub fn joint_axis_and_rate(w: &GeneralWorld, j: &PartJoint) -> (DVec3, DVec3, f64) {
+    let f1 = frame(w, j.parent, &j.frame1);
+    let f2 = frame(w, Some(j.child), &j.frame2);
+    let axis = f1.rotation * DVec3::X;
+    let anchor = f2.translation;
+    let (v1, w1) = point_velocity(w, j.parent, anchor);
+    let (v2, w2) = point_velocity(w, Some(j.child), anchor);
+    let rate = match j.kind {
+        JointKind::Revolute => (w2 - w1).dot(axis),
+        JointKind::Prismatic => (v2 - v1).dot(axis),
+        _ => 0.0,
+    };
+    (axis, anchor, rate)
+}
+
+/// A joint's position along its axis (m) or its angle about it (rad, in `(-pi, pi]`; the run
+/// unwraps it), 0 at t = 0.
+pub fn joint_position_raw(w: &GeneralWorld, j: &PartJoint) -> f64 {
+    let f1 = frame(w, j.parent, &j.frame1);
+    let f2 = frame(w, Some(j.child), &j.frame2);
+    match j.kind {
+        JointKind::Prismatic => (f2.translation - f1.translation).dot(f1.rotation * DVec3::X),
+        JointKind::Revolute => {
+            let q = f1.rotation.inverse() * f2.rotation;
+            2.0 * q.x.atan2(q.w)
+        }
+        _ => 0.0,
+    }
+}
+
+/// The angle `a` brought within `pi` of `near` by whole turns.
+pub fn unwrap_near(a: f64, near: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    a + tau * ((near - a) / tau).round()
+}
+
+/// Kinetic energy of the dynamic bodies, J.
+pub fn kinetic_j(w: &GeneralWorld) -> f64 {
+    w.parts
+        .iter()
+        .filter(|p| p.kind == PartKind::Dynamic)
+        .filter_map(|p| {
+            let rb = w.world.phys.bodies.get(p.handle)?;
+            Some(crate::energy::kinetic_j(
+                rb,
+                p.mass.mass_kg,
+                p.mass.inertia_about_com_kg_m2,
+            ))
+        })
+        .sum()
+}
+
+/// Gravitational energy of the dynamic bodies, `sum m g z`, J.
+pub fn potential_j(w: &GeneralWorld) -> f64 {
+    let g = w.world.inputs.gravity_m_per_s2;
+    w.parts
+        .iter()
+        .filter(|p| p.kind == PartKind::Dynamic)
+        .map(|p| p.mass.mass_kg * g * com(w, p).z)
+        .sum()
+}
+
+/// Total angular momentum of the dynamic bodies about the world origin, kg m^2/s.
+pub fn angular_momentum(w: &GeneralWorld) -> DVec3 {
+    let mut l = DVec3::ZERO;
+    for p in w.parts.iter().filter(|p| p.kind == PartKind::Dynamic) {
+        let Some(rb) = w.world.phys.bodies.get(p.handle) else {
+            continue;
+        };
+        let r = DMat3::from_quat(*rb.rotation());
+        let i = p.mass.inertia_about_com_kg_m2;
+        let i_body = DMat3::from_cols(
+            v3([i[0][0], i[1][0], i[2][0]]),
+            v3([i[0][1], i[1][1], i[2][1]]),
+            v3([i[0][2], i[1][2], i[2][2]]),
+        );
+        let c = rb.position() * v3(p.mass.center_of_mass_m);
+        l += r * i_body * r.transpose() * rb.angvel() + p.mass.mass_kg * c.cross(rb.linvel());
+    }
+    l
+}
+
+/// Depth of a body's deepest vertex below the free surface, m (negative: above).
+pub fn deepest_m(w: &GeneralWorld, p: &PartBody) -> f64 {
+    let Some(rb) = w.world.phys.bodies.get(p.handle) else {
+        return f64::NEG_INFINITY;
+    };
+    let pos = rb.position();
+    let t = &w.world.inputs.terrain;
+    p.mesh
+        .vertices
+        .iter()
+        .map(|v| {
+            let q = pos * v3(*v);
+            t.height_m(q.x, q.y) - q.z
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
