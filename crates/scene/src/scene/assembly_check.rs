@@ -227,8 +227,9 @@ impl Joint {
                 "a name (text, not empty)",
             ));
         }
-        let len = self.axis.iter().map(|a| a * a).sum::<f64>().sqrt();
-        if !(len > 1e-12) {
+        // The largest component: zero only for the zero vector (the entries are finite).
+        let scale = self.axis.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        if scale == 0.0 {
             return Err(value_error(
                 path,
                 &key("axis"),

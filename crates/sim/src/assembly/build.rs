@@ -348,7 +348,9 @@ pub fn build_general(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
                 "the name of a body".into(),
             )
         })?;
-        let axis = v3(j.axis).normalize();
+        // Scaled by its largest component first: any finite, non-zero axis normalises.
+        let scale = j.axis.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        let axis = (v3(j.axis) / scale).normalize();
         let world_frame =
             Pose::from_parts(v3(j.anchor_m), DQuat::from_rotation_arc(DVec3::X, axis));
         let body_pose = |i: Option<usize>| -> Pose {

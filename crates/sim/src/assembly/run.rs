@@ -100,6 +100,8 @@ pub struct GeneralSummary {
     pub steps: u64,
     /// `time` or `settle`.
     pub stop_reason: String,
+    /// The run reached its stop rule (a run that goes numerically wrong is an error instead).
+    pub complete: bool,
     pub bodies: BTreeMap<String, BodyReport>,
     pub joints: BTreeMap<String, JointReport>,
     pub energy: GeneralBooks,
@@ -552,6 +554,7 @@ impl GeneralRun {
             end_time_s: self.t_s,
             steps: self.steps,
             stop_reason: stop_reason.to_string(),
+            complete: true,
             bodies,
             joints,
             energy: self.books,
@@ -609,9 +612,15 @@ pub fn run_general_built(
     let mut next_sample = 0.0;
     let mut slow_since: Option<f64> = None;
     let mut reason = "time";
-    while stop.t_max_s - run.t_s > 1e-12 {
-        let dt = run.step_size().min(stop.t_max_s - run.t_s);
-        run.step(dt);
+    while run.t_s < stop.t_max_s {
+        let rest = stop.t_max_s - run.t_s;
+        let dt = run.step_size();
+        // The last step ends at t_max exactly (a remainder within round-off of a step joins it).
+        let last = rest <= dt * (1.0 + 1e-9);
+        run.step(if last { rest } else { dt });
+        if last {
+            run.t_s = stop.t_max_s;
+        }
         if let Some(name) = run.blown() {
             return Err(SimError::Numerical {
                 t_s: run.t_s,
