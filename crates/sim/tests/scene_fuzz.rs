@@ -29,6 +29,8 @@ fn shipped() -> Vec<(PathBuf, String)> {
             let t = std::fs::read_to_string(&p).unwrap();
             (p, t)
         })
+        // General scenes (`[[body]]`) have their own fuzz test (`general_fuzz.rs`).
+        .filter(|(_, t)| !scene::is_general(t))
         .collect();
     v.sort();
     assert!(v.len() >= 6, "shipped scenes: {v:?}");

@@ -181,6 +181,18 @@ fn part_mesh(lg: &LoadedGeneral, b: &Part) -> Result<TriMesh, SimError> {
     })
 }
 
+/// Mass properties rapier can integrate: finite, with finite inverses of the mass and of the
+/// principal moments.
+fn usable(mp: &MassProperties) -> bool {
+    let i = mp.inertia_about_com_kg_m2;
+    let finite = (1.0 / mp.mass_kg).is_finite()
+        && mp.mass_kg.is_finite()
+        && mp.mass_kg > 0.0
+        && mp.center_of_mass_m.iter().all(|c| c.is_finite())
+        && i.iter().flatten().all(|c| c.is_finite());
+    finite && (0..3).all(|k| i[k][k] > 0.0 && (1.0 / i[k][k]).is_finite())
+}
+
 /// A body's mass properties: given, or from its volume at its mass or density.
 fn part_mass(lg: &LoadedGeneral, b: &Part, mesh: &TriMesh) -> Result<MassProperties, SimError> {
     let key = |k: &str| format!("body.{}.{k}", b.name);
@@ -205,7 +217,16 @@ fn part_mass(lg: &LoadedGeneral, b: &Part, mesh: &TriMesh) -> Result<MassPropert
                 ));
             }
         };
-        return Ok(MassProperties::given(m, c, t));
+        let mp = MassProperties::given(m, c, t);
+        if !usable(&mp) {
+            return Err(value_err(
+                lg,
+                key("inertia_kg_m2"),
+                format!("{i:?} (mass {m:e} kg)"),
+                "a mass and inertia whose inverses are finite (rapier integrates with them)".into(),
+            ));
+        }
+        return Ok(mp);
     }
     let mp = from_volume.map_err(|e| {
         value_err(
@@ -215,10 +236,7 @@ fn part_mass(lg: &LoadedGeneral, b: &Part, mesh: &TriMesh) -> Result<MassPropert
             format!("a closed shape with finite, positive mass properties: {e}"),
         )
     })?;
-    let ok = mp.mass_kg.is_finite()
-        && mp.mass_kg > 0.0
-        && (0..3).all(|k| mp.inertia_about_com_kg_m2[k][k] > 0.0);
-    if !ok {
+    if !usable(&mp) {
         return Err(value_err(
             lg,
             key("mass_kg"),
