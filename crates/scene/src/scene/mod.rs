@@ -21,7 +21,10 @@
 //! | `mass_keys.rs` | the stepper's given centre of mass and inertia, and when they are used |
 //! | `terrain.rs` | the `[terrain]` section (the free surface: hillside, heightfield) |
 //! | [`limits`] | the run's limits (speed, depth, distance), which bound the keys that set a start |
+//! | `assembly.rs`, `assembly_check.rs` | the general world: `[[body]]`, `[[joint]]`, `[[drive]]` ([`GeneralScene`]) |
 
+pub mod assembly;
+mod assembly_check;
 mod declare;
 pub mod limits;
 mod load;
@@ -35,6 +38,8 @@ mod terrain;
 mod validate;
 
 pub use limits::MAX_SPEED_M_PER_S;
+pub use assembly::{GeneralScene, LoadedGeneral, is_general, load_general, parse_general};
+pub use assembly_check::WORLD;
 pub use load::{load, parse};
 pub use mass_keys::{inertia_tensor, stepper_mass_from_scene};
 pub use overrides::{SetValue, set_text};
