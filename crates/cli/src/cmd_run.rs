@@ -67,10 +67,6 @@ pub struct RunArgs {
 }
 
 pub fn run(a: &RunArgs) -> Result<()> {
-    // A general scene (`[[body]]`, `[[joint]]`, `[[drive]]`) has its own run.
-    if crate::cmd_run_general::is_general(a) {
-        return crate::cmd_run_general::run(a);
-    }
     // Everything the user gave is checked (scene, overrides, meshes, --out) before any file
     // or directory is created.
     let (ls, world, notes) = crate::cmd_check::load_and_build(&a.scene, &a.set)?;

@@ -57,6 +57,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Alpha(a) => cmd_alpha::run(&a),
         Command::Paper(a) => cmd_paper::run(&a),
+        // A general scene (`[[body]]`, `[[joint]]`, `[[drive]]`) has its own run.
+        Command::Run(a) if cmd_run_general::is_general(&a) => cmd_run_general::run(&a),
         Command::Run(a) => cmd_run::run(&a),
         Command::Check(a) => cmd_check::run(&a),
         Command::Mesh(a) => cmd_mesh::run(&a),

@@ -27,7 +27,7 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<LoadedScene, SceneError
 /// Every error names the file (with line and column when the value is in it) or the `--set`
 /// argument it came from, the key, and what is allowed.
 pub fn parse(text: &str, path: &Path, overrides: &[String]) -> Result<LoadedScene, SceneError> {
-    if super::assembly::is_general(text) {
+    if super::assembly_load::is_general(text) {
         return Err(SceneError::SceneValue {
             path: path.to_path_buf(),
             key: "body".into(),

@@ -25,6 +25,7 @@
 
 pub mod assembly;
 mod assembly_check;
+mod assembly_load;
 mod declare;
 pub mod limits;
 mod load;
@@ -37,9 +38,10 @@ mod table;
 mod terrain;
 mod validate;
 
-pub use limits::MAX_SPEED_M_PER_S;
-pub use assembly::{GeneralScene, LoadedGeneral, is_general, load_general, parse_general};
+pub use assembly::{GeneralScene, LoadedGeneral};
 pub use assembly_check::WORLD;
+pub use assembly_load::{is_general, load_general, parse_general};
+pub use limits::MAX_SPEED_M_PER_S;
 pub use load::{load, parse};
 pub use mass_keys::{inertia_tensor, stepper_mass_from_scene};
 pub use overrides::{SetValue, set_text};

@@ -17,15 +17,17 @@
 //! the energy put in is `T0` plus the gravitational energy released at most, the drives'
 //! positive work and the springs' energy at t = 0.
 
-use super::build::{GeneralWorld, PartJoint, build_general};
-use super::state;
+use super::build::{GeneralWorld, build_general};
+use super::report::{
+    BodyReport, GeneralBooks, GeneralResult, GeneralRow, GeneralSummary, JointReport,
+};
+use super::state::{self, axis_of, motor_impulse, spring_energy, unwrap_delta};
 use crate::coupling::{Coupling, SandLoad, clearance_m};
 use crate::{SimError, run::coupling_of};
 use rapier3d_f64::glamx::DVec3;
 use rapier3d_f64::prelude::*;
 use sandhopper_scene::scene::StopAt;
 use sandhopper_scene::scene::assembly::{DriveMode, JointKind, LoadedGeneral, PartKind};
-use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// Largest rotation of a body in one step, rad: rapier clamps angular velocities to a quarter
@@ -36,87 +38,6 @@ pub const MAX_TURN_PER_STEP_RAD: f64 = 0.05;
 
 /// How long every dynamic body must stay slow for `stop.at = "settle"`, s.
 const SETTLE_HOLD_S: f64 = 0.05;
-
-/// One body at the end of a run.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct BodyReport {
-    /// Origin of the body frame, m.
-    pub position_m: [f64; 3],
-    /// Rotation `[x, y, z, w]`.
-    pub rotation_quat: [f64; 4],
-    /// Velocity of the centre of mass, m/s.
-    pub velocity_m_per_s: [f64; 3],
-    /// Highest rise of the centre of mass above its start, m (>= 0).
-    pub max_rise_m: f64,
-    /// Deepest any point of the body went below the surface, m (0: never in the sand).
-    pub max_sinkage_m: f64,
-    /// Time average of the sand's force over the run, N.
-    pub mean_sand_force_n: [f64; 3],
-    /// Time average of the sand's torque about the centre of mass, N m.
-    pub mean_sand_torque_n_m: [f64; 3],
-}
-
-/// One joint at the end of a run.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct JointReport {
-    /// Along (m) or about (rad, unwrapped) the axis, from 0 at t = 0.
-    pub position: f64,
-    /// Child relative to parent, m/s or rad/s.
-    pub velocity: f64,
-    /// Largest force the joint carried (its constraint's linear part, N).
-    pub peak_force: f64,
-}
-
-/// The general world's energy books, J (module docs).
-#[derive(Debug, Clone, Copy, Serialize, PartialEq, Default)]
-pub struct GeneralBooks {
-    pub kinetic0_j: f64,
-    pub kinetic_j: f64,
-    /// Gravitational energy now minus at t = 0.
-    pub potential_j: f64,
-    /// Work of the sand on every sand body (<= 0 for a resistive law).
-    pub sand_work_j: f64,
-    /// Net work of the drives on the bodies.
-    pub drive_work_j: f64,
-    /// The drives' positive work (energy put in).
-    pub drive_in_j: f64,
-    /// Net work of the joints' springs and dampers.
-    pub spring_work_j: f64,
-    /// Energy the springs hold now minus at t = 0.
-    pub spring_stored_j: f64,
-    /// Dissipated by the joints' dampers: `-spring_work_j - spring_stored_j`.
-    pub damper_j: f64,
-    /// Energy put in (module docs).
-    pub energy_in_j: f64,
-    pub residual_j: f64,
-}
-
-/// The summary of a general run.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct GeneralSummary {
-    pub scene: String,
-    pub law: String,
-    pub end_time_s: f64,
-    pub steps: u64,
-    /// `time` or `settle`.
-    pub stop_reason: String,
-    /// The run reached its stop rule (a run that goes numerically wrong is an error instead).
-    pub complete: bool,
-    pub bodies: BTreeMap<String, BodyReport>,
-    pub joints: BTreeMap<String, JointReport>,
-    pub energy: GeneralBooks,
-}
-
-/// One row of the history: the column names are [`GeneralRun::columns`].
-pub type GeneralRow = Vec<f64>;
-
-/// A general run's result.
-#[derive(Debug, Clone)]
-pub struct GeneralResult {
-    pub summary: GeneralSummary,
-    pub columns: Vec<String>,
-    pub rows: Vec<GeneralRow>,
-}
 
 /// Per-joint bookkeeping.
 #[derive(Debug, Clone, Copy, Default)]
@@ -159,27 +80,6 @@ impl std::fmt::Debug for GeneralRun {
             .field("steps", &self.steps)
             .finish_non_exhaustive()
     }
-}
-
-fn spring_energy(j: &PartJoint, x: f64) -> f64 {
-    j.spring
-        .map_or(0.0, |[k, _, rest]| 0.5 * k * (x - rest) * (x - rest))
-}
-
-/// The free axis of a joint as rapier's.
-fn axis_of(kind: JointKind) -> Option<JointAxis> {
-    match kind {
-        JointKind::Revolute => Some(JointAxis::AngX),
-        JointKind::Prismatic => Some(JointAxis::LinX),
-        _ => None,
-    }
-}
-
-/// The impulse a joint's motor on `axis` gave the child along it over the last step.
-fn motor_impulse(phys: &PhysicsWorld, h: ImpulseJointHandle, axis: JointAxis) -> f64 {
-    phys.impulse_joints
-        .get(h)
-        .map_or(0.0, |j| -j.data.motors[axis as usize].impulse)
 }
 
 impl GeneralRun {
@@ -578,12 +478,6 @@ impl GeneralRun {
     }
 }
 
-/// The unwrapped angle after a step: the previous unwrapped angle plus the raw change brought
-/// within half a turn.
-fn unwrap_delta(prev: f64, prev_raw: f64, raw: f64) -> f64 {
-    prev + state::unwrap_near(raw - prev_raw, 0.0)
-}
-
 /// Options of a general run.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct GeneralOptions {
@@ -680,29 +574,4 @@ pub fn run_general_built(
         columns,
         rows,
     })
-}
-
-/// The history as CSV text (round-trip exact numbers).
-pub fn history_csv(columns: &[String], rows: &[GeneralRow]) -> String {
-    let mut s = columns.join(",");
-    s.push('\n');
-    for r in rows {
-        let cells: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
-        s.push_str(&cells.join(","));
-        s.push('\n');
-    }
-    s
-}
-
-/// Write `history.csv` and `summary.json` of a general run into `dir` (atomically).
-pub fn write_general(dir: &std::path::Path, result: &GeneralResult) -> Result<(), SimError> {
-    let json = serde_json::to_string_pretty(&result.summary).map_err(|e| SimError::Output {
-        path: dir.join("summary.json"),
-        reason: e.to_string(),
-    })?;
-    crate::output::write_atomic(
-        &dir.join("history.csv"),
-        history_csv(&result.columns, &result.rows).as_bytes(),
-    )?;
-    crate::output::write_atomic(&dir.join("summary.json"), json.as_bytes())
 }

@@ -142,3 +142,30 @@ pub fn deepest_m(w: &GeneralWorld, p: &PartBody) -> f64 {
         })
         .fold(f64::NEG_INFINITY, f64::max)
 }
+
+pub fn spring_energy(j: &PartJoint, x: f64) -> f64 {
+    j.spring
+        .map_or(0.0, |[k, _, rest]| 0.5 * k * (x - rest) * (x - rest))
+}
+
+/// The free axis of a joint as rapier's.
+pub fn axis_of(kind: JointKind) -> Option<JointAxis> {
+    match kind {
+        JointKind::Revolute => Some(JointAxis::AngX),
+        JointKind::Prismatic => Some(JointAxis::LinX),
+        _ => None,
+    }
+}
+
+/// The impulse a joint's motor on `axis` gave the child along it over the last step.
+pub fn motor_impulse(phys: &PhysicsWorld, h: ImpulseJointHandle, axis: JointAxis) -> f64 {
+    phys.impulse_joints
+        .get(h)
+        .map_or(0.0, |j| -j.data.motors[axis as usize].impulse)
+}
+
+/// The unwrapped angle after a step: the previous unwrapped angle plus the raw change brought
+/// within half a turn.
+pub fn unwrap_delta(prev: f64, prev_raw: f64, raw: f64) -> f64 {
+    prev + unwrap_near(raw - prev_raw, 0.0)
+}

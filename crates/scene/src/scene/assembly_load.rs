@@ -1,0 +1,186 @@
+//! Reading a general scene ([`super::assembly`]): the file, its TOML, `--set` by entry name
+//! (`body.NAME.key`, `joint.NAME.key`, `drive.JOINT.key`), then the checks.
+
+use std::path::Path;
+
+use super::StopAt;
+use super::assembly::*;
+use crate::SceneError;
+use serde::Deserialize;
+
+/// Whether a scene text is a general scene: `body` is an array of tables (`[[body]]`), or it
+/// has `[[joint]]` or `[[drive]]`. A text that is not TOML is not (its loader says why).
+pub fn is_general(text: &str) -> bool {
+    let Ok(t) = toml::from_str::<toml::Table>(text) else {
+        return false;
+    };
+    matches!(t.get("body"), Some(toml::Value::Array(_)))
+        || t.contains_key("joint")
+        || t.contains_key("drive")
+}
+
+/// Read a general scene file, apply `--set` overrides, check it.
+pub fn load_general(path: &Path, overrides: &[String]) -> Result<LoadedGeneral, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::SceneRead {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    })?;
+    parse_general(&text, path, overrides)
+}
+
+/// The line and column (1-based) of a byte offset.
+fn line_col(text: &str, pos: usize) -> (usize, usize) {
+    let before = &text[..pos.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// Parse a general scene (named `path` in messages), apply overrides, check it.
+///
+/// `--set` takes `section.key=value` for the shared sections and `body.NAME.key=value`,
+/// `joint.NAME.key=value`, `drive.JOINT.key=value` for the entries.
+pub fn parse_general(
+    text: &str,
+    path: &Path,
+    overrides: &[String],
+) -> Result<LoadedGeneral, SceneError> {
+    let syntax = |e: toml::de::Error| {
+        let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((0, 0));
+        SceneError::SceneSyntax {
+            path: path.to_path_buf(),
+            line,
+            column,
+            reason: super::message::plain(e.message()),
+        }
+    };
+    let mut table: toml::Table = toml::from_str(text).map_err(syntax)?;
+    for (k, v) in &table {
+        let entries = ["body", "joint", "drive"].contains(&k.as_str());
+        if entries && !matches!(v, toml::Value::Array(_)) {
+            return Err(value_error(
+                path,
+                k,
+                "(a single table)",
+                &format!("an array of tables, each written `[[{k}]]`, in a general scene"),
+            ));
+        }
+        if !entries && !COMMON_SECTIONS.contains(&k.as_str()) {
+            return Err(value_error(
+                path,
+                k,
+                "(present)",
+                &format!(
+                    "a general scene's sections: {}, and [[body]], [[joint]], [[drive]] ([stepper], [hopper], [motion] and [traverse] are the hopper scenes')",
+                    COMMON_SECTIONS.join(", ")
+                ),
+            ));
+        }
+    }
+    // Errors of the file as written carry its line and column.
+    let mut scene: GeneralScene = toml::from_str(text).map_err(syntax)?;
+    if !overrides.is_empty() {
+        for o in overrides {
+            general_override(&mut table, o)?;
+            scene = GeneralScene::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
+                SceneError::Override {
+                    spec: o.clone(),
+                    reason: super::message::plain(e.message()),
+                }
+            })?;
+        }
+    }
+    // A general scene runs to `stop.t_max_s` unless it says otherwise.
+    let stop_at_given = table.get("stop").and_then(|s| s.get("at")).is_some();
+    if !stop_at_given {
+        scene.stop.at = StopAt::Time;
+    }
+    scene.check(path)?;
+    Ok(LoadedGeneral {
+        scene,
+        path: path.to_path_buf(),
+    })
+}
+
+/// The name an entry of `section` goes by: a body's and a joint's `name`, a drive's `joint`.
+fn entry_name(section: &str, entry: &toml::Value) -> Option<String> {
+    let key = if section == "drive" { "joint" } else { "name" };
+    entry.get(key).and_then(|v| v.as_str()).map(str::to_string)
+}
+
+/// Apply one `--set` to a general scene's table.
+fn general_override(table: &mut toml::Table, spec: &str) -> Result<(), SceneError> {
+    let bad = |reason: String| SceneError::Override {
+        spec: spec.to_string(),
+        reason,
+    };
+    let Some((key, raw)) = spec.split_once('=') else {
+        return Err(bad(
+            "expected key=value, e.g. body.foot.mass_kg=0.02 or solver.dt_contact_s=1e-5".into(),
+        ));
+    };
+    let parts: Vec<&str> = key.trim().split('.').collect();
+    match parts.as_slice() {
+        [section, _] if COMMON_SECTIONS.contains(section) => {
+            super::overrides::apply_override(table, spec).map(|_| ())
+        }
+        [section, name, field] if ["body", "joint", "drive"].contains(section) => {
+            let Some(kspec) = spec_of_general(section, field) else {
+                let keys = general_section(section).map_or(&[][..], |s| s.key_names);
+                return Err(bad(format!(
+                    "unknown key `{field}`; allowed in [[{section}]]: {}",
+                    keys.join(", ")
+                )));
+            };
+            let raw = raw.trim();
+            let parsed = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
+                Ok(mut t) => match t.remove("v") {
+                    Some(toml::Value::String(s)) => toml::Value::String(s),
+                    Some(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
+                    Some(v) => v,
+                    None => toml::Value::String(raw.to_string()),
+                },
+                Err(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
+                Err(e) => {
+                    return Err(bad(format!(
+                        "`{raw}` is not a TOML value ({}); `{section}.{name}.{field}` allows {}",
+                        e.message().trim(),
+                        kspec.allowed_text()
+                    )));
+                }
+            };
+            let Some(toml::Value::Array(entries)) = table.get_mut(*section) else {
+                return Err(bad(format!("the scene has no [[{section}]] entries")));
+            };
+            let names: Vec<String> = entries
+                .iter()
+                .filter_map(|e| entry_name(section, e))
+                .collect();
+            let Some(entry) = entries
+                .iter_mut()
+                .find(|e| entry_name(section, e).as_deref() == Some(*name))
+            else {
+                return Err(bad(format!(
+                    "no [[{section}]] named `{name}`; the scene has: {}",
+                    if names.is_empty() {
+                        "none".to_string()
+                    } else {
+                        names.join(", ")
+                    }
+                )));
+            };
+            match entry {
+                toml::Value::Table(t) => {
+                    t.insert((*field).to_string(), parsed);
+                    Ok(())
+                }
+                _ => Err(bad(format!("[[{section}]] `{name}` is not a table"))),
+            }
+        }
+        _ => Err(bad(format!(
+            "the key must be section.key (sections: {}) or body.NAME.key, joint.NAME.key, drive.JOINT.key; got `{}`",
+            COMMON_SECTIONS.join(", "),
+            key.trim()
+        ))),
+    }
+}
