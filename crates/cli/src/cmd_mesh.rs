@@ -20,6 +20,9 @@ pub struct MeshArgs {
     /// The mesh file to write: `.obj` or `.stl` (ASCII), full precision.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
+    /// Replace an existing `--out` file (without it an existing file is refused).
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(a: &MeshArgs) -> Result<()> {
@@ -42,6 +45,12 @@ pub fn run(a: &MeshArgs) -> Result<()> {
     if a.out.is_dir() {
         return Err(crate::exit::input(format!(
             "--out {}: is a directory; allowed: a file name ending in .obj or .stl",
+            a.out.display()
+        )));
+    }
+    if a.out.exists() && !a.force {
+        return Err(crate::exit::input(format!(
+            "--out {}: the file exists; pass --force to replace it, or choose another --out",
             a.out.display()
         )));
     }

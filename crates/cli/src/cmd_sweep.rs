@@ -52,7 +52,7 @@ pub struct SweepArgs {
     /// gets its own; the path is printed when the sweep starts).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Run a sweep of more than 100000 cases or of more than an hour's estimated wall time
+    /// Run a sweep of more than 100000 cases or of more than 30 minutes' estimated wall time
     /// (without it such a sweep stops after printing its estimate).
     #[arg(long)]
     pub yes: bool,
@@ -147,9 +147,9 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         && !a.yes
     {
         return Err(input(format!(
-            "the sweep is large ({why}); add --yes to run it, or run fewer cases (coarser --vary, or --shard I/N on several machines). --yes is asked for above {} cases or {:.0} h of estimated wall time",
+            "the sweep is large ({why}); add --yes to run it, or run fewer cases (coarser --vary, or --shard I/N on several machines). --yes is asked for above {} cases or {:.0} min of estimated wall time",
             sweep::CONFIRM_CASES,
-            sweep::CONFIRM_WALL_S / 3600.0
+            sweep::CONFIRM_WALL_S / 60.0
         )));
     }
     let mut opts = SweepOptions::new(a.out.clone());
@@ -166,10 +166,9 @@ pub fn run(a: &SweepArgs) -> Result<()> {
             sweep::RESULTS_CSV,
             sweep::RESULTS_JSON
         );
-        eprintln!(
-            "if interrupted (Ctrl-C), continue with: {}",
-            resume_command(a.out.is_none().then_some(out.as_path()))
-        );
+        let resume = resume_command(a.out.is_none().then_some(out.as_path()));
+        eprintln!("if interrupted (Ctrl-C), continue with: {resume}");
+        say_how_to_continue_on_interrupt(resume);
     }
     #[cfg(feature = "rerun")]
     let (prepared, stream) = match &a.rrd {
@@ -417,4 +416,23 @@ fn plots(path: &Path, o: &SweepOutcome, kind: RunKind) -> Result<()> {
         eprintln!("wrote {}", file.display());
     }
     Ok(())
+}
+
+/// On Ctrl-C (SIGINT) or SIGTERM: print the command that continues the sweep, then end with the
+/// signal's conventional status (128 + signal). Every finished case is already synced to the
+/// journal and the result files are written only once all cases are done, so ending here is
+/// the same as being killed: `--resume` continues to byte-identical results.
+fn say_how_to_continue_on_interrupt(resume: String) {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            eprintln!(
+                "\ninterrupted: the finished cases are kept in the journal; continue with: {resume}"
+            );
+            std::process::exit(128 + signal);
+        }
+    });
 }

@@ -109,3 +109,29 @@ fn foot_loads_write_their_files_and_summary_keys() {
     let plain = run_json(&["run", scene().to_str().unwrap(), "--json"]);
     assert!(plain.get("peak_pressure_pa").is_none());
 }
+
+#[test]
+fn an_existing_out_file_is_replaced_only_with_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let foot = dir.path().join("foot.obj");
+    std::fs::write(&foot, "kept\n").unwrap();
+    let mesh = |extra: &[&str]| {
+        Command::new(BIN)
+            .args(["mesh", scene().to_str().unwrap(), "--out"])
+            .arg(&foot)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let out = mesh(&[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--force"));
+    assert_eq!(std::fs::read_to_string(&foot).unwrap(), "kept\n");
+    let out = mesh(&["--force"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(std::fs::read_to_string(&foot).unwrap().starts_with("# "));
+}

@@ -502,3 +502,49 @@ fn console_table_shows_the_metrics_of_the_run_kind() {
     );
     assert!(hop.lines().next().unwrap().contains("rise m"), "{hop}");
 }
+
+/// Ctrl-C (SIGINT) in the middle of a sweep: the sweep says how to continue after the signal,
+/// ends with the signal's status (128 + 2), leaves no result files, and the command it printed
+/// continues it to the end.
+#[test]
+fn ctrl_c_says_how_to_continue() {
+    let t = tempfile::tempdir().unwrap();
+    let cut = t.path().join("cut");
+    let log = t.path().join("cut.log");
+    let mut child = Command::new(BIN)
+        .args(sweep_args("2e-6"))
+        .args(["--out", cut.to_str().unwrap(), "--jobs", "1"])
+        .stdout(Stdio::null())
+        .stderr(std::fs::File::create(&log).unwrap())
+        .spawn()
+        .unwrap();
+    let cases = cut.join("cases.jsonl");
+    let t0 = Instant::now();
+    while std::fs::read_to_string(&cases).map_or(0, |s| s.lines().count()) < 1 {
+        assert!(child.try_wait().unwrap().is_none(), "the sweep ended early");
+        assert!(t0.elapsed() < Duration::from_secs(120), "no progress");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let pid = child.id().to_string();
+    let k = Command::new("kill").args(["-INT", &pid]).status().unwrap();
+    assert!(k.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    for f in ["results.csv", "results.json"] {
+        assert!(!cut.join(f).exists(), "{f} of an interrupted sweep");
+    }
+    let printed = read(&log);
+    let resume = printed
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix(
+                "interrupted: the finished cases are kept in the journal; continue with: ",
+            )
+        })
+        .unwrap_or_else(|| panic!("no hint after the interruption in: {printed}"));
+    assert!(resume.ends_with(" --resume"), "{resume}");
+    let o = Command::new("sh").args(["-c", resume]).output().unwrap();
+    ok(&o);
+    assert_eq!(read(&cases).lines().count(), 6);
+    assert!(cut.join("results.csv").exists());
+}

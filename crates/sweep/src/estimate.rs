@@ -21,8 +21,9 @@ use sandhopper_scene::scene::LoadedScene;
 
 /// Above this many cases a sweep waits for `--yes`.
 pub const CONFIRM_CASES: usize = 100_000;
-/// Above this estimated wall time, s, a sweep waits for `--yes` (one hour).
-pub const CONFIRM_WALL_S: f64 = 3600.0;
+/// Above this estimated wall time, s, a sweep waits for `--yes`: the limit of one run
+/// (`sandhopper run`), 30 minutes.
+pub const CONFIRM_WALL_S: f64 = sandhopper_sim::cost::CONFIRM_WALL_S;
 /// Time in the sand assumed for one hop, s: the push-off of the paper's hopper takes
 /// 0.05-0.1 s of simulated time, landings about as long.
 pub const SAND_S_PER_HOP: f64 = 0.1;
