@@ -12,7 +12,21 @@ import subprocess
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
-SCENES = sorted((ROOT / "scenes").glob("*.toml"))
+ALL_SCENES = sorted((ROOT / "scenes").glob("*.toml"))
+
+
+def _is_general(path: pathlib.Path) -> bool:
+    """A scene of ``[[body]]``/``[[joint]]``/``[[drive]]`` entries: the command line runs it,
+    the bindings take hopper scenes only (``test_scene.py`` checks that they say so)."""
+    return any(
+        line.strip() in ("[[body]]", "[[joint]]", "[[drive]]")
+        for line in path.read_text().splitlines()
+    )
+
+
+# The shipped hopper scenes (the ones the bindings load).
+SCENES = [p for p in ALL_SCENES if not _is_general(p)]
+GENERAL_SCENES = [p for p in ALL_SCENES if _is_general(p)]
 
 
 def _binary(env: str, name: str) -> pathlib.Path:
