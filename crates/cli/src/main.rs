@@ -2,6 +2,7 @@
 
 mod cmd_alpha;
 mod cmd_check;
+mod cmd_check_general;
 mod cmd_compare;
 mod cmd_fit;
 mod cmd_mesh;
@@ -60,6 +61,7 @@ fn main() -> ExitCode {
         // A general scene (`[[body]]`, `[[joint]]`, `[[drive]]`) has its own run.
         Command::Run(a) if cmd_run_general::is_general(&a) => cmd_run_general::run(&a),
         Command::Run(a) => cmd_run::run(&a),
+        Command::Check(a) if cmd_check_general::is_general(&a) => cmd_check_general::run(&a),
         Command::Check(a) => cmd_check::run(&a),
         Command::Mesh(a) => cmd_mesh::run(&a),
         Command::Sweep(a) => cmd_sweep::run(&a),

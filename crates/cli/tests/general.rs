@@ -203,3 +203,39 @@ fn bad_general_scenes_exit_2_naming_the_key() {
         stderr(&o)
     );
 }
+
+/// `check` on a general scene builds it and lists what it built: each body with its facets and
+/// its mass (the shipped box is 1 kg, its volume 0.1 x 0.1 x 0.05 m^3), each joint; a bad
+/// value exits 2 naming the entry's key.
+#[test]
+fn check_lists_the_bodies_and_joints_it_built() {
+    let p = scene("drop_box.toml");
+    let o = Command::new(BIN).arg("check").arg(&p).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("valid, a general scene of 1 bodies"), "{out}");
+    let line = out.lines().find(|l| l.starts_with("body box:")).unwrap();
+    assert!(line.contains("mass 1 kg"), "{line}");
+    let volume: f64 = line
+        .split("volume ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((volume - 0.1 * 0.1 * 0.05).abs() < 1e-12, "{line}");
+
+    let p = scene("pendulum_plow.toml");
+    let o = Command::new(BIN).arg("check").arg(&p).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("joint "));
+
+    let o = Command::new(BIN)
+        .arg("check")
+        .arg(scene("drop_box.toml"))
+        .args(["--set", "body.box.mass_kg=-1"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("body.box.mass_kg"), "{}", stderr(&o));
+}
