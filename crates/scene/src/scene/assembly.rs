@@ -18,6 +18,7 @@
 //! | `assembly.rs` | the three sections, [`GeneralScene`] |
 //! | `assembly_load.rs` | reading a general scene, `--set` by entry name |
 //! | `assembly_check.rs` | the checks across entries: names, joints' bodies, cycles, axes, drives |
+//! | `assembly_hopper.rs` | the hopper mechanism (a `prismatic` joint with `lock_at_rest`) as the hopper's sections |
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -116,6 +117,29 @@ pub enum JointKind {
 
 impl JointKind {
     pub const NAMES: [&'static str; 4] = ["fixed", "revolute", "prismatic", "spherical"];
+}
+
+/// Motions a body may not make (rapier's locked axes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LockedAxes {
+    /// Free in all six degrees of freedom.
+    None,
+    /// No rotation.
+    Rotation,
+    /// No translation along world `x` or `y`.
+    TranslationXy,
+    /// Translation along world `z` only (a vertical guide).
+    TranslationXyRotation,
+}
+
+impl LockedAxes {
+    pub const NAMES: [&'static str; 4] = [
+        "none",
+        "rotation",
+        "translation-xy",
+        "translation-xy-rotation",
+    ];
 }
 
 /// What a drive prescribes along its joint's axis.
@@ -291,6 +315,21 @@ section! {
             allowed: Allowed::Bool,
             meaning: "the sand acts on the body (per-facet RFT of `medium.law`, `rft`, `dynamic-rft` or `rft3d`, made implicit through its own resistance joint); `false`: it passes through the sand",
         }
+        pub slope_deg: f64 = 90.0 {
+            unit: "deg",
+            allowed: Allowed::Number(Bounds::within(0.0, 180.0)),
+            meaning: "library shapes: the shape turned inside the body's frame about its `y` axis by `90 - slope_deg` (as `stepper.slope_deg`, the seed paper's measure: 90 leaves a plate horizontal)",
+        }
+        pub sinkage_m: Option<f64> = none {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::within(-1.0, 1.0)),
+            meaning: "place the body's deepest vertex this far below the surface (vertically below the local surface on a hillside or heightfield; < 0: above it): the body, every body jointed to it and their joints' anchors are moved vertically together from `position_m` (as `stepper.initial_sinkage_m`)",
+        }
+        pub locked_axes: LockedAxes = (LockedAxes::None) {
+            unit: "-",
+            allowed: Allowed::Choice(&LockedAxes::NAMES),
+            meaning: "motions the body may not make, held exactly (inside rapier's mass matrix): `none`; `rotation` (it keeps its orientation); `translation-xy` (no horizontal translation); `translation-xy-rotation` (a vertical guide: it moves along `z` only, as `hopper.guide = \"vertical\"`)",
+        }
         pub trajectory_file: Option<String> = none {
             unit: "-",
             allowed: Allowed::Text,
@@ -353,6 +392,11 @@ section! {
             allowed: Allowed::Number(Bounds::FINITE),
             meaning: "the spring's rest position (0: the position at t = 0)",
         }
+        pub lock_at_rest: bool = false {
+            unit: "-",
+            allowed: Allowed::Bool,
+            meaning: "`prismatic` with a spring: the spring lock (the seed paper's mechanism) — when the joint reaches `rest` the two bodies exchange a momentum-conserving impulse that stops their relative motion along the axis and the joint is locked there; `rest` is then the precompression at the start. Between two sand bodies guided alike (`locked_axes`), the parent a library shape placed by `sinkage_m` and the child a box straight above it along `z`, the pair is the hopper mechanism and runs through the hopper's stages (step choice, flight, lock, hop tracker: README \"The hopper in the general syntax\")",
+        }
     }
 }
 
@@ -398,7 +442,7 @@ section! {
     }
 }
 
-super::schema::view_other!(PartKind, PartShape, JointKind, DriveMode);
+super::schema::view_other!(PartKind, PartShape, JointKind, DriveMode, LockedAxes);
 
 /// The sections of the general world, for the README and `--set`.
 pub const GENERAL_SECTIONS: &[SectionSpec] = &[Part::SPEC, Joint::SPEC, Drive::SPEC];

@@ -123,6 +123,14 @@ impl Part {
             }
             _ => {}
         }
+        if self.slope_deg != 90.0 && self.shape.library().is_none() {
+            return Err(value_error(
+                path,
+                &key("slope_deg"),
+                &self.slope_deg.to_string(),
+                "90 (the default) for a box, sphere, capsule or mesh: `slope_deg` turns a shape of the stepper library (`rotation_deg` turns any body)",
+            ));
+        }
         match (self.shape, &self.mesh_file) {
             (PartShape::Mesh, None) => {
                 return Err(value_error(
@@ -264,6 +272,14 @@ impl Joint {
                 "a spring-damper only on a revolute or prismatic joint (0 here)",
             ));
         }
+        if self.lock_at_rest && (self.kind != JointKind::Prismatic || self.stiffness <= 0.0) {
+            return Err(value_error(
+                path,
+                &key("lock_at_rest"),
+                &format!("true (kind {:?}, stiffness {})", self.kind, self.stiffness),
+                "the spring lock only on a `prismatic` joint with a spring (`stiffness` > 0)",
+            ));
+        }
         Ok(())
     }
 }
@@ -309,14 +325,15 @@ impl GeneralScene {
     /// checks across entries.
     pub fn check(&self, path: &Path) -> Result<(), SceneError> {
         self.common_scene(path)?.validate(path)?;
-        if !matches!(self.stop.at, StopAt::Time | StopAt::Settle) {
+        let hop = self.joint.iter().any(|j| j.lock_at_rest);
+        if !hop && !matches!(self.stop.at, StopAt::Time | StopAt::Settle) {
             return Err(value_error(
                 path,
                 "stop.at",
                 &toml::Value::try_from(self.stop.at)
                     .map(|v| v.to_string())
                     .unwrap_or_default(),
-                "\"time\" or \"settle\" in a general scene (apex and landing are the hopper's)",
+                "\"time\" or \"settle\" in a general scene (apex and landing need a hop: a joint with `lock_at_rest`)",
             ));
         }
         if self.body.is_empty() {

@@ -25,6 +25,7 @@
 
 pub mod assembly;
 mod assembly_check;
+mod assembly_hopper;
 mod assembly_load;
 mod declare;
 pub mod limits;

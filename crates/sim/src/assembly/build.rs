@@ -16,7 +16,7 @@ use sandhopper_rft::mesh::TriMesh;
 use sandhopper_scene::SceneError;
 use sandhopper_scene::mesh_io::{self, MassProperties, MeshImportOptions};
 use sandhopper_scene::scene::assembly::{
-    DriveMode, JointKind, LoadedGeneral, Part, PartKind, PartShape,
+    DriveMode, JointKind, LoadedGeneral, LockedAxes, Part, PartKind, PartShape,
 };
 use sandhopper_scene::scene::{LawName, WORLD, inertia_tensor};
 use sandhopper_scene::shapes::{capsule_mesh, sphere_mesh, stepper_shape_mesh};
@@ -264,8 +264,24 @@ fn sand_joint(
     phys.impulse_joints.insert(ground, b, j.build(), true)
 }
 
-/// Build the general world.
+/// Rapier's locked axes of a body's `locked_axes`.
+pub fn locked_axes(l: LockedAxes) -> rapier3d_f64::prelude::LockedAxes {
+    use rapier3d_f64::prelude::LockedAxes as R;
+    let xy = R::TRANSLATION_LOCKED_X | R::TRANSLATION_LOCKED_Y;
+    match l {
+        LockedAxes::None => R::empty(),
+        LockedAxes::Rotation => R::ROTATION_LOCKED,
+        LockedAxes::TranslationXy => xy,
+        LockedAxes::TranslationXyRotation => xy | R::ROTATION_LOCKED,
+    }
+}
+
+/// Build the general world (a scene with the spring lock: the hopper's world,
+/// [`super::hopper`]).
 pub fn build_general(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
+    if let Some(ls) = lg.hopper_scene()? {
+        return super::hopper::hopper_world(lg, &ls);
+    }
     let sc = &lg.scene;
     let common = lg.common()?;
     let inputs = PhysicsInputs::resolve(&common)?;
@@ -286,8 +302,16 @@ pub fn build_general(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
     let ground = phys.bodies.insert(RigidBodyBuilder::fixed().build());
     let mut parts = Vec::with_capacity(sc.body.len());
     let mut sand_bodies = Vec::new();
+    let mut placed = Vec::with_capacity(sc.body.len());
     for b in &sc.body {
-        let mesh = part_mesh(lg, b)?;
+        let mut mesh = part_mesh(lg, b)?;
+        if b.slope_deg != 90.0 {
+            // As the stepper's `slope_deg`: the shape turned about its `y` by the attack angle.
+            let r = DQuat::from_rotation_y((90.0 - b.slope_deg).to_radians());
+            for p in &mut mesh.vertices {
+                *p = a3(r * v3(*p));
+            }
+        }
         let mass = part_mass(lg, b, &mesh)?;
         let trajectory = match &b.trajectory_file {
             Some(f) => Some(read_series::<7>(
@@ -303,6 +327,11 @@ pub fn build_general(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
             let (p, q) = super::files::pose_at(tr, 0.0);
             pose = Pose::from_parts(p, q);
         }
+        placed.push((mesh, mass, trajectory, pose));
+    }
+    let shifts = super::place::sinkage_shifts(lg, &inputs.terrain, &placed)?;
+    for ((b, (mesh, mass, trajectory, mut pose)), dz) in sc.body.iter().zip(placed).zip(&shifts) {
+        pose.translation.z += dz;
         let builder = match (b.kind, &trajectory) {
             (PartKind::Fixed, _) => RigidBodyBuilder::fixed(),
             (PartKind::Kinematic, Some(_)) => RigidBodyBuilder::kinematic_position_based(),
@@ -315,6 +344,7 @@ pub fn build_general(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
         let v_com = v3(b.velocity_m_per_s) + omega.cross(com_world);
         let mut builder = builder
             .pose(pose)
+            .locked_axes(locked_axes(b.locked_axes))
             .can_sleep(false)
             .additional_mass_properties(crate::mass::rapier_mass_properties(&mass));
         if b.kind != PartKind::Fixed && trajectory.is_none() {
@@ -369,8 +399,8 @@ pub fn build_general(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
         // Scaled by its largest component first: any finite, non-zero axis normalises.
         let scale = j.axis.iter().fold(0.0f64, |m, a| m.max(a.abs()));
         let axis = (v3(j.axis) / scale).normalize();
-        let world_frame =
-            Pose::from_parts(v3(j.anchor_m), DQuat::from_rotation_arc(DVec3::X, axis));
+        let anchor = v3(j.anchor_m) + DVec3::new(0.0, 0.0, shifts[child]);
+        let world_frame = Pose::from_parts(anchor, DQuat::from_rotation_arc(DVec3::X, axis));
         let body_pose = |i: Option<usize>| -> Pose {
             i.and_then(|i| phys.bodies.get(parts[i].handle))
                 .map(|rb| *rb.position())

@@ -73,6 +73,9 @@ pub struct GeneralSummary {
     pub bodies: BTreeMap<String, BodyReport>,
     pub joints: BTreeMap<String, JointReport>,
     pub energy: GeneralBooks,
+    /// A hopper mechanism's hop (a joint with `lock_at_rest`): the hopper scenes' summary.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hop: Option<Box<crate::run::Summary>>,
 }
 
 /// One row of the history: the column names are [`GeneralRun::columns`].

@@ -89,6 +89,11 @@ impl GeneralRun {
         Ok(Self::of(world))
     }
 
+    /// The world, its run state dropped.
+    pub fn into_world(self) -> GeneralWorld {
+        self.world
+    }
+
     /// Start a run of a built world.
     pub fn of(world: GeneralWorld) -> Self {
         let coupling = coupling_of(&world.world);
@@ -458,6 +463,7 @@ impl GeneralRun {
             bodies,
             joints,
             energy: self.books,
+            hop: None,
         }
     }
 
@@ -490,12 +496,30 @@ pub fn run_general(lg: &LoadedGeneral, opts: GeneralOptions) -> Result<GeneralRe
     run_general_built(lg, GeneralRun::new(lg)?, opts)
 }
 
-/// Run a general world built from `lg` ([`GeneralRun::new`]) to its stop rule.
+/// The scene's name (its file's stem when `scene.name` is empty).
+pub fn scene_name(lg: &LoadedGeneral) -> String {
+    if lg.scene.scene.name.is_empty() {
+        lg.path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    } else {
+        lg.scene.scene.name.clone()
+    }
+}
+
+/// Run a general world built from `lg` ([`GeneralRun::new`]) to its stop rule (a hopper
+/// mechanism through the hopper's stages, [`super::hop_run`]).
 pub fn run_general_built(
     lg: &LoadedGeneral,
     mut run: GeneralRun,
     opts: GeneralOptions,
 ) -> Result<GeneralResult, SimError> {
+    if run.world.world.spring.is_some()
+        && let Some(ls) = lg.hopper_scene()?
+    {
+        return super::hop_run::run_hop(lg, &ls, run, opts);
+    }
     let stop = run.world.world.inputs.stop;
     let sampling = run.world.world.inputs.sampling;
     let columns = run.columns();
@@ -561,14 +585,7 @@ pub fn run_general_built(
     if opts.record_history && rows.last().is_none_or(|r| r[0] != run.t_s) {
         rows.push(run.row());
     }
-    let name = if lg.scene.scene.name.is_empty() {
-        lg.path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default()
-    } else {
-        lg.scene.scene.name.clone()
-    };
+    let name = scene_name(lg);
     Ok(GeneralResult {
         summary: run.summary(&name, reason),
         columns,

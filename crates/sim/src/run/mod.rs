@@ -40,6 +40,7 @@ pub mod drive;
 pub mod hold;
 pub mod hop;
 pub mod lock;
+pub mod plugin;
 pub mod rearm;
 pub mod sample;
 pub mod sand;
@@ -56,10 +57,11 @@ pub use summary::{StopReason, Summary, TraverseSummary};
 
 use crate::SimError;
 use crate::coupling::{Coupling, SandLoad, deepest_vertex_depth_m};
-use crate::foot_loads::{FootLoads, FootLoadsResult};
+use crate::foot_loads::FootLoadsResult;
 use crate::recorder::{BodyInfo, Progress, Recorder};
 use crate::world::{self, SimWorld};
 use books::Books;
+use plugin::{Plugin, Plugins};
 use sample::Sampler;
 use sandhopper_scene::scene::LoadedScene;
 use std::ops::ControlFlow;
@@ -145,9 +147,7 @@ pub fn run_built(
             }),
         });
     };
-    if ls.scene.output.foot_loads {
-        run.foot = FootLoads::new(&run.w);
-    }
+    run.plugins = Plugins::of_scene(&run.w, ls.scene.output.foot_loads);
     let reason = loop {
         if let ControlFlow::Break(reason) =
             run.advance_with(opts.recorder.as_deref_mut(), opts.progress.as_deref_mut())
@@ -207,8 +207,11 @@ pub struct Run {
     error: Option<SimError>,
     /// Watches the spring for its lock.
     lock: lock::LockWatch,
-    /// Loads on the foot, when asked for (`output.foot_loads`).
-    pub foot: Option<FootLoads>,
+    /// The plug-ins, called in order at their stages ([`plugin`]; the loads on the foot,
+    /// `output.foot_loads`, are one).
+    plugins: Plugins,
+    /// A plug-in's verdict at the last track (stops the run at the next check).
+    plugin_stop: Option<StopReason>,
     /// A controller's wrenches (none in a plain run).
     drive: drive::Drive,
     /// Hop after hop (`[traverse]`).
@@ -297,7 +300,8 @@ impl Run {
             loads,
             error: None,
             lock,
-            foot: None,
+            plugins: Plugins::default(),
+            plugin_stop: None,
             drive: drive::Drive::new(n),
             footprints,
             traverse,
@@ -336,6 +340,9 @@ impl Run {
         } else if let Some(prev) = self.held_dt_s {
             choice.dt_s = step_size::held_step_s(&self.w, choice, prev, self.clock.t_s);
         }
+        for p in &self.plugins.0 {
+            p.choose_step(&self.w, self.clock, &mut choice);
+        }
         // 2. Sample.
         let drawn = self.sampler.sample(
             &self.w,
@@ -348,6 +355,9 @@ impl Run {
         // 3. Check stop (the guard's verdict first).
         if self.error.is_some() {
             return ControlFlow::Break(StopReason::NumericalError);
+        }
+        if let Some(reason) = self.plugin_stop {
+            return ControlFlow::Break(reason);
         }
         match &self.traverse {
             Some(tr) => {
@@ -368,8 +378,8 @@ impl Run {
         }
         // 4.-6. Apply the sand, step rapier, read the sand.
         let dt = choice.dt_s;
-        if let Some(f) = self.foot.as_mut() {
-            f.before(&self.w);
+        for p in &mut self.plugins.0 {
+            p.before_sand(&self.w);
         }
         sand::apply(
             &mut self.coupling,
@@ -385,17 +395,22 @@ impl Run {
         if let Some(tr) = &mut self.traverse {
             tr.before_step(&mut self.w, &self.loads, self.clock.t_s, dt);
         }
+        let plugged = self.plugins.drives();
+        for p in &mut self.plugins.0 {
+            p.actuate(&mut self.w, self.clock, dt);
+        }
+        let forced = driven || plugged;
         sand::step_rapier(&mut self.w, dt);
-        if !choice.near && !driven {
+        if !choice.near && !forced {
             sand::correct_flight_lag(&mut self.w, dt);
         }
         self.clock.t_s += dt;
         self.clock.step += 1;
         self.loads = sand::read(&mut self.coupling, &self.w, dt);
-        let quiet = !driven && self.w.spring.as_ref().is_none_or(|s| s.locked);
+        let quiet = !forced && self.w.spring.as_ref().is_none_or(|s| s.locked);
         self.held_dt_s = (quiet && self.coupling.held(&self.w, dt)).then_some(dt);
-        if let (Some(f), Some(l)) = (self.foot.as_mut(), self.loads.first()) {
-            f.after(&self.w, l, self.clock.t_s, dt);
+        for p in &mut self.plugins.0 {
+            p.after_rapier(&self.w, &self.loads, self.clock, dt);
         }
         // 7. Book the flows.
         self.books.book_flows(&self.w, &self.loads);
@@ -405,6 +420,9 @@ impl Run {
         }
         if let Some(tr) = &self.traverse {
             tr.book(&self.w, &mut self.books, dt);
+        }
+        for p in &mut self.plugins.0 {
+            p.book(&self.w, &mut self.books, dt);
         }
         // 8. Decide the lock (not while a re-arm compresses the spring).
         let rearming = self
@@ -476,6 +494,11 @@ impl Run {
                 }
             }
         }
+        for p in &mut self.plugins.0 {
+            if let ControlFlow::Break(reason) = p.track(&self.w, &self.loads, self.clock) {
+                self.plugin_stop.get_or_insert(reason);
+            }
+        }
         // 11. Guard (the lock is realised in its own step, so the books close at once).
         let verdict = stop::guard(&self.w, t, &self.books.now, self.books.scale_j, &self.loads);
         self.error = self.error.take().or(verdict);
@@ -523,11 +546,8 @@ impl Run {
             (reason, complete),
             (self.clock.t_s, self.clock.step),
         );
-        if let Some(f) = &self.foot {
-            let (pressure, force, moment) = f.peaks();
-            summary.peak_pressure_pa = Some(pressure);
-            summary.peak_mount_force_n = Some(force);
-            summary.peak_mount_moment_n_m = Some(moment);
+        for p in &self.plugins.0 {
+            p.summarize(&mut summary);
         }
         if let Some(h) = &self.hold
             && let Some(released_s) = h.released_s
@@ -565,93 +585,28 @@ impl Run {
     /// The result of a run that stopped for `reason`.
     pub fn finish(self, label: &RunLabel<'_>, reason: StopReason) -> RunResult {
         let summary = self.summary(label, reason);
-        let foot_loads = self.foot.map(FootLoads::finish);
-        RunResult {
+        let mut result = RunResult {
             summary,
             history: self.sampler.history,
             error: self.error,
-            foot_loads,
+            foot_loads: None,
+        };
+        for p in self.plugins.0 {
+            p.finish(&mut result);
         }
+        result
+    }
+
+    /// Register a plug-in ([`plugin`]): called at its stages from the next pass on, after the
+    /// scene's own.
+    pub fn register(&mut self, p: Box<dyn Plugin>) {
+        self.held_dt_s = None;
+        self.plugins.0.push(p);
     }
 }
 
 #[cfg(test)]
-pub(crate) mod test_support {
-    //! Worlds for the stages' tests: the Table 1 hopper of `scenes/paper_vertical.toml`.
-
-    use crate::world::{self, SimWorld};
-    use rapier3d_f64::glamx::DVec3;
-    use sandhopper_scene::scene;
-    use std::path::Path;
-
-    pub const PAPER_VERTICAL: &str = r#"
-[scene]
-name = "paper_vertical"
-[medium]
-law = "rft"
-zeta = 2.0
-[body]
-mass_kg = 0.074
-size_m = [0.10, 0.10, 0.04]
-[stepper]
-mass_kg = 0.016
-width_m = 0.08
-height_m = 0.06
-thickness_m = 0.004
-subdivisions = [16, 12]
-slope_deg = 90.0
-initial_sinkage_m = 0.001
-[hopper]
-spring_stiffness_n_per_m = 1025.0
-damping_n_s_per_m = 0.87
-precompression_m = 0.037
-natural_length_m = 0.08
-guide = "vertical"
-[stop]
-at = "apex"
-t_max_s = 3.0
-"#;
-
-    /// A plate (80 x 60 x 4 mm, 16 g, vertical) resting 5 mm deep in `rft` sand.
-    pub const RESTING_PLATE: &str = r#"
-[scene]
-name = "resting"
-[medium]
-law = "rft"
-zeta = 2.0
-[stepper]
-mass_kg = 0.016
-width_m = 0.08
-height_m = 0.06
-thickness_m = 0.004
-subdivisions = [8, 6]
-slope_deg = 90.0
-initial_sinkage_m = 0.005
-"#;
-
-    /// A world from scene text with `--set` overrides.
-    pub fn world_of_text(text: &str, sets: &[&str]) -> SimWorld {
-        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        let ls = scene::parse(text, Path::new("test.toml"), &sets).expect("scene");
-        world::build(&ls).expect("world").0
-    }
-
-    /// The Table 1 hopper, with `extra` appended to its text and `--set` overrides.
-    pub fn world_of(extra: &str, sets: &[&str]) -> SimWorld {
-        world_of_text(&format!("{PAPER_VERTICAL}{extra}"), sets)
-    }
-
-    /// Raise every body by `dz_m` and give it the vertical velocity `vz_m_per_s`.
-    pub fn set_motion(w: &mut SimWorld, dz_m: f64, vz_m_per_s: f64) {
-        for b in &w.bodies {
-            if let Some(rb) = w.phys.bodies.get_mut(b.handle) {
-                let p = rb.translation() + DVec3::new(0.0, 0.0, dz_m);
-                rb.set_translation(p, false);
-                rb.set_linvel(DVec3::new(0.0, 0.0, vz_m_per_s), false);
-            }
-        }
-    }
-}
+pub(crate) mod test_support;
 
 #[cfg(test)]
 mod tests {

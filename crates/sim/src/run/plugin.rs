@@ -1,0 +1,106 @@
+//! Plug-ins: mechanisms, controllers and trackers called by the pipeline at named stages
+//! ([`Run::advance_with`](super::Run::advance_with), the table of the module docs).
+//!
+//! A plug-in is one type implementing [`Plugin`]; every hook has a default that does nothing,
+//! so it implements only the stages it acts in. The run holds them in a registration list
+//! ([`Plugins`]), built once when the run starts (from the scene: [`Plugins::of_scene`]) and
+//! extended from outside with [`super::Run::register`]; each stage calls them in that order.
+//! A controller that adds forces books their work (at [`Plugin::book`], through
+//! [`Books::book_drive_work`]) so that the energy books and the guard still hold, and says so in
+//! [`Plugin::drives`] (the flight-lag correction assumes a ballistic step).
+//!
+//! | hook | stage | may |
+//! |---|---|---|
+//! | [`Plugin::choose_step`] | 1, choose the step | shorten the step |
+//! | [`Plugin::before_sand`] | 4, before the sand | read the state at `t` |
+//! | [`Plugin::actuate`] | 4b, the actuators | add forces and torques for the step |
+//! | [`Plugin::after_rapier`] | 6, after rapier and the sand's read | read the loads of the step |
+//! | [`Plugin::book`] | 7, book the flows | book its work |
+//! | [`Plugin::track`] | 10, track | observe; stop the run |
+//! | [`Plugin::summarize`], [`Plugin::finish`] | the summary, the result | add to them |
+
+use super::books::Books;
+use super::step_size::StepChoice;
+use super::summary::{StopReason, Summary};
+use super::{Clock, RunResult};
+use crate::coupling::SandLoad;
+use crate::foot_loads::FootLoads;
+use crate::world::SimWorld;
+use std::ops::ControlFlow;
+
+/// A mechanism, controller or tracker of a run (module docs).
+pub trait Plugin: std::fmt::Debug {
+    /// Its name, for messages.
+    fn name(&self) -> &'static str;
+    /// Whether it applies forces in the coming step (then the step is not ballistic).
+    fn drives(&self) -> bool {
+        false
+    }
+    /// Stage 1: the step chosen so far; shorten it if needed.
+    fn choose_step(&self, _w: &SimWorld, _clock: Clock, _choice: &mut StepChoice) {}
+    /// Stage 4: the state at `t`, before the sand's forces of the step.
+    fn before_sand(&mut self, _w: &SimWorld) {}
+    /// Stage 4b: forces and torques for the step from `t` to `t + dt_s` (rapier's user forces,
+    /// after the sand's and the drive's).
+    fn actuate(&mut self, _w: &mut SimWorld, _clock: Clock, _dt_s: f64) {}
+    /// Stage 6: the state at `t + dt_s` and the loads of the step.
+    fn after_rapier(&mut self, _w: &SimWorld, _loads: &[SandLoad], _clock: Clock, _dt_s: f64) {}
+    /// Stage 7: book the work it did in the step.
+    fn book(&mut self, _w: &SimWorld, _books: &mut Books, _dt_s: f64) {}
+    /// Stage 10: observe the step's end; `Break` stops the run there.
+    fn track(
+        &mut self,
+        _w: &SimWorld,
+        _loads: &[SandLoad],
+        _clock: Clock,
+    ) -> ControlFlow<StopReason> {
+        ControlFlow::Continue(())
+    }
+    /// Add to the summary.
+    fn summarize(&self, _summary: &mut Summary) {}
+    /// Add to the result when the run ends.
+    fn finish(self: Box<Self>, _result: &mut RunResult) {}
+}
+
+/// The registration list of a run, called in order at each stage.
+#[derive(Debug, Default)]
+pub struct Plugins(pub Vec<Box<dyn Plugin>>);
+
+impl Plugins {
+    /// The plug-ins a scene asks for (one line each).
+    pub fn of_scene(w: &SimWorld, foot_loads: bool) -> Plugins {
+        let mut p = Plugins::default();
+        if foot_loads && let Some(f) = FootLoads::new(w) {
+            p.0.push(Box::new(f));
+        }
+        p
+    }
+
+    pub fn drives(&self) -> bool {
+        self.0.iter().any(|p| p.drives())
+    }
+}
+
+/// The loads on the foot (`output.foot_loads`) as a plug-in.
+impl Plugin for FootLoads {
+    fn name(&self) -> &'static str {
+        "foot loads"
+    }
+    fn before_sand(&mut self, w: &SimWorld) {
+        self.before(w);
+    }
+    fn after_rapier(&mut self, w: &SimWorld, loads: &[SandLoad], clock: Clock, dt_s: f64) {
+        if let Some(l) = loads.first() {
+            self.after(w, l, clock.t_s, dt_s);
+        }
+    }
+    fn summarize(&self, summary: &mut Summary) {
+        let (pressure, force, moment) = self.peaks();
+        summary.peak_pressure_pa = Some(pressure);
+        summary.peak_mount_force_n = Some(force);
+        summary.peak_mount_moment_n_m = Some(moment);
+    }
+    fn finish(self: Box<Self>, result: &mut RunResult) {
+        result.foot_loads = Some(FootLoads::finish(*self));
+    }
+}

@@ -1,0 +1,220 @@
+//! The seed paper's hopper written in the general syntax (`scenes/paper_hopper_general.toml`:
+//! two `[[body]]`, a prismatic `[[joint]]` with its spring and `lock_at_rest`) is the built-in
+//! hopper (`scenes/paper_vertical.toml`): the same world through the same stages, so the same
+//! hop. And the general keys it needs (`sinkage_m`, `slope_deg`, `locked_axes`) on their own.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+
+use common::shipped_path;
+use sandhopper_scene::scene::{self, load_general};
+use sandhopper_sim::assembly::{GeneralOptions, build_general, run_general};
+use sandhopper_sim::run::{RunOptions, run};
+
+/// The stepper angles of the seed paper's Table 2, deg.
+fn table2_angles() -> Vec<f64> {
+    let text =
+        std::fs::read_to_string(shipped_path("data/sakamoto_table2_hop_height.csv")).unwrap();
+    let angles: Vec<f64> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("stepper"))
+        .filter_map(|l| l.split(',').next()?.trim().parse().ok())
+        .collect();
+    assert!(angles.len() >= 7, "{angles:?}");
+    angles
+}
+
+/// The built-in hop's rise and the general-syntax hop's, at a slope and a law.
+fn rises(angle_deg: f64, law: &str) -> (f64, f64) {
+    let sets = vec![
+        format!("stepper.slope_deg={angle_deg}"),
+        format!("medium.law=\"{law}\""),
+    ];
+    let ls = scene::load(&shipped_path("paper_vertical.toml"), &sets).unwrap();
+    let built_in = run(&ls, RunOptions::default()).unwrap();
+    assert!(built_in.error.is_none(), "{:?}", built_in.error);
+    let sets = vec![
+        format!("body.stepper.slope_deg={angle_deg}"),
+        format!("medium.law=\"{law}\""),
+    ];
+    let lg = load_general(&shipped_path("paper_hopper_general.toml"), &sets).unwrap();
+    let general = run_general(&lg, GeneralOptions::default()).unwrap();
+    let hop = general.summary.hop.as_ref().expect("the hop's summary");
+    assert_eq!(hop.stop_reason, built_in.summary.stop_reason);
+    assert_eq!(general.summary.steps, built_in.summary.steps);
+    (built_in.summary.max_body_rise_m, hop.max_body_rise_m)
+}
+
+/// At every Table 2 angle and for each of `rft`, `rft3d` and `paper`, the general-syntax
+/// hopper rises as high as the built-in one, to 1e-9 relative (the same arithmetic up to the
+/// natural length `L = 0.043 + 0.037` m the general scene implies, a round-off from the
+/// built-in's 0.08 m).
+#[test]
+fn the_general_syntax_hopper_rises_as_the_built_in_at_every_table2_angle() {
+    for law in ["rft", "rft3d", "paper"] {
+        let mut worst = 0.0f64;
+        for a in table2_angles() {
+            let (want, got) = rises(a, law);
+            assert!(want > 0.01, "{law} {a}: rise {want}");
+            let rel = ((got - want) / want).abs();
+            worst = worst.max(rel);
+            assert!(
+                rel < 1e-9,
+                "{law} at {a} deg: general {got} vs built-in {want} ({rel:e})"
+            );
+        }
+        eprintln!("{law}: worst relative difference of the rise {worst:e}");
+    }
+}
+
+/// The general-syntax hopper's report names its parts: the body's centre of mass rose (to its
+/// highest sampled state, at most the tracker's ballistically refined apex), the joint ends
+/// locked at its rest (the spring's precompression).
+#[test]
+fn the_general_hopper_reports_its_parts_and_its_locked_joint() {
+    let lg = load_general(&shipped_path("paper_hopper_general.toml"), &[]).unwrap();
+    let r = run_general(&lg, GeneralOptions::default()).unwrap();
+    let s = &r.summary;
+    let hop = s.hop.as_ref().unwrap();
+    let body = &s.bodies["body"];
+    assert!(body.max_rise_m > 0.0 && body.max_rise_m <= hop.max_body_rise_m + 1e-12);
+    assert!((body.max_rise_m - hop.max_body_rise_m).abs() < 1e-3 * hop.max_body_rise_m);
+    let j = &s.joints["spring"];
+    // Locked within one contact step's travel of its rest, 0.037 m.
+    assert!((j.position - 0.037).abs() < 1e-4, "{j:?}");
+    assert!(j.velocity.abs() < 1e-9, "{j:?}");
+    // The hopper's books close.
+    let e = &hop.energy;
+    assert!(e.residual_j.abs() < 5e-3 * e.energy_in_j(), "{e:?}");
+}
+
+/// `sinkage_m` places a body's deepest vertex that far below the flat surface, and moves the
+/// body jointed to it by the same amount; `slope_deg` turns a plate about its `y` axis: a
+/// plate `w` long and `t` thick at 45 deg spans `(w + t) / sqrt 2` vertically.
+#[test]
+fn sinkage_places_the_deepest_vertex_and_carries_the_jointed_body() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = r#"
+[medium]
+law = "rft"
+[[body]]
+name = "plate"
+shape = "plate"
+mass_kg = 0.016
+width_m = 0.08
+height_m = 0.06
+thickness_m = 0.004
+slope_deg = 45.0
+sinkage_m = 0.002
+position_m = [0.0, 0.0, 0.5]
+[[body]]
+name = "box"
+mass_kg = 0.1
+position_m = [0.0, 0.0, 0.6]
+[[joint]]
+name = "j"
+kind = "fixed"
+parent = "plate"
+child = "box"
+anchor_m = [0.0, 0.0, 0.55]
+[stop]
+t_max_s = 0.01
+"#;
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, text).unwrap();
+    let lg = load_general(&path, &[]).unwrap();
+    let gw = build_general(&lg).unwrap();
+    let pose = |k: usize| {
+        *gw.world
+            .phys
+            .bodies
+            .get(gw.parts[k].handle)
+            .unwrap()
+            .position()
+    };
+    let (p0, p1) = (pose(0), pose(1));
+    let zs: Vec<f64> = gw.parts[0]
+        .mesh
+        .vertices
+        .iter()
+        .map(|v| (p0 * rapier3d_f64::glamx::DVec3::from_array(*v)).z)
+        .collect();
+    let lo = zs.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = zs.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    assert!((lo + 0.002).abs() < 1e-15, "deepest vertex at {lo}");
+    // The plate's height (0.06 m, along x) and thickness turned by 45 deg about y.
+    let span = (0.06 + 0.004) / 2f64.sqrt();
+    assert!((hi - lo - span).abs() < 1e-12, "span {} vs {span}", hi - lo);
+    // The box moved with it: 0.1 m above the plate's origin, as in the scene.
+    let dz = p1.translation.z - p0.translation.z;
+    assert!((dz - 0.1).abs() < 1e-12, "{dz}");
+}
+
+/// `locked_axes = "translation-xy-rotation"` holds a body on its vertical line with its
+/// orientation: a tilted box falling into the sand, which pushes a free one sideways and turns
+/// it, moves along `z` only.
+#[test]
+fn a_guided_body_moves_along_z_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = r#"
+[medium]
+law = "rft"
+[[body]]
+name = "box"
+mass_kg = 0.5
+size_m = [0.05, 0.05, 0.05]
+position_m = [0.0, 0.0, 0.05]
+rotation_deg = [0.0, 30.0, 0.0]
+velocity_m_per_s = [0.0, 0.0, -0.5]
+locked_axes = "translation-xy-rotation"
+[stop]
+t_max_s = 0.1
+"#;
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, text).unwrap();
+    let free = load_general(&path, &["body.box.locked_axes=\"none\"".into()]).unwrap();
+    let free = run_general(&free, GeneralOptions::default()).unwrap();
+    let q0 = rapier3d_f64::glamx::DQuat::from_rotation_y(30f64.to_radians());
+    let turn = |b: &sandhopper_sim::assembly::report::BodyReport| {
+        rapier3d_f64::glamx::DQuat::from_array(b.rotation_quat).angle_between(q0)
+    };
+    let b = &free.summary.bodies["box"];
+    // Free, the tilted box is turned by the sand (its lower edge meets it first).
+    assert!(turn(b) > 1e-2, "{b:?}");
+    let lg = load_general(&path, &[]).unwrap();
+    let r = run_general(&lg, GeneralOptions::default()).unwrap();
+    let b = &r.summary.bodies["box"];
+    assert!(
+        b.position_m[0].abs() < 1e-12 && b.position_m[1].abs() < 1e-12,
+        "{b:?}"
+    );
+    assert!(turn(b) < 1e-12, "{b:?}");
+    assert!(b.max_sinkage_m > 0.0, "{b:?}");
+}
+
+/// A spring lock where the hopper mechanism is not (a third body) is refused, naming the key.
+#[test]
+fn a_spring_lock_outside_the_hopper_mechanism_is_refused() {
+    let extra = r#"
+[[body]]
+name = "third"
+mass_kg = 0.01
+position_m = [0.0, 0.0, 0.5]
+"#;
+    let text = std::fs::read_to_string(shipped_path("paper_hopper_general.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, format!("{text}{extra}")).unwrap();
+    let lg = load_general(&path, &[]).unwrap();
+    let e = build_general(&lg).unwrap_err().to_string();
+    assert!(e.contains("joint.spring.lock_at_rest"), "{e}");
+    // And on a revolute joint, by the scene's checks.
+    let e = load_general(
+        &shipped_path("paper_hopper_general.toml"),
+        &["joint.spring.kind=\"revolute\"".into()],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("lock_at_rest"), "{e}");
+}
