@@ -43,7 +43,7 @@ scene() { # K T_MAX
             echo "name = \"s$k\""
             echo 'shape = "sphere"'
             echo 'radius_m = 0.02'
-            echo 'segments = 24'
+            echo 'segments = 32'
             echo 'mass_kg = 0.05'
             echo "position_m = [$(awk -v k="$k" 'BEGIN{printf "%.2f, %.2f", 0.1*(k%5), 0.1*int(k/5)}'), 0.015]"
         done
@@ -56,7 +56,7 @@ echo "bodies | facets each | steps | wall per step (us) | per body per step (us)
 for K in 1 6 20; do
     s=$(scene "$K" 0.02)
     z=$(scene "$K" 0.00001)
-    facets=$("$BIN" check "$s" 2>/dev/null | awk '/facets/ {print; exit}' || true)
+    facets=$("$BIN" check "$s" 2>/dev/null | sed -nE 's/.* ([0-9]+) facets.*/\1/p' | head -1)
     steps=$("$BIN" run "$s" --json 2>/dev/null | awk -F: '/"steps"/ {gsub(/[ ,]/,"",$2); print $2; exit}')
     best=""; base=""
     for _ in $(seq "$R"); do

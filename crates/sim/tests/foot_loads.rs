@@ -43,7 +43,7 @@ fn run_summing(
     let coupling = Coupling::new(w.inputs.law.clone(), w.bodies.len());
     let mut opts = RunOptions::default();
     let mut r = Run::start(w, coupling, &mut opts).unwrap();
-    r.foot = FootLoads::new(&r.w);
+    r.register(Box::new(FootLoads::new(&r.w).unwrap()));
     let mut sum = [0.0; 3];
     let mut abs_z = 0.0;
     let mut t = r.clock.t_s;
@@ -58,7 +58,13 @@ fn run_summing(
         }
         abs_z += r.loads[0].force_n[2].abs() * dt;
     }
-    (r.foot.take().unwrap().finish(), sum, abs_z)
+    let label = run::RunLabel {
+        scene: "foot",
+        law: "rft",
+        notes: &[],
+    };
+    let result = r.finish(&label, run::StopReason::TimeLimit);
+    (result.foot_loads.unwrap(), sum, abs_z)
 }
 
 #[test]

@@ -218,3 +218,25 @@ position_m = [0.0, 0.0, 0.5]
     .to_string();
     assert!(e.contains("lock_at_rest"), "{e}");
 }
+
+/// Stepped from outside (`GeneralRun::step`, as a controller does), the general-syntax hopper
+/// locks its spring at `rest` with no relative velocity left, and its books close (the lock's
+/// loss, `mu v_rel^2 / 2`, booked as the mechanism's work).
+#[test]
+fn stepped_from_outside_the_general_hopper_locks_and_its_books_close() {
+    let lg = load_general(&shipped_path("paper_hopper_general.toml"), &[]).unwrap();
+    let mut r = sandhopper_sim::assembly::GeneralRun::new(&lg).unwrap();
+    let z = r.columns().iter().position(|c| c == "body.z_m").unwrap();
+    let z0 = r.row()[z];
+    while r.t_s < 0.1 {
+        let dt = r.step_size();
+        r.step(dt);
+    }
+    let (x, v) = r.joint_state(0);
+    assert!((x - 0.037).abs() < 1e-4, "{x}");
+    assert!(v.abs() < 1e-9, "{v}");
+    let e = r.books();
+    assert!(e.residual_j.abs() < 5e-3 * e.energy_in_j, "{e:?}");
+    // Flying: the body rose well above its start.
+    assert!(r.row()[z] > z0 + 0.05, "{} from {z0}", r.row()[z]);
+}

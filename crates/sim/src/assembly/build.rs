@@ -276,12 +276,9 @@ pub fn locked_axes(l: LockedAxes) -> rapier3d_f64::prelude::LockedAxes {
     }
 }
 
-/// Build the general world (a scene with the spring lock: the hopper's world,
-/// [`super::hopper`]).
-pub fn build_general(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
-    if let Some(ls) = lg.hopper_scene()? {
-        return super::hopper::hopper_world(lg, &ls);
-    }
+/// Build the general world of a scene without a hopper mechanism (every scene goes through
+/// [`super::hopper::build_general`], which builds a hopper mechanism's world instead).
+pub fn build_parts(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
     let sc = &lg.scene;
     let common = lg.common()?;
     let inputs = PhysicsInputs::resolve(&common)?;

@@ -78,11 +78,9 @@ impl View {
                             tr.force_dt[i] += l.force_n[i] * dt_s;
                             tr.torque_dt[i] += l.torque_n_m[i] * dt_s;
                         }
-                        if l.in_sand {
-                            l.depth_m
-                        } else {
-                            state::deepest_m(gw, p)
-                        }
+                        // Out of the sand no vertex is below the surface, and the deepest
+                        // so far is at least 0.
+                        if l.in_sand { l.depth_m } else { 0.0 }
                     }
                     None => state::deepest_m(gw, p),
                 };

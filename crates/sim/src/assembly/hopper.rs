@@ -17,6 +17,15 @@ use sandhopper_scene::mesh_io::MassProperties;
 use sandhopper_scene::scene::LoadedScene;
 use sandhopper_scene::scene::assembly::{JointKind, LoadedGeneral, Part, PartKind};
 
+/// Build the general world: a hopper mechanism's as the hopper's ([`hopper_world`]), any other
+/// scene's by [`super::build::build_parts`].
+pub fn build_general(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
+    match lg.hopper_scene()? {
+        Some(ls) => hopper_world(lg, &ls),
+        None => super::build::build_parts(lg),
+    }
+}
+
 fn part_of(b: &Part, w: &SimWorld, k: usize) -> PartBody {
     let s = &w.bodies[k];
     PartBody {

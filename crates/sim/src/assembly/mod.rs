@@ -12,6 +12,7 @@
 //! | `hopper.rs` | the hopper mechanism (a `prismatic` joint with `lock_at_rest`): the hopper's world, named by the general scene |
 //! | `hop_run.rs` | the hopper mechanism run through the hopper's stages ([`crate::run::Run`]), reported as a general run plus `hop` |
 //! | `run.rs` | the run's stages: step, prescribe, forces, rapier, books, track, sample |
+//! | `runs.rs` | a run to the stop rule: `run_general`, `run_general_built` (a hopper mechanism through `hop_run.rs`) |
 //! | `report.rs` | the summary (`bodies`, `joints`, the energy books), the history rows, `history.csv` and `summary.json` |
 
 pub mod build;
@@ -21,8 +22,11 @@ pub mod hopper;
 pub mod place;
 pub mod report;
 pub mod run;
+pub mod runs;
 pub mod state;
 
-pub use build::{GeneralWorld, build_general};
+pub use build::GeneralWorld;
+pub use hopper::build_general;
 pub use report::{GeneralBooks, GeneralResult, GeneralSummary, write_general};
-pub use run::{GeneralOptions, GeneralRun, run_general, run_general_built};
+pub use run::{GeneralOptions, GeneralRun};
+pub use runs::{run_general, run_general_built};

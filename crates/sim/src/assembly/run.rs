@@ -8,6 +8,7 @@
 //! | prescribe | kinematic trajectories' next pose; the drives' targets at the step's end |
 //! | forces | every user force reset; the sand coupling on the sand bodies ([`crate::coupling`], each with its own resistance joint); torque drives, equal and opposite on the joint's two bodies at the child's anchor |
 //! | rapier | one rapier step |
+//! | lock | a hopper mechanism's spring lock ([`crate::run::lock`]; its exchange's loss booked as the spring's work). [`run_general_built`] runs a hopper mechanism through the hopper's own stages instead ([`super::hop_run`]); [`GeneralRun::step`] is for stepping from outside |
 //! | books | the sand's work, each motor's work `J (u_start + u_end) / 2` (drives, joint springs), torque drives' `tau dt (u_start + u_end) / 2`, kinetic and gravitational energy |
 //! | track | each body's rise and sinkage, its sand force and torque summed over time, each joint's peak force |
 //! | sample | a history row every `output.history_dt_s` near the sand, `history_flight_dt_s` away |
@@ -17,17 +18,15 @@
 //! the energy put in is `T0` plus the gravitational energy released at most, the drives'
 //! positive work and the springs' energy at t = 0.
 
-use super::build::{GeneralWorld, build_general};
-use super::report::{
-    BodyReport, GeneralBooks, GeneralResult, GeneralRow, GeneralSummary, JointReport,
-};
+use super::build::GeneralWorld;
+use super::hopper::build_general;
+use super::report::{BodyReport, GeneralBooks, GeneralRow, GeneralSummary, JointReport};
 use super::state::{self, axis_of, motor_impulse, spring_energy, unwrap_delta};
 use crate::coupling::{Coupling, SandLoad, clearance_m};
 use crate::{SimError, run::coupling_of};
 use rapier3d_f64::glamx::DVec3;
 use rapier3d_f64::prelude::*;
-use sandhopper_scene::scene::StopAt;
-use sandhopper_scene::scene::assembly::{DriveMode, JointKind, LoadedGeneral, PartKind};
+use sandhopper_scene::scene::assembly::{DriveMode, JointKind, LoadedGeneral};
 use std::collections::BTreeMap;
 
 /// Largest rotation of a body in one step, rad: rapier clamps angular velocities to a quarter
@@ -35,9 +34,6 @@ use std::collections::BTreeMap;
 /// a step that turns a body by at most 0.05 rad keeps far from it (and from the error of
 /// integrating a rotation by its angular velocity over a step).
 pub const MAX_TURN_PER_STEP_RAD: f64 = 0.05;
-
-/// How long every dynamic body must stay slow for `stop.at = "settle"`, s.
-const SETTLE_HOLD_S: f64 = 0.05;
 
 /// Per-joint bookkeeping.
 #[derive(Debug, Clone, Copy, Default)]
@@ -71,6 +67,8 @@ pub struct GeneralRun {
     spring0_j: f64,
     joints: Vec<JointTrack>,
     bodies: Vec<BodyTrack>,
+    /// The spring lock of a hopper mechanism ([`super::hopper`]).
+    lock: Option<crate::run::lock::LockWatch>,
 }
 
 impl std::fmt::Debug for GeneralRun {
@@ -110,7 +108,13 @@ impl GeneralRun {
         let spring0_j = world.joints.iter().map(|j| spring_energy(j, 0.0)).sum();
         let kinetic0_j = state::kinetic_j(&world);
         let potential0_j = state::potential_j(&world);
+        let lock = world
+            .world
+            .spring
+            .as_ref()
+            .map(|_| crate::run::lock::LockWatch::new(&world.world));
         GeneralRun {
+            lock,
             coupling,
             t_s: 0.0,
             steps: 0,
@@ -237,10 +241,17 @@ impl GeneralRun {
         gw.world.phys.integration_parameters.dt = dt_s;
         gw.world.phys.step();
         let loads = self.coupling.after_step(&gw.world, dt_s);
+        // The spring lock: its exchange's loss is the mechanism's (negative) work.
+        let lock_loss_j = self
+            .lock
+            .as_mut()
+            .and_then(|l| l.decide(&mut gw.world, t1, dt_s))
+            .map_or(0.0, |ev| ev.exchange.loss_j);
         self.t_s = t1;
         self.steps += 1;
         // Books and tracks.
         let b = &mut self.books;
+        b.spring_work_j -= lock_loss_j;
         b.sand_work_j += loads.iter().map(|l| l.work_j).sum::<f64>();
         for (k, j) in gw.joints.iter().enumerate() {
             let tr = &mut self.joints[k];
@@ -468,7 +479,7 @@ impl GeneralRun {
     }
 
     /// Whether any number of the state is not finite (the run went wrong).
-    fn blown(&self) -> Option<String> {
+    pub(super) fn blown(&self) -> Option<String> {
         let gw = &self.world;
         for p in &gw.parts {
             let Some(rb) = gw.world.phys.bodies.get(p.handle) else {
@@ -491,11 +502,6 @@ pub struct GeneralOptions {
     pub record_history: bool,
 }
 
-/// Run a loaded general scene to its stop rule.
-pub fn run_general(lg: &LoadedGeneral, opts: GeneralOptions) -> Result<GeneralResult, SimError> {
-    run_general_built(lg, GeneralRun::new(lg)?, opts)
-}
-
 /// The scene's name (its file's stem when `scene.name` is empty).
 pub fn scene_name(lg: &LoadedGeneral) -> String {
     if lg.scene.scene.name.is_empty() {
@@ -506,89 +512,4 @@ pub fn scene_name(lg: &LoadedGeneral) -> String {
     } else {
         lg.scene.scene.name.clone()
     }
-}
-
-/// Run a general world built from `lg` ([`GeneralRun::new`]) to its stop rule (a hopper
-/// mechanism through the hopper's stages, [`super::hop_run`]).
-pub fn run_general_built(
-    lg: &LoadedGeneral,
-    mut run: GeneralRun,
-    opts: GeneralOptions,
-) -> Result<GeneralResult, SimError> {
-    if run.world.world.spring.is_some()
-        && let Some(ls) = lg.hopper_scene()?
-    {
-        return super::hop_run::run_hop(lg, &ls, run, opts);
-    }
-    let stop = run.world.world.inputs.stop;
-    let sampling = run.world.world.inputs.sampling;
-    let columns = run.columns();
-    let mut rows = Vec::new();
-    if opts.record_history {
-        rows.push(run.row());
-    }
-    let mut next_sample = 0.0;
-    let mut slow_since: Option<f64> = None;
-    let mut reason = "time";
-    while run.t_s < stop.t_max_s {
-        let rest = stop.t_max_s - run.t_s;
-        let dt = run.step_size();
-        // The last step ends at t_max exactly (a remainder within round-off of a step joins it).
-        let last = rest <= dt * (1.0 + 1e-9);
-        run.step(if last { rest } else { dt });
-        if last {
-            run.t_s = stop.t_max_s;
-        }
-        if let Some(name) = run.blown() {
-            return Err(SimError::Numerical {
-                t_s: run.t_s,
-                body: format!("body `{name}`"),
-                quantity: "position or velocity is not finite".into(),
-                hint: "a smaller solver.dt_contact_s or solver.dt_flight_s, or softer joints and drives".into(),
-            });
-        }
-        if opts.record_history {
-            let interval = if dt < run.world.world.inputs.steps.flight_s {
-                sampling.contact_s
-            } else {
-                sampling.flight_s
-            };
-            if run.t_s + 1e-12 >= next_sample + interval {
-                rows.push(run.row());
-                next_sample = run.t_s;
-            }
-        }
-        if stop.at == StopAt::Settle {
-            let gw = &run.world;
-            let slow = gw
-                .parts
-                .iter()
-                .filter(|p| p.kind == PartKind::Dynamic)
-                .all(|p| {
-                    gw.world
-                        .phys
-                        .bodies
-                        .get(p.handle)
-                        .is_none_or(|rb| rb.linvel().length() < stop.settle_speed_m_per_s)
-                });
-            slow_since = if slow {
-                slow_since.or(Some(run.t_s))
-            } else {
-                None
-            };
-            if slow_since.is_some_and(|t0| run.t_s - t0 >= SETTLE_HOLD_S) {
-                reason = "settle";
-                break;
-            }
-        }
-    }
-    if opts.record_history && rows.last().is_none_or(|r| r[0] != run.t_s) {
-        rows.push(run.row());
-    }
-    let name = scene_name(lg);
-    Ok(GeneralResult {
-        summary: run.summary(&name, reason),
-        columns,
-        rows,
-    })
 }

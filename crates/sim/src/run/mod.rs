@@ -18,6 +18,15 @@
 //! | 10 | track | [`track`] | state, loads | rise, apex, landing, settling, drag |
 //! | 11 | guard | [`stop::guard`] | state, books | an error for the next check |
 //!
+//! Plug-ins ([`plugin`]: mechanisms, controllers, trackers; one type implementing
+//! [`plugin::Plugin`] each, in a registration list built once, [`plugin::Plugins::of_scene`],
+//! extended with [`Run::register`]) are called in their order at named points: after the
+//! world's choice at 1 (`choose_step`), at 3 (a stop a plug-in asked for at the last 10), before
+//! the sand at 4 (`before_sand`), after the drive at 4b (`actuate`; a plug-in that `drives`
+//! turns off the flight-lag correction at 5), after the read at 6 (`after_rapier`), after the
+//! world's flows at 7 (`book`), after the tracker at 10 (`track`), and in the summary and the
+//! result (`summarize`, `finish`). The loads on the foot (`output.foot_loads`) are one.
+//!
 //! With `[traverse]` ([`traverse`]) the hop cycle runs beside them: the rest step at 1 while
 //! the hopper is at rest, its own end at 3, the attitude torque and the re-arm drive's target
 //! after 4, their work booked at 7, no lock watch while re-arming at 8, the cycle after 10.
@@ -35,6 +44,7 @@
 
 pub mod attitude;
 pub mod books;
+pub mod clock;
 pub mod crater;
 pub mod drive;
 pub mod hold;
@@ -53,11 +63,11 @@ pub mod traverse;
 pub use crate::energy::EnergyBooks;
 pub use crate::history::HistoryRow;
 pub use crate::world::com_of;
+pub use clock::{Clock, RunResult};
 pub use summary::{StopReason, Summary, TraverseSummary};
 
 use crate::SimError;
 use crate::coupling::{Coupling, SandLoad, deepest_vertex_depth_m};
-use crate::foot_loads::FootLoadsResult;
 use crate::recorder::{BodyInfo, Progress, Recorder};
 use crate::world::{self, SimWorld};
 use books::Books;
@@ -68,16 +78,6 @@ use std::ops::ControlFlow;
 pub use summary::RunLabel;
 use track::Tracker;
 use traverse::{Phase, Traverse};
-
-/// A run's result; with `error`, the summary and history stop where the run went wrong.
-#[derive(Debug)]
-pub struct RunResult {
-    pub summary: Summary,
-    pub history: Vec<HistoryRow>,
-    pub error: Option<SimError>,
-    /// With `output.foot_loads = true`: the loads on the foot.
-    pub foot_loads: Option<FootLoadsResult>,
-}
 
 /// Options of a run.
 pub struct RunOptions<'a> {
@@ -183,13 +183,6 @@ pub fn coupling_of(w: &SimWorld) -> Coupling {
     Coupling::new(w.inputs.law.clone(), w.bodies.len())
         .with_holding_law(w.inputs.holding_law.clone())
         .with_recoverable_fraction(w.inputs.recoverable_fraction)
-}
-
-/// The run's clock.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Clock {
-    pub t_s: f64,
-    pub step: u64,
 }
 
 /// A run in progress: the world, the hook and each stage's state.

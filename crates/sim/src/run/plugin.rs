@@ -20,9 +20,9 @@
 //! | [`Plugin::summarize`], [`Plugin::finish`] | the summary, the result | add to them |
 
 use super::books::Books;
+use super::clock::{Clock, RunResult};
 use super::step_size::StepChoice;
 use super::summary::{StopReason, Summary};
-use super::{Clock, RunResult};
 use crate::coupling::SandLoad;
 use crate::foot_loads::FootLoads;
 use crate::world::SimWorld;
