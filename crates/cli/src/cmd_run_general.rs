@@ -98,6 +98,12 @@ pub fn print_summary(s: &GeneralSummary) {
             j.position, j.velocity, j.peak_force
         );
     }
+    if let Some(h) = &s.hop {
+        println!(
+            "hop (the hopper's stages): max body rise {:.6} m",
+            h.max_body_rise_m
+        );
+    }
     let e = &s.energy;
     println!(
         "energy books (J):  kinetic {:.6}  potential {:.6}  sand work {:.6}  drives {:.6}  springs {:.6}  damper {:.6}  energy in {:.6}  residual {:.3e} ({:.3} % of energy in)",
