@@ -1,12 +1,13 @@
 //! `sandhopper run SCENE` for a general scene (`[[body]]`, `[[joint]]`, `[[drive]]`): the run
 //! to `stop.t_max_s`, its summary (`bodies`, `joints`, the energy books) printed or as JSON,
-//! `--out DIR` with `history.csv` and `summary.json`.
+//! `--out DIR` with `history.csv` and `summary.json`, `--rrd FILE`, `--spawn` or `--connect`
+//! with the bodies, joints, stress and plots drawn for Rerun (`sandhopper_viz::GeneralRecorder`).
 
 use crate::cmd_run::RunArgs;
 use crate::exit::NumericalError;
 use anyhow::{Context, Result};
 use sandhopper_sim::assembly::{
-    GeneralOptions, GeneralRun, GeneralSummary, run_general_built, write_general,
+    GeneralOptions, GeneralRun, GeneralSummary, run_general_watched, write_general,
 };
 use sandhopper_sim::{SimError, output};
 
@@ -19,29 +20,37 @@ pub fn is_general(a: &RunArgs) -> bool {
 pub fn run(a: &RunArgs) -> Result<()> {
     // Everything the user gave is checked before any file or directory is created.
     let lg = sandhopper_scene::scene::load_general(&a.scene, &a.set).map_err(SimError::from)?;
-    if a.viz.wants_history() {
-        return Err(crate::exit::input(
-            "--rerun/--save-rrd: the viewer does not draw general scenes ([[body]]) yet; run without it",
-        ));
-    }
     let built = GeneralRun::new(&lg)?;
+    if let Some(dir) = &a.out
+        && dir.exists()
+        && !dir.is_dir()
+    {
+        return Err(crate::exit::input(format!(
+            "--out {}: exists and is not a directory; allowed: a directory (created if missing)",
+            dir.display()
+        )));
+    }
+    crate::viz_args::check_paths(&a.viz, a.force)?;
+    let mut recorder = crate::viz_args::general_recorder(&a.viz, &lg)?;
     if let Some(dir) = &a.out {
-        if dir.exists() && !dir.is_dir() {
-            return Err(crate::exit::input(format!(
-                "--out {}: exists and is not a directory; allowed: a directory (created if missing)",
-                dir.display()
-            )));
-        }
         output::prepare_dir(dir).with_context(|| format!("--out {}", dir.display()))?;
     }
     let t0 = std::time::Instant::now();
-    let result = match run_general_built(
+    let run = run_general_watched(
         &lg,
         built,
         GeneralOptions {
             record_history: a.out.is_some(),
         },
-    ) {
+        &mut |r| {
+            if let Some(rec) = recorder.as_mut() {
+                rec.frame(r);
+            }
+        },
+    );
+    // The recording is closed (complete, renamed into place) whatever the run's end.
+    crate::viz_args::finish_general(recorder)?;
+    let result = match run {
         Ok(r) => r,
         Err(e @ SimError::Numerical { .. }) => {
             return Err(anyhow::Error::new(NumericalError(e.to_string())));

@@ -92,15 +92,7 @@ pub fn check_paths(_: &VizArgs, _: bool) -> Result<()> {
 
 #[cfg(feature = "rerun")]
 pub fn recorder(a: &VizArgs, ls: &LoadedScene) -> Result<Option<Box<Rec>>> {
-    use sandhopper_viz::Sink;
-    let sink = if let Some(p) = &a.rrd {
-        Some(Sink::File(p.clone()))
-    } else if a.spawn {
-        Some(Sink::Spawn)
-    } else {
-        a.connect.as_ref().map(|u| Sink::Connect(u.clone()))
-    };
-    match sink {
+    match sink(a) {
         None => Ok(None),
         Some(s) => {
             let name = if ls.scene.scene.name.is_empty() {
@@ -130,5 +122,73 @@ pub fn finish(r: Option<Box<Rec>>) -> Result<()> {
 
 #[cfg(not(feature = "rerun"))]
 pub fn finish(_: Option<Box<Rec>>) -> Result<()> {
+    Ok(())
+}
+
+/// The viewer's sink of `--rrd`, `--spawn` or `--connect` (`None`: no viewer).
+#[cfg(feature = "rerun")]
+fn sink(a: &VizArgs) -> Option<sandhopper_viz::Sink> {
+    use sandhopper_viz::Sink;
+    if let Some(p) = &a.rrd {
+        Some(Sink::File(p.clone()))
+    } else if a.spawn {
+        Some(Sink::Spawn)
+    } else {
+        a.connect.as_ref().map(|u| Sink::Connect(u.clone()))
+    }
+}
+
+/// The recorder of a general scene's run (`sandhopper_viz::GeneralRecorder`).
+#[cfg(feature = "rerun")]
+pub type GeneralRec = sandhopper_viz::GeneralRecorder;
+#[cfg(not(feature = "rerun"))]
+pub type GeneralRec = NoGeneralRecorder;
+
+/// Stand-in when built without the viewer.
+#[cfg(not(feature = "rerun"))]
+#[derive(Debug)]
+pub struct NoGeneralRecorder;
+
+#[cfg(not(feature = "rerun"))]
+impl NoGeneralRecorder {
+    pub fn frame(&mut self, _: &sandhopper_sim::assembly::GeneralRun) {}
+}
+
+/// A general scene's recorder for the viewer flags, named as the scene.
+#[cfg(feature = "rerun")]
+pub fn general_recorder(
+    a: &VizArgs,
+    lg: &sandhopper_scene::scene::assembly::LoadedGeneral,
+) -> Result<Option<GeneralRec>> {
+    let Some(s) = sink(a) else {
+        return Ok(None);
+    };
+    let name = if lg.scene.scene.name.is_empty() {
+        lg.path.display().to_string()
+    } else {
+        lg.scene.scene.name.clone()
+    };
+    Ok(Some(sandhopper_viz::GeneralRecorder::new(&name, s, None)?))
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn general_recorder(
+    _: &VizArgs,
+    _: &sandhopper_scene::scene::assembly::LoadedGeneral,
+) -> Result<Option<GeneralRec>> {
+    Ok(None)
+}
+
+/// Close a general scene's recording (a file is renamed into place).
+#[cfg(feature = "rerun")]
+pub fn finish_general(r: Option<GeneralRec>) -> Result<()> {
+    if let Some(r) = r {
+        r.close()?;
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn finish_general(_: Option<GeneralRec>) -> Result<()> {
     Ok(())
 }

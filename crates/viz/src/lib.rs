@@ -49,6 +49,10 @@
 //! Every `plots/` entity also has a static `SeriesLines` naming its series (the case is named
 //! by its tab, not in its series' names).
 //!
+//! A general scene (`[[body]]`, `[[joint]]`, `[[drive]]`) is logged by [`GeneralRecorder`]
+//! (`general.rs`: bodies under `world/bodies/`, joint frames under `world/joints/`, the stress
+//! under `world/stress/`, its own `plots/` groups).
+//!
 //! # Layout
 //!
 //! Each recorder adds its run to the recording's layout (blueprint) when it begins: the 3-D view
@@ -67,6 +71,7 @@
 
 mod entities;
 mod error;
+mod general;
 mod geometry;
 mod layout;
 mod recorder;
@@ -74,6 +79,7 @@ mod stream;
 mod style;
 
 pub use error::VizError;
+pub use general::GeneralRecorder;
 pub use recorder::{RerunRecorder, VizOptions};
 pub use stream::{APPLICATION_ID, RrdStream, Sink};
 

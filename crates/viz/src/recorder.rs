@@ -59,7 +59,7 @@ impl Default for VizOptions {
 }
 
 impl VizOptions {
-    fn check(&self) -> Result<(), VizError> {
+    pub(crate) fn check(&self) -> Result<(), VizError> {
         let positive = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())

@@ -9,14 +9,20 @@
 //! | `files.rs` | a drive's `target_file` and a kinematic body's `trajectory_file`: read, checked, interpolated |
 //! | `state.rs` | joint positions and velocities, kinetic and gravitational energy, angular momentum, depths |
 //! | `run.rs` | the run's stages: step, prescribe, forces, rapier, books, track, sample |
+//! | `access.rs` | a run read and steered between steps: body poses and velocities, per-facet sand loads, joint frames and reactions, drive targets |
+//! | `watch.rs` | the run to its stop rule with a watcher called at the history's instants (a viewer) |
 //! | `report.rs` | the summary (`bodies`, `joints`, the energy books), the history rows, `history.csv` and `summary.json` |
 
+pub mod access;
 pub mod build;
 pub mod files;
 pub mod report;
 pub mod run;
 pub mod state;
+pub mod watch;
 
+pub use access::DriveError;
 pub use build::{GeneralWorld, build_general};
 pub use report::{GeneralBooks, GeneralResult, GeneralSummary, write_general};
 pub use run::{GeneralOptions, GeneralRun, run_general, run_general_built};
+pub use watch::run_general_watched;

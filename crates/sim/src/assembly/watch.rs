@@ -1,0 +1,123 @@
+//! A general run to its stop rule with a watcher (a viewer): the same steps, the same stop and
+//! the same history as [`super::run_general_built`] (`crates/viz/tests/general_rrd.rs`
+//! checks that the summaries are equal bit for bit), and a call of the watcher at t = 0, at
+//! every history instant (`output.history_dt_s` near the sand, `history_flight_dt_s` away)
+//! and at the end.
+
+use super::report::GeneralResult;
+use super::run::{GeneralOptions, GeneralRun};
+use crate::SimError;
+use sandhopper_scene::scene::StopAt;
+use sandhopper_scene::scene::assembly::{LoadedGeneral, PartKind};
+
+/// How long every dynamic body must stay slow for `stop.at = "settle"`, s (as the run's).
+const SETTLE_HOLD_S: f64 = 0.05;
+
+/// The name of a body whose state is not finite.
+fn blown(run: &GeneralRun) -> Option<String> {
+    let gw = &run.world;
+    gw.parts
+        .iter()
+        .find(|p| {
+            gw.world.phys.bodies.get(p.handle).is_some_and(|rb| {
+                !(rb.translation().is_finite()
+                    && rb.linvel().is_finite()
+                    && rb.angvel().is_finite())
+            })
+        })
+        .map(|p| p.name.clone())
+}
+
+/// Run a general world built from `lg` to its stop rule, calling `watch` at the history's
+/// instants (also without `opts.record_history`) and once at the end.
+pub fn run_general_watched(
+    lg: &LoadedGeneral,
+    mut run: GeneralRun,
+    opts: GeneralOptions,
+    watch: &mut dyn FnMut(&GeneralRun),
+) -> Result<GeneralResult, SimError> {
+    let stop = run.world.world.inputs.stop;
+    let sampling = run.world.world.inputs.sampling;
+    let columns = run.columns();
+    let mut rows = Vec::new();
+    if opts.record_history {
+        rows.push(run.row());
+    }
+    watch(&run);
+    let mut last_watched = run.t_s;
+    let mut next_sample = 0.0;
+    let mut slow_since: Option<f64> = None;
+    let mut reason = "time";
+    while run.t_s < stop.t_max_s {
+        let rest = stop.t_max_s - run.t_s;
+        let dt = run.step_size();
+        let last = rest <= dt * (1.0 + 1e-9);
+        run.step(if last { rest } else { dt });
+        if last {
+            run.t_s = stop.t_max_s;
+        }
+        if let Some(name) = blown(&run) {
+            return Err(SimError::Numerical {
+                t_s: run.t_s,
+                body: format!("body `{name}`"),
+                quantity: "position or velocity is not finite".into(),
+                hint: "a smaller solver.dt_contact_s or solver.dt_flight_s, or softer joints and drives".into(),
+            });
+        }
+        let interval = if dt < run.world.world.inputs.steps.flight_s {
+            sampling.contact_s
+        } else {
+            sampling.flight_s
+        };
+        if run.t_s + 1e-12 >= next_sample + interval {
+            if opts.record_history {
+                rows.push(run.row());
+            }
+            watch(&run);
+            last_watched = run.t_s;
+            next_sample = run.t_s;
+        }
+        if stop.at == StopAt::Settle {
+            let gw = &run.world;
+            let slow = gw
+                .parts
+                .iter()
+                .filter(|p| p.kind == PartKind::Dynamic)
+                .all(|p| {
+                    gw.world
+                        .phys
+                        .bodies
+                        .get(p.handle)
+                        .is_none_or(|rb| rb.linvel().length() < stop.settle_speed_m_per_s)
+                });
+            slow_since = if slow {
+                slow_since.or(Some(run.t_s))
+            } else {
+                None
+            };
+            if slow_since.is_some_and(|t0| run.t_s - t0 >= SETTLE_HOLD_S) {
+                reason = "settle";
+                break;
+            }
+        }
+    }
+    if opts.record_history && rows.last().is_none_or(|r| r[0] != run.t_s) {
+        rows.push(run.row());
+    }
+    if last_watched != run.t_s {
+        watch(&run);
+    }
+    let name = if lg.scene.scene.name.is_empty() {
+        lg.path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    } else {
+        lg.scene.scene.name.clone()
+    };
+    Ok(GeneralResult {
+        summary: run.summary(&name, reason),
+        columns,
+        rows,
+    })
+}
