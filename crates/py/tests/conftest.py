@@ -16,15 +16,15 @@ ALL_SCENES = sorted((ROOT / "scenes").glob("*.toml"))
 
 
 def _is_general(path: pathlib.Path) -> bool:
-    """A scene of ``[[body]]``/``[[joint]]``/``[[drive]]`` entries: the command line runs it,
-    the bindings take hopper scenes only (``test_scene.py`` checks that they say so)."""
+    """A scene of ``[[body]]``/``[[joint]]``/``[[drive]]`` entries: ``sandhopper.GeneralWorld``
+    loads it, ``Scene.load`` points there (``test_general.py``)."""
     return any(
         line.strip() in ("[[body]]", "[[joint]]", "[[drive]]")
         for line in path.read_text().splitlines()
     )
 
 
-# The shipped hopper scenes (the ones the bindings load).
+# The shipped hopper scenes (the ones ``Scene.load`` loads).
 SCENES = [p for p in ALL_SCENES if not _is_general(p)]
 GENERAL_SCENES = [p for p in ALL_SCENES if _is_general(p)]
 

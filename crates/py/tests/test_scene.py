@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import sandhopper as sh
-from conftest import GENERAL_SCENES, ROOT, SCENES
+from conftest import ROOT, SCENES
 
 
 def columns(history):
@@ -193,10 +193,3 @@ def test_sweep_values_are_python_values():
     assert r["max_body_rise_m"].tolist() == t["max_body_rise_m"].tolist()
     with pytest.raises(ValueError, match=r"NaN is not a value"):
         sh.sweep(scene, vary={"stepper.slope_deg": [45.0, float("nan")]}, engine="reduced")
-
-
-@pytest.mark.parametrize("path", GENERAL_SCENES, ids=lambda p: p.name)
-def test_a_general_scene_is_refused_pointing_to_the_command_line(path):
-    assert GENERAL_SCENES, "the shipped general scenes are found"
-    with pytest.raises(ValueError, match="sandhopper run"):
-        sh.Scene.load(path)

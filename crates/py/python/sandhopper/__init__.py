@@ -38,6 +38,7 @@ __all__ = [
     "Scene",
     "RunResult",
     "World",
+    "GeneralWorld",
     "sweep",
     "fit",
     "NumericalError",
@@ -57,6 +58,14 @@ def _sets(set: Optional[Union[Mapping[str, Any], Iterable[str]]]) -> List[str]:
     if isinstance(set, str):
         return [set]
     return [str(s) for s in set]
+
+
+def _general_sets(set: Optional[Union[Mapping[str, Any], Iterable[str]]]) -> List[str]:
+    """``_sets`` for a general scene: ``body.NAME.key``, ``joint.NAME.key``,
+    ``drive.JOINT.key`` too."""
+    if isinstance(set, Mapping):
+        return [_native.general_set_text_of(str(k), v) for k, v in set.items()]
+    return _sets(set)
 
 
 def _count(name: str, n: Any) -> int:
@@ -219,6 +228,11 @@ class Scene:
         value as Python holds it (a ``str`` stays that text, a float keeps every bit, a list is
         an array; NaN, or a number for a text key, raises ``ValueError`` naming the key), or
         strings ``"key=value"``, read as ``--set`` reads them."""
+        if _native.is_general_scene(os.fspath(path)):
+            raise ValueError(
+                f"{os.fspath(path)}: a general scene ([[body]], [[joint]], [[drive]]); load it "
+                "with sandhopper.GeneralWorld(path), or run it with `sandhopper run`"
+            )
         return Scene(_native.Scene.load(os.fspath(path), _sets(set)))
 
     @property
@@ -354,6 +368,154 @@ class World:
         """The run's result once it has stopped; raises ``NumericalError`` as ``Scene.run``."""
         columns, values = self._native.history_raw()
         return _result((self._native.summary_json(), columns, values, self._native.error_message()))
+
+    def __repr__(self) -> str:
+        return repr(self._native)
+
+
+class GeneralWorld:
+    """A general scene's world (``[[body]]``, ``[[joint]]``, ``[[drive]]``) stepped from Python,
+    its drives' targets set between steps.
+
+    >>> w = sh.GeneralWorld("scenes/cube_hopper.toml")
+    >>> while w.time < 1.5:
+    ...     w.set_target("axle", 0.8 if 0.3 < w.time < 0.38 else 0.0)   # N m on the wheel
+    ...     w.step()
+    >>> w.positions()            # (bodies, 3) centres of mass, m
+    >>> w.energy()["residual_j"]
+
+    ``run(t)`` takes the steps ``sandhopper run`` takes (the run's step sizes, the last one
+    ending at ``t``), so ``run()`` to ``stop.t_max_s`` gives the command line's books (a scene
+    with ``stop.at = "settle"`` is run to ``t_max_s`` here). Bodies and joints are named as in
+    the scene (or indexed in its order); an unknown name raises ``ValueError`` listing the
+    allowed ones. SI units, angles in rad, world ``+z`` up; rotations ``[x, y, z, w]``.
+    """
+
+    def __init__(self, path: PathLike,
+                 set: Optional[Union[Mapping[str, Any], Iterable[str]]] = None):
+        self._native = _native.GeneralWorld(os.fspath(path), _general_sets(set))
+        # Bound to the native method: one Python call per step costs what the step costs.
+        self.step = self._native.step
+
+    @staticmethod
+    def load(path: PathLike,
+             set: Optional[Union[Mapping[str, Any], Iterable[str]]] = None) -> "GeneralWorld":
+        """``GeneralWorld(path, set)``."""
+        return GeneralWorld(path, set)
+
+    def step(self, n: int = 1, dt: Optional[float] = None) -> None:  # noqa: F811 (bound in __init__)
+        """Take ``n`` steps, each of the run's size (the contact step near the sand, the
+        flight step away from it) or of ``dt`` seconds."""
+        self._native.step(n, dt)
+
+    def run(self, t: Optional[float] = None) -> int:
+        """Step to the time ``t`` (s; default ``stop.t_max_s``) as ``sandhopper run`` does;
+        returns the steps taken. Ctrl-C raises ``KeyboardInterrupt``."""
+        return self._native.run_to(self._native.t_max if t is None else float(t))
+
+    def reset(self) -> None:
+        """Back to t = 0 (targets set from Python cleared, a recording closed)."""
+        self._native.reset()
+
+    def set_target(self, joint: Union[str, int], value: float) -> None:
+        """Hold the drive of ``joint`` at ``value`` from the next step on: a position (m or
+        rad, 0 at t = 0), a velocity (m/s or rad/s) or a force or torque (N or N m, clipped to
+        ``max_force``) by the drive's ``mode``; it replaces the scene's target or file."""
+        self._native.set_target(joint, value)
+
+    def body(self, body: Union[str, int]) -> Dict[str, Any]:
+        """A body's state: ``position_m`` (centre of mass), ``origin_m`` (its mesh's frame),
+        ``rotation_xyzw``, ``velocity_m_per_s``, ``angular_velocity_rad_per_s``,
+        ``sand_force_n``, ``sand_torque_n_m`` (about the centre of mass, the last step),
+        ``in_sand``, ``sand``, ``mass_kg``."""
+        return self._native.body_state(body)
+
+    def joint(self, joint: Union[str, int]) -> Dict[str, Any]:
+        """A joint's state: ``kind``, ``position`` (rad or m, 0 at t = 0), ``velocity``,
+        ``reaction_force_n`` and ``reaction_torque_n_m`` (the constraint's, last step, in the
+        joint's frame on its parent), ``drive_effort`` and ``drive_target`` (``None`` without a
+        drive), ``anchor_m`` and ``frame_rotation_xyzw`` (its frame on the child; ``x`` is the
+        axis)."""
+        return self._native.joint_state(joint)
+
+    def positions(self) -> np.ndarray:
+        """Centres of mass, ``(bodies, 3)``, m."""
+        return self._native.positions()
+
+    def rotations(self) -> np.ndarray:
+        """Rotations ``world_from_body`` as ``[x, y, z, w]``, ``(bodies, 4)``."""
+        return self._native.rotations()
+
+    def velocities(self) -> np.ndarray:
+        """Centre of mass velocities, ``(bodies, 3)``, m/s."""
+        return self._native.velocities()
+
+    def angular_velocities(self) -> np.ndarray:
+        """Angular velocities, ``(bodies, 3)``, rad/s."""
+        return self._native.angular_velocities()
+
+    def sand_wrenches(self) -> np.ndarray:
+        """The sand's force (N) and torque about the centre of mass (N m) on each body over the
+        last step, ``(bodies, 6)``; zeros for a body with ``sand = false``."""
+        return self._native.sand_wrenches()
+
+    def joint_positions(self) -> np.ndarray:
+        return self._native.joint_positions()
+
+    def joint_velocities(self) -> np.ndarray:
+        return self._native.joint_velocities()
+
+    def joint_reactions(self) -> np.ndarray:
+        """Each joint's constraint force and torque, ``(joints, 6)`` (see ``joint``)."""
+        return self._native.joint_reactions()
+
+    def drive_efforts(self) -> np.ndarray:
+        """Each joint's drive force or torque over the last step (NaN without a drive)."""
+        return self._native.drive_efforts()
+
+    def energy(self) -> Dict[str, float]:
+        """The energy books now (J), as in ``sandhopper run --json``'s ``energy``."""
+        return json.loads(self._native.energy_json())
+
+    @property
+    def summary(self) -> Dict[str, Any]:
+        """The summary now, shaped as ``sandhopper run --json``'s (stopped by time)."""
+        return json.loads(self._native.summary_json())
+
+    def record(self, path: PathLike) -> None:
+        """Record every step from now on for Rerun into ``path`` (``.rrd``), complete after
+        ``stop_recording`` or ``reset``."""
+        self._native.record(os.fspath(path))
+
+    def stop_recording(self) -> None:
+        self._native.stop_recording()
+
+    @property
+    def time(self) -> float:
+        """Simulated time, s."""
+        return self._native.time
+
+    @property
+    def steps(self) -> int:
+        return self._native.steps
+
+    @property
+    def t_max(self) -> float:
+        """The scene's ``stop.t_max_s``, s."""
+        return self._native.t_max
+
+    @property
+    def bodies(self) -> List[str]:
+        return list(self._native.bodies)
+
+    @property
+    def joints(self) -> List[str]:
+        return list(self._native.joints)
+
+    @property
+    def drives(self) -> List[str]:
+        """The joints that have a drive."""
+        return list(self._native.drives)
 
     def __repr__(self) -> str:
         return repr(self._native)
