@@ -166,6 +166,17 @@ def test_bad_names_and_values_raise_value_errors_listing_what_is_allowed(tmp_pat
 def test_overrides_reach_the_world():
     w = sh.GeneralWorld(ROOT / "scenes/drop_box.toml", set={"body.box.mass_kg": 2.0})
     assert w.body("box")["mass_kg"] == 2.0
+    w = sh.GeneralWorld(ROOT / "scenes/drop_box.toml", set=["body.box.mass_kg=3"])
+    assert w.body("box")["mass_kg"] == 3.0
+    # Every bit of a float reaches the scene.
+    w = sh.GeneralWorld(ROOT / "scenes/drop_box.toml", set={"body.box.mass_kg": 0.1 + 0.2})
+    assert w.body("box")["mass_kg"] == 0.1 + 0.2
+    with pytest.raises(ValueError, match=r"unknown key `mas_kg` of \[\[body\]\]; allowed: .*mass_kg"):
+        sh.GeneralWorld(ROOT / "scenes/drop_box.toml", set={"body.box.mas_kg": 2.0})
+    with pytest.raises(ValueError, match=r"NaN is not a value"):
+        sh.GeneralWorld(ROOT / "scenes/drop_box.toml", set={"body.box.mass_kg": float("nan")})
+    with pytest.raises(ValueError, match=r"body.NAME.key"):
+        sh.GeneralWorld(ROOT / "scenes/drop_box.toml", set={"body.mass_kg": 2.0})
 
 
 def test_reset_goes_back_to_the_start(tmp_path):
