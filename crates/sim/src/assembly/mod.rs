@@ -13,8 +13,11 @@
 //! | `hop_run.rs` | the hopper mechanism run through the hopper's stages ([`crate::run::Run`]), reported as a general run plus `hop` |
 //! | `run.rs` | the run's stages: step, prescribe, forces, rapier, books, track, sample |
 //! | `runs.rs` | a run to the stop rule: `run_general`, `run_general_built` (a hopper mechanism through `hop_run.rs`) |
+//! | `access.rs` | a run read and steered between steps: body poses and velocities, per-facet sand loads, joint frames and reactions, drive targets |
+//! | `watch.rs` | the run to its stop rule with a watcher called at the history's instants (a viewer) |
 //! | `report.rs` | the summary (`bodies`, `joints`, the energy books), the history rows, `history.csv` and `summary.json` |
 
+pub mod access;
 pub mod build;
 pub mod files;
 pub mod hop_run;
@@ -24,9 +27,12 @@ pub mod report;
 pub mod run;
 pub mod runs;
 pub mod state;
+pub mod watch;
 
+pub use access::DriveError;
 pub use build::GeneralWorld;
 pub use hopper::build_general;
 pub use report::{GeneralBooks, GeneralResult, GeneralSummary, write_general};
 pub use run::{GeneralOptions, GeneralRun};
 pub use runs::{run_general, run_general_built};
+pub use watch::run_general_watched;
