@@ -21,6 +21,7 @@ deny sandhopper-sim 'rerun|re_sdk'
 deny sandhopper-sweep 'rerun|re_sdk'
 deny sandhopper-fit 'rerun|re_sdk'
 deny sandhopper-optimize 'rerun|re_sdk'
+deny sandhopper-validate 'rerun|re_sdk'
 # Dependencies point one way (ARCHITECTURE.md): no crate depends on a layer above it.
 deny sandhopper-rft 'sandhopper-(scene|paper|sim|sweep|viz|plot)'
 deny sandhopper-scene 'sandhopper-(paper|sim|sweep|viz|plot)'
@@ -31,10 +32,11 @@ deny sandhopper-viz 'sandhopper-(sweep|paper|plot|fit)'
 deny sandhopper-sweep 'sandhopper-(fit|optimize)'
 deny sandhopper-fit 'sandhopper-optimize'
 deny sandhopper-optimize 'sandhopper-(fit|viz)'
+deny sandhopper-validate 'sandhopper-(optimize|viz)'
 # The Python bindings sit beside the command line on top: nothing depends on either, and
 # neither on the other.
 for c in sandhopper-rft sandhopper-scene sandhopper-paper sandhopper-sim sandhopper-sweep \
-    sandhopper-fit sandhopper-optimize sandhopper-plot sandhopper-viz sandhopper; do
+    sandhopper-fit sandhopper-optimize sandhopper-validate sandhopper-plot sandhopper-viz sandhopper; do
   deny "$c" 'sandhopper-py'
 done
 deny sandhopper-py 'sandhopper'

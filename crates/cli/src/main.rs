@@ -11,6 +11,7 @@ mod cmd_paper;
 mod cmd_run;
 mod cmd_run_general;
 mod cmd_sweep;
+mod cmd_validate;
 mod exit;
 mod hop_progress;
 mod run_progress;
@@ -50,6 +51,8 @@ enum Command {
     Optimize(cmd_optimize::OptimizeArgs),
     /// Run several steppers on the same hopper and sand at the Table 2 angles.
     Compare(cmd_compare::CompareArgs),
+    /// Run the validation cases against measured sand experiments and write their report.
+    Validate(cmd_validate::ValidateArgs),
 }
 
 fn main() -> ExitCode {
@@ -69,6 +72,7 @@ fn main() -> ExitCode {
         Command::Fit(a) => cmd_fit::run(&a),
         Command::Optimize(a) => cmd_optimize::run(&a),
         Command::Compare(a) => cmd_compare::run(&a),
+        Command::Validate(a) => cmd_validate::run(&a),
     };
     exit::finish(result)
 }
