@@ -130,7 +130,11 @@ pub fn markdown(report: &Report) -> String {
                         opt(h.anchor_rms),
                         opt(h.tolerance),
                         h.n,
-                        if stats::within(h) { "yes" } else { "**no**" }
+                        match h.tolerance {
+                            None => "reported",
+                            Some(_) if stats::within(h) => "yes",
+                            Some(_) => "**no**",
+                        }
                     );
                 }
             }
