@@ -109,3 +109,21 @@ fn a_broken_tolerance_exits_1() {
     assert!(js["cases"][0]["headlines"][0]["rms"].as_f64().unwrap() > 100.0);
     assert!(stderr(&o).contains("tolerance"), "{}", stderr(&o));
 }
+
+#[test]
+fn readme_table_is_the_committed_report() {
+    // README's "How far to trust it" table is tools/validation_table.py's from
+    // validation/report/report.json; regenerate both with `sandhopper validate --out
+    // validation/report --force` and `python3 tools/validation_table.py`.
+    let out = Command::new("python3")
+        .arg(root().join("tools/validation_table.py"))
+        .arg("--check")
+        .output()
+        .expect("python3 (needed for tools/validation_table.py)");
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
