@@ -4,7 +4,8 @@
 //!   (`alpha_z(0, pi/2) = 1`).
 //! * A vertical plate of width `w` buried to depth `d` and dragged sideways feels
 //!   `F_x = 0.185e6 zeta w d^2` against the motion (`alpha_x(pi/2, 0) = 0.370`, integrated over
-//!   a depth growing linearly from 0 to `d`) and a lift `0.0185e6 zeta w d^2`.
+//!   a depth growing linearly from 0 to `d`) and a lift `0.0185e6 zeta w d^2`, plus the
+//!   bottom edge's share (edge-on and facing down: `alpha(0, 0)` at depth `d`).
 //! * Nothing above the surface; linear in depth, area and `zeta`; mirror and yaw symmetric;
 //!   the quasi-static law never does positive work.
 //! * A partly buried tilted plate: the clipped kernel reproduces the exact integral of depth
@@ -111,21 +112,30 @@ fn vertical_plate_dragged_sideways() {
     let mesh = FacetMesh::from_trimesh(&TriMesh::subdivided_box([b, w, big_h], [1, 4, 5]).unwrap());
     let m = motion(I3, [0.0, 0.0, big_h / 2.0 - d], [0.01, 0.0, 0.0], [0.0; 3]);
     let wr = wrench(&mesh, &m);
+    // The leading face: drag and lift over a depth growing linearly from 0 to d.
     let drag = 0.185e6 * ZETA * w * d * d;
+    let lift = 0.1 * drag;
+    // The bottom face (b x w at depth d) is edge-on and faces down: it carries the fit's
+    // value at beta = 0, gamma = 0 (`law::li2013::loaded_face`): alpha_x(0, 0) = C11 + C01 +
+    // CM11 against the motion, alpha_z(0, 0) = A00 + A10 up.
+    let c = Coefficients::GENERIC;
+    let k = ZETA * N_PER_CM3_TO_N_PER_M3 * b * w * d;
+    let (bottom_drag, bottom_lift) = (k * (c.c11 + c.c01 + c.c_11), k * (c.a00 + c.a10));
     assert!(
-        rel(-wr.force_n[0], drag) < 1e-12,
-        "{} vs {drag}",
+        rel(-wr.force_n[0], drag + bottom_drag) < 1e-12,
+        "{} vs {drag} + {bottom_drag}",
         wr.force_n[0]
     );
     assert!(
-        rel(wr.force_n[2], 0.1 * drag) < 1e-12,
+        rel(wr.force_n[2], lift + bottom_lift) < 1e-12,
         "lift {}",
         wr.force_n[2]
     );
-    // Both components act at the centre of pressure, 2/3 of the buried depth down the leading
-    // face (x = b/2): torque about the box centre (0, 0, H/2 - d).
+    // The leading face's loads act at its centre of pressure, 2/3 of the buried depth down
+    // (x = b/2), the bottom face's at its centre (0, 0, -H/2): torque about the box centre
+    // (0, 0, H/2 - d).
     let r = [b / 2.0, 0.0, -2.0 * d / 3.0 - (big_h / 2.0 - d)];
-    let ty = r[2] * wr.force_n[0] - r[0] * wr.force_n[2];
+    let ty = r[2] * (-drag) - r[0] * lift + (-big_h / 2.0) * (-bottom_drag);
     assert!(
         rel(wr.torque_n_m[1], ty) < 1e-9,
         "{} vs {ty}",

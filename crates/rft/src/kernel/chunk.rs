@@ -140,7 +140,7 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
                 lb.v[c][l] = v[c];
             }
             let full = depth[0][l] > 0.0 && depth[1][l] > 0.0 && depth[2][l] > 0.0;
-            take[l] = full && !trailing[l] && n[0] * v[0] + n[1] * v[1] + n[2] * v[2] > 0.0;
+            take[l] = full && !trailing[l] && may_load(n, v);
         }
         lb.len = BLOCK;
         self.law.element_batch(fr.up, lb);
@@ -255,7 +255,7 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
                 (c[2] + c[5] + c[8]) * (1.0 / 3.0),
             ];
             let v = fr.velocity_at(centroid);
-            if n[0] * v[0] + n[1] * v[1] + n[2] * v[2] > 0.0
+            if may_load(n, v)
                 && let Some(batch) = batch
                 && batch.push(i, Submerged::whole(&c, d, a), n, v)
             {
@@ -278,7 +278,7 @@ impl<L: ElementLaw> ChunkJob<'_, L> {
         let inv_a = 1.0 / sub.area;
         let centroid = [sub.m0[0] * inv_a, sub.m0[1] * inv_a, sub.m0[2] * inv_a];
         let v = fr.velocity_at(centroid);
-        if n[0] * v[0] + n[1] * v[1] + n[2] * v[2] > 0.0
+        if may_load(n, v)
             && let Some(batch) = batch
             && batch.push(i, sub, n, v)
         {
@@ -546,3 +546,13 @@ macro_rules! chunk_loop_with_features {
 }
 chunk_loop_with_features!(run_avx512, "avx512f,avx512dq,avx512vl,avx512bw,avx2,fma");
 chunk_loop_with_features!(run_avx2, "avx2,fma");
+
+/// The kernel's first, exact test before the law: a face that leads or is edge-on (the law
+/// decides which edge-on faces carry stress; the laws' edge-on tolerance is `1e-12` rad, this
+/// one is wider so that it passes every face a law may load).
+#[inline(always)]
+fn may_load(n: [f64; 3], v: [f64; 3]) -> bool {
+    const EDGE_ON_EPS: f64 = 1e-11;
+    let vn = n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
+    vn > 0.0 || vn * vn <= EDGE_ON_EPS * EDGE_ON_EPS * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+}

@@ -30,8 +30,9 @@
 //! **Sign conventions.** Stress is exerted by the sand on the body, in the frame of the given
 //! `up` (the world: `+z`). `gamma > 0` is motion into the sand. The fit is written for the
 //! *plate* (an unoriented element) through its downward normal `n~`; the *outward* normal `n`
-//! decides which faces lead (`n.v > 0`, beyond round-off: [`LEADING_EPS`], same rule as
-//! [`super::li2013`]) and which way the normal stress pushes. In the vector form above no
+//! decides which faces lead (`n.v > 0`, beyond round-off: [`LEADING_EPS`]; edge-on faces that
+//! face down carry the fit's value at `x3 = 0`: [`super::li2013::loaded_face`], the rule of
+//! every law) and which way the normal stress pushes. In the vector form above no
 //! angle is computed, so the law needs no trigonometric call and has no branch on the quadrant
 //! of `beta`, `gamma` or `psi`; it agrees with the angle form of the public MATLAB code
 //! (KKKobefeng/3D-RFT, `findAngles.m`, `findAlpha.m`) wherever that is defined (see the
@@ -102,7 +103,8 @@ use crate::element::{BATCH, ElementLaw, ElementStress, LawBatch};
 use crate::vec3::dot;
 use thiserror::Error;
 
-/// A face leads when `n . v > LEADING_EPS |v|` (the rule of [`super::li2013`]).
+/// Faces within this angle of edge-on count as edge-on (the rule of
+/// [`super::li2013::loaded_face`]).
 pub const LEADING_EPS: f64 = super::li2013::LEADING_EPS;
 
 /// Standard gravity, m/s^2 (the default `g` of [`Rft3dMedium`]).
@@ -340,7 +342,8 @@ impl Agarwal2023 {
     }
 
     /// Stress per depth (N/m^3) on an element of outward unit normal `n` moving with `v`, in
-    /// the frame of `up`. `None` when the element trails (`n . v <= 0`) or is at rest.
+    /// the frame of `up`. `None` when the element is not loaded
+    /// ([`super::li2013::loaded_face`]) or is at rest.
     #[inline(always)]
     pub fn stress_per_depth_up(&self, n: [f64; 3], v: [f64; 3], up: [f64; 3]) -> Option<[f64; 3]> {
         let (s, loaded) = self.stress_core(n, v, up);
@@ -365,12 +368,13 @@ impl Agarwal2023 {
     fn prepare(&self, n: [f64; 3], v: [f64; 3], up: [f64; 3]) -> Prepared {
         let vn = dot(n, v);
         let speed2 = dot(v, v);
-        let leading = vn > 0.0 && vn * vn > LEADING_EPS * LEADING_EPS * speed2 && speed2 > 1e-200;
         let speed = if speed2 > 1e-200 { speed2.sqrt() } else { 1.0 };
         let inv_speed = 1.0 / speed;
         let dir = [v[0] * inv_speed, v[1] * inv_speed, v[2] * inv_speed];
         // Plate normal: the downward one of +-n (SI S7: beta in [-pi/2, pi/2]).
         let nz = dot(n, up);
+        // Leading faces, and edge-on faces that face down (the rule of `li2013::loaded_face`).
+        let leading = super::li2013::loaded_face(vn, nz, speed2);
         let sign = if nz >= 0.0 { -1.0 } else { 1.0 };
         let pn = [sign * n[0], sign * n[1], sign * n[2]];
         let x = [-dot(dir, up), -dot(pn, up), dot(pn, dir)];

@@ -11,7 +11,8 @@
 //! | intrusion angle | `gamma = atan2(-v.e_z, v.e_r)`, `+pi/2` straight down | rad |
 //! | stress per depth | `zeta * 1e6 * (-alpha_x e_r + alpha_z e_z)` | N/m^3 |
 //!
-//! Only leading elements (`n . v > 0`, beyond round-off: [`LEADING_EPS`]) feel stress. `e_r` falls back to the horizontal part of
+//! Only leading elements (`n . v > 0`, beyond round-off: [`LEADING_EPS`]) feel stress, and
+//! edge-on elements that face down, with the fit's value at `n . v = 0` ([`loaded_face`]). `e_r` falls back to the horizontal part of
 //! the normal when the motion is (nearly) vertical, and to `+x` when both are vertical; the
 //! symmetry `alpha_x(-beta, gamma) = -alpha_x(beta, gamma)` at `gamma = +-pi/2` makes the force
 //! continuous across that switch. With `v.e_r >= 0` by construction `gamma` stays in
@@ -32,9 +33,39 @@ use crate::Coefficients;
 use crate::N_PER_CM3_TO_N_PER_M3;
 use crate::element::{BATCH, ElementLaw, ElementStress, LawBatch};
 
-/// A face leads when `n . v > LEADING_EPS |v|`: faces within 1e-12 rad of edge-on count as
-/// trailing, so that round-off cannot switch them on and off.
+/// Faces within `LEADING_EPS` (rad) of edge-on (`abs(n . v) <= LEADING_EPS abs(v)`) count as
+/// edge-on, so that round-off cannot switch them on and off (see [`loaded_face`]).
 pub const LEADING_EPS: f64 = 1e-12;
+
+/// The leading rule of every per-facet law: whether a face of outward unit normal `n`
+/// (`nz = n . up`) moving with `v` (`vn = n . v`, `speed2 = v . v`) carries stress.
+///
+/// * `n . v > LEADING_EPS abs(v)`: the face leads (Li, Zhang & Goldman, Science 2013: only
+///   the leading surface of an intruder feels stress);
+/// * `n . v < -LEADING_EPS abs(v)`: it trails (the sand separates behind the intruder);
+/// * edge-on (`abs(n . v) <= LEADING_EPS abs(v)`): it is loaded when it faces down
+///   (`n . up < -LEADING_EPS`), with the fit's value at `n . v = 0`. That value is the limit
+///   of the stress of a leading face as it turns edge-on (both fits are continuous there), and
+///   it is measured: a horizontal plate dragged horizontally carries a lift, Li 2013 Fig. 2
+///   (`alpha_z(0, 0) = A00 + A10 = 0.375` with the generic coefficients), and 3D-RFT's fit at `x3 = 0` is
+///   the same kind (`alpha_z = 0.110`, Agarwal et al. 2023 SI Table S3). Of the two one-sided
+///   limits (motion tipped into the sand, where the down-facing face leads; motion tipped out
+///   of it, where the up-facing face of a closed body leads), the rule takes the first: a sole
+///   sliding flat over sand is a face sliding on the sand that carries it. The force is
+///   therefore continuous as the motion tips from into the sand to edge-on, and jumps (by the
+///   stress of the down-facing faces, as RFT's leading rule requires) when it tips out of it.
+///   A face edge-on to the motion and vertical (`n . up = 0`, a side wall moving in its own
+///   plane) is not loaded: its two one-sided limits load either one wall or the opposite one.
+///   The public 3D-RFT code (KKKobefeng/3D-RFT, `checkConditions.m`) loads every edge-on face
+///   (`n . v^ >= -1e-12`); the two rules differ only on the edge-on set
+///   (`docs/physics/edge-on.md`).
+#[inline(always)]
+pub fn loaded_face(vn: f64, nz: f64, speed2: f64) -> bool {
+    let edge_on = vn * vn <= LEADING_EPS * LEADING_EPS * speed2;
+    let leading = vn > 0.0 && !edge_on;
+    let down_edge = edge_on && nz < -LEADING_EPS;
+    (leading || down_edge) && speed2 > 1e-200
+}
 
 /// Below this horizontal speed fraction the motion counts as vertical for the choice of `e_r`.
 const VERTICAL_EPS: f64 = 1e-9;
@@ -63,7 +94,8 @@ impl Li2013 {
     }
 
     /// Stress per depth (N/m^3) on an element of outward unit normal `n` moving with `v`, in
-    /// the world frame (`+z` up). `None` when the element trails (`n . v <= 0`) or is at rest.
+    /// the world frame (`+z` up). `None` when the element is not loaded ([`loaded_face`]) or is
+    /// at rest.
     #[inline]
     pub fn stress_per_depth(&self, n: [f64; 3], v: [f64; 3]) -> Option<[f64; 3]> {
         self.stress_per_depth_up(n, v, [0.0, 0.0, 1.0])
@@ -94,10 +126,10 @@ impl Li2013 {
     pub fn stress_core(&self, n: [f64; 3], v: [f64; 3], up: [f64; 3]) -> ([f64; 3], bool) {
         let vn = n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
         let speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-        // Leading faces only; an edge-on face (n . v = 0 up to round-off) trails.
-        let leading = vn > 0.0 && vn * vn > LEADING_EPS * LEADING_EPS * speed2 && speed2 > 1e-200;
         let vz = v[0] * up[0] + v[1] * up[1] + v[2] * up[2];
         let nz = n[0] * up[0] + n[1] * up[1] + n[2] * up[2];
+        // Leading faces, and edge-on faces that face down ([`loaded_face`]).
+        let leading = loaded_face(vn, nz, speed2);
         let h = [v[0] - vz * up[0], v[1] - vz * up[1], v[2] - vz * up[2]];
         let vh2 = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
         // e_r: horizontal direction of motion; for vertical motion the horizontal part of the
