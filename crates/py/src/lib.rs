@@ -28,6 +28,7 @@ use pyo3::prelude::*;
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rft::alpha, m)?)?;
     m.add_function(wrap_pyfunction!(rft::rft_wrench, m)?)?;
+    m.add_function(wrap_pyfunction!(rft::laws, m)?)?;
     m.add_function(wrap_pyfunction!(study::sweep_raw, m)?)?;
     m.add_function(wrap_pyfunction!(study::fit_raw, m)?)?;
     m.add_function(wrap_pyfunction!(values::set_text_of, m)?)?;

@@ -10,7 +10,7 @@ use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadonlyA
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sandhopper_rft::kernel::{BodyMotion, FacetLoad, FacetMesh, KernelScratch, Wrench};
-use sandhopper_rft::law::StressLaw;
+use sandhopper_rft::law::{LawKind, StressLaw};
 use sandhopper_rft::mesh::TriMesh;
 use sandhopper_rft::{CoefficientSet, Coefficients};
 use sandhopper_scene::SceneError;
@@ -276,10 +276,14 @@ fn law_of(
     zeta: f64,
     medium: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Arc<dyn StressLaw>> {
-    if law == "paper" {
-        return Err(errors::input(
-            "law `paper` is the seed paper's lumped law on a plate stepper's lowest point, not a per-facet law; allowed here: rft, dynamic-rft, rft3d",
-        ));
+    if let Some(k) = LawKind::parse(law)
+        && k.needs_plate()
+    {
+        return Err(errors::input(format!(
+            "law `{law}` is a plate stepper's law ({}), not a per-facet law; allowed here: {}",
+            k.description(),
+            LawKind::per_facet_names_text()
+        )));
     }
     // Each keyword's value as its scene key's, an error in the keyword's name.
     let typed = |keyword: &str, key: &str, v: SetValue| -> PyResult<String> {
@@ -537,4 +541,21 @@ pub fn rft_wrench<'py>(
         (w, loads)
     });
     wrench_dict(py, &w, loads)
+}
+
+/// The law registry (`sandhopper_rft::law::LAWS`), in registration order: per law its `name`,
+/// `description`, `resistive` and `needs_plate` (a law with `needs_plate` is not a per-facet
+/// law: `rft_wrench` refuses it).
+#[pyfunction]
+pub fn laws(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    LawKind::all()
+        .map(|k| {
+            let d = PyDict::new(py);
+            d.set_item("name", k.name())?;
+            d.set_item("description", k.description())?;
+            d.set_item("resistive", k.is_resistive())?;
+            d.set_item("needs_plate", k.needs_plate())?;
+            Ok(d)
+        })
+        .collect()
 }

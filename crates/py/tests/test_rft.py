@@ -1,6 +1,7 @@
 """``alpha`` and ``rft_wrench`` against the Rust kernel and against closed forms."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -84,7 +85,25 @@ def random_rotation(rng):
     ])
 
 
-@pytest.mark.parametrize("law", ["rft", "dynamic-rft", "rft3d"])
+PER_FACET_LAWS = [l["name"] for l in sh.laws() if not l["needs_plate"]]
+
+
+def test_laws_are_the_registry_and_the_scene_schema():
+    """Python's list of laws is the Rust registry's: the same names, in the same order, as the
+    scene schema's ``medium.law`` (its README row, generated from the registry)."""
+    names = [l["name"] for l in sh.laws()]
+    readme = (Path(__file__).resolve().parents[3] / "scenes" / "README.md").read_text()
+    row = next(line for line in readme.splitlines() if line.startswith("| `law` |"))
+    allowed = row.split("|")[4].strip()
+    assert allowed == ", ".join(f"`{n}`" for n in names)
+    for l in sh.laws():
+        assert f"`{l['name']}`: {l['description']}" in row
+    assert PER_FACET_LAWS == ["rft", "dynamic-rft", "rft3d"]
+    with pytest.raises(ValueError, match="allowed here"):
+        sh.rft_wrench(np.eye(3), np.array([[0, 1, 2]]), law="paper")
+
+
+@pytest.mark.parametrize("law", PER_FACET_LAWS)
 @pytest.mark.parametrize("seed", range(4))
 def test_rft_wrench_equals_the_rust_kernel(kernel, law, seed):
     rng = np.random.default_rng(1000 * seed + len(law))

@@ -276,18 +276,31 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
             allowed: allowed.into(),
         })
     };
-    if sc.medium.law == LawName::Paper && sc.stepper.shape != Shape::Plate {
+    let law = sc.medium.law;
+    if law.needs_plate() && sc.stepper.shape != Shape::Plate {
         return Err(bad(
             "medium.law",
-            "\"paper\"".into(),
-            "\"rft\" or \"dynamic-rft\" for a mesh stepper: the paper's lumped law is defined for a flat plate (stepper.shape = \"plate\")",
+            format!("\"{}\"", law.name()),
+            &format!(
+                "{} for a mesh stepper: `{}` is defined for a flat plate (stepper.shape = \"plate\")",
+                LawName::per_facet_names_text(),
+                law.name()
+            ),
         ));
     }
-    if sc.medium.law == LawName::Paper && sc.medium.recoverable_fraction > 0.0 {
+    if !law.is_resistive() && sc.medium.recoverable_fraction > 0.0 {
+        let resistive: Vec<String> = LawName::all()
+            .filter(|k| k.is_resistive())
+            .map(|k| format!("`{}`", k.name()))
+            .collect();
         return Err(bad(
             "medium.recoverable_fraction",
             sc.medium.recoverable_fraction.to_string(),
-            "0 with `medium.law = \"paper\"` (the paper's lumped law is already elastic; the recoverable fraction is an option of the resistive laws `rft`, `dynamic-rft` and `rft3d`)",
+            &format!(
+                "0 with `medium.law = \"{}\"` (an elastic law; the recoverable fraction is an option of the resistive laws {})",
+                law.name(),
+                resistive.join(", ")
+            ),
         ));
     }
     let (step_mesh, notes, given_mp) = stepper_mesh(ls, inputs.slope.attack_rad)?;
@@ -465,7 +478,7 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
         }
     }
     // Sand joints carry the resistive law's force on dynamic bodies.
-    if sc.medium.law != LawName::Paper {
+    if sc.medium.law.is_resistive() {
         for b in bodies.iter_mut().filter(|b| !b.kinematic) {
             let mut j = GenericJointBuilder::new(JointAxesMask::empty()).contacts_enabled(false);
             for axis in SAND_AXES {

@@ -24,12 +24,14 @@ use sandhopper_sim::run::{self, RunOptions};
 /// The outcome of one case: its metrics, or why it has none complete.
 pub type Outcome = Result<Metrics, CaseError>;
 
-/// The reduced model's law for a scene's `medium.law`: the elastic Eq. 5 for `paper`, the
-/// resistive plate for the RFT laws.
+/// The reduced model's law for a scene's `medium.law`: the elastic Eq. 5 for an elastic law
+/// (`paper`), the resistive plate for the resistive (RFT) laws (the registry's descriptor says
+/// which a law is).
 pub fn reduced_law(law: LawName) -> SandLaw {
-    match law {
-        LawName::Paper => SandLaw::Paper,
-        LawName::Rft | LawName::DynamicRft | LawName::Rft3d => SandLaw::Resistive,
+    if law.is_resistive() {
+        SandLaw::Resistive
+    } else {
+        SandLaw::Paper
     }
 }
 
@@ -296,7 +298,8 @@ mod tests {
         assert_eq!(m.horizontal_displacement_m, None);
         assert!(m.complete);
         assert_eq!(m.stop_reason, "apex");
-        assert_eq!(reduced_law(LawName::DynamicRft), SandLaw::Resistive);
+        let named = |n: &str| LawName::parse(n).unwrap();
+        assert_eq!(reduced_law(named("dynamic-rft")), SandLaw::Resistive);
     }
 
     /// Outcomes come back in case order, bit for bit the same on one thread or three.

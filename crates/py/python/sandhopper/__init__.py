@@ -33,6 +33,7 @@ __version__ = _native.__version__
 
 __all__ = [
     "alpha",
+    "laws",
     "rft_wrench",
     "Mesh",
     "Scene",
@@ -80,6 +81,13 @@ def _f64(a: Any) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float64)
 
 
+def laws() -> List[Dict[str, Any]]:
+    """The sand laws of the registry (the Rust crate's list, so a law added there is here),
+    in registration order: dicts with ``name`` (a scene's ``medium.law``), ``description``,
+    ``resistive`` and ``needs_plate`` (a plate stepper's law, which ``rft_wrench`` refuses)."""
+    return list(_native.laws())
+
+
 def alpha(beta_deg: Any, gamma_deg: Any, coefficients: Union[str, Sequence[float]] = "generic"):
     """The RFT stress per unit depth ``(alpha_x, alpha_z)`` in N/cm^3 (before ``zeta``) of Li,
     Zhang & Goldman (2013), Eq. 3, extended outside the fitted square, for every element of the
@@ -123,8 +131,8 @@ def rft_wrench(
     of ``R^T R - I`` within 1e-9 and ``det R = +1``, else ``ValueError``) and ``position`` (m).
     Motion: ``velocity`` (m/s) of the point ``about`` (world, default ``position``) and
     ``angular_velocity`` (rad/s, world); the torque is about ``about``. Sand below
-    ``surface_z``. ``law``: ``rft`` (Li et al. 2013), ``dynamic-rft`` (Agarwal et al. 2021),
-    ``rft3d`` (Agarwal et al. 2023); ``zeta`` in N/cm^3 of stress per depth on a horizontal
+    ``surface_z``. ``law``: a per-facet law of ``laws()`` (``rft``, Li et al. 2013;
+    ``dynamic-rft``, Agarwal et al. 2021; ``rft3d``, Agarwal et al. 2023); ``zeta`` in N/cm^3 of stress per depth on a horizontal
     plate; ``coefficients`` as for ``alpha``; ``medium``: other ``[medium]`` scene keys
     (``density_kg_per_m3``, ``lambda``, ``internal_friction``, ``surface_friction``), checked as
     a scene checks them.

@@ -28,6 +28,10 @@ class Mesh:
     def __init__(self, vertices: npt.ArrayLike, triangles: npt.ArrayLike) -> None: ...
     def __len__(self) -> int: ...
 
+def laws() -> List[Dict[str, Any]]:
+    """The sand laws of the registry, in registration order: ``name``, ``description``,
+    ``resistive``, ``needs_plate``."""
+
 def alpha(
     beta_deg: npt.ArrayLike,
     gamma_deg: npt.ArrayLike,

@@ -36,4 +36,21 @@ impl ElementLaw for Agarwal2021 {
     }
 }
 
-super::stress_law_via_kernel!(Agarwal2021, "dynamic-rft");
+super::stress_law_via_kernel!(Agarwal2021, DESCRIPTOR.name);
+
+/// The registry's entry ([`super::registry`]): at rest its inertial term vanishes, so the
+/// holding law is [`super::li2013`]'s.
+pub const DESCRIPTOR: super::registry::LawDescriptor = super::registry::LawDescriptor {
+    name: "dynamic-rft",
+    description: "`rft` plus the inertial term `lambda rho (v.n)^2` (Agarwal et al. 2021)",
+    resistive: true,
+    needs_plate: false,
+    at_rest: Some(&super::li2013::DESCRIPTOR),
+    build: |p| {
+        Ok(Box::new(Agarwal2021 {
+            quasi_static: Li2013::new(p.coefficients, p.zeta),
+            density_kg_per_m3: p.density_kg_per_m3,
+            lambda: p.lambda,
+        }))
+    },
+};

@@ -541,4 +541,15 @@ impl ElementLaw for Agarwal2023 {
     }
 }
 
-super::stress_law_via_kernel!(Agarwal2023, "rft3d");
+super::stress_law_via_kernel!(Agarwal2023, DESCRIPTOR.name);
+
+/// The registry's entry ([`super::registry`]; `xi_n` from the medium or calibrated to `zeta`:
+/// [`super::registry::rft3d`]).
+pub const DESCRIPTOR: super::registry::LawDescriptor = super::registry::LawDescriptor {
+    name: "rft3d",
+    description: "per-facet 3D-RFT (Agarwal, Goldman & Kamrin 2023): beta, gamma and psi per facet, surface friction cap; for motion at any angle to a facet, resists motion",
+    resistive: true,
+    needs_plate: false,
+    at_rest: None,
+    build: |p| Ok(Box::new(super::registry::rft3d(p)?)),
+};

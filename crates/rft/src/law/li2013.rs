@@ -242,4 +242,14 @@ impl ElementLaw for Li2013 {
     }
 }
 
-super::stress_law_via_kernel!(Li2013, "rft");
+super::stress_law_via_kernel!(Li2013, DESCRIPTOR.name);
+
+/// The registry's entry ([`super::registry`]).
+pub const DESCRIPTOR: super::registry::LawDescriptor = super::registry::LawDescriptor {
+    name: "rft",
+    description: "per-facet quasi-static RFT (Li et al. 2013) in the local vertical plane of motion; resists motion",
+    resistive: true,
+    needs_plate: false,
+    at_rest: None,
+    build: |p| Ok(Box::new(Li2013::new(p.coefficients, p.zeta))),
+};

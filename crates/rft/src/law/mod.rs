@@ -12,9 +12,10 @@
 //! | [`agarwal2021`] | Agarwal et al., Science Advances 2021 | dynamic RFT: quasi-static plus an inertial `lambda rho (v.n)^2` on leading faces |
 //! | [`agarwal2023`] | Agarwal, Goldman & Kamrin, PNAS 2023 (3D-RFT), SI S3/S7, Table S3 | quasi-static RFT in full 3-D: angles `beta, gamma, psi`, fitted `f1, f2, f3`, normal/tangential split with the friction cap `mu_surf`, `xi_n` from `rho_c, mu_int, g` |
 //!
-//! A new law is a new file here and one registration in [`registry`]: a variant of [`LawKind`]
-//! with its name, and its arm in [`LawKind::build`] (the scene, the command line and the
-//! simulation all take the list from there).
+//! A new law is a new file here (the law and its `pub const DESCRIPTOR`) and one line: its
+//! file's name in the `laws!` list below (the scene, the README, the command line, the
+//! simulation, the sweep and the Python binding all take the list from [`LAWS`]; see
+//! [`registry`]).
 
 use crate::body::{BodyMotion, FacetLoad, Wrench};
 pub use crate::element::{BATCH, ElementLaw, ElementStress, LawBatch};
@@ -42,7 +43,7 @@ pub trait StressLaw: Send + Sync + std::fmt::Debug {
 
 /// Implement [`StressLaw`] for a per-element law through the shared facet kernel.
 macro_rules! stress_law_via_kernel {
-    ($law:ty, $name:literal) => {
+    ($law:ty, $name:expr) => {
         impl $crate::law::StressLaw for $law {
             fn name(&self) -> &'static str {
                 $name
@@ -65,10 +66,19 @@ macro_rules! stress_law_via_kernel {
 }
 pub(crate) use stress_law_via_kernel;
 
-pub mod agarwal2021;
-pub mod agarwal2023;
-pub mod li2013;
-pub mod paper_lumped;
+/// The registration of the laws: each name is a law's file (module), which defines the law and
+/// its `DESCRIPTOR` ([`registry::LawDescriptor`]). Declares the modules and lists the
+/// descriptors in [`LAWS`], in this order (the order of the scene documentation).
+macro_rules! laws {
+    ($($file:ident),* $(,)?) => {
+        $(pub mod $file;)*
+        /// Every registered law's descriptor, in registration order.
+        pub const LAWS: [registry::LawDescriptor; [$(stringify!($file)),*].len()] =
+            [$($file::DESCRIPTOR),*];
+    };
+}
+
+laws!(li2013, paper_lumped, agarwal2021, agarwal2023);
 
 pub mod registry;
 pub use registry::{LawInputs, LawKind, PlateInputs};

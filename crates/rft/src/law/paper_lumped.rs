@@ -55,10 +55,10 @@ impl PaperLumped {
 
 impl super::StressLaw for PaperLumped {
     fn name(&self) -> &'static str {
-        "paper"
+        DESCRIPTOR.name
     }
     fn is_resistive(&self) -> bool {
-        false
+        DESCRIPTOR.resistive
     }
     fn wrench(
         &self,
@@ -129,3 +129,24 @@ impl super::StressLaw for PaperLumped {
         w
     }
 }
+
+/// The registry's entry ([`super::registry`]).
+pub const DESCRIPTOR: super::registry::LawDescriptor = super::registry::LawDescriptor {
+    name: "paper",
+    description: "the seed paper's lumped Eq. 5 on the stepper's lowest point (elastic, vertical; plate steppers only)",
+    resistive: false,
+    needs_plate: true,
+    at_rest: None,
+    build: |p| {
+        let plate = p.plate.ok_or_else(|| crate::RftError::InvalidLaw {
+            law: DESCRIPTOR.name,
+            reason: "the lumped law needs a plate stepper".into(),
+        })?;
+        Ok(Box::new(PaperLumped {
+            coefficients: p.coefficients,
+            zeta: p.zeta,
+            slope_rad: plate.slope_rad,
+            plate_area_m2: plate.area_m2,
+        }))
+    },
+};

@@ -1,10 +1,20 @@
 //! The registry of laws: the one place where a law gets its name and is built.
 //!
 //! A scene names its law (`medium.law = "rft3d"`); the scene crate parses the name into a
-//! [`LawKind`] (its list of allowed names is [`LawKind::ALL`]), and the simulation builds the
+//! [`LawKind`] (its list of allowed names is [`LawKind::NAMES`]), and the simulation builds the
 //! law once per run with [`LawKind::build`] from the medium's parameters ([`LawInputs`], SI
-//! units). Adding a law: a new file in [`crate::law`], a variant here with its name and
-//! description, and its arm in `build`.
+//! units).
+//!
+//! **Adding a law is one file and one line.** The file (in [`crate::law`]) holds the law and its
+//! `pub const DESCRIPTOR: LawDescriptor` (name, description, resistive or elastic, whether it
+//! needs a plate stepper, its limit at rest, how it is built); the line is its module's name in
+//! the `laws!` list of `law/mod.rs`, which declares the module and puts the descriptor in
+//! [`super::LAWS`]. Everything else reads the descriptors: the scene schema's allowed names and
+//! the README's text on `medium.law`, the simulation's checks (a plate stepper for a law that
+//! needs one, sand joints for resistive laws, the recoverable fraction only for resistive
+//! laws), the sweep's reduced model (elastic or resistive), the command line and the Python
+//! binding's list of per-facet laws (`sandhopper.laws()`). The tests of this module and
+//! `crates/scene/src/scene/tests.rs::readme_lists_every_registered_law` check that.
 //!
 //! | input | unit | used by |
 //! |---|---|---|
@@ -26,26 +36,58 @@
 //! recipe. With `internal_friction = Some(mu)`, `xi_n = rho_c g (894 mu^3 - 386 mu^2 + 89 mu)`
 //! and `zeta` is not used.
 
-use super::StressLaw;
-use super::agarwal2021::Agarwal2021;
 use super::agarwal2023::{Agarwal2023, Rft3dMedium};
-use super::li2013::Li2013;
-use super::paper_lumped::PaperLumped;
+use super::{LAWS, StressLaw};
 use crate::{Coefficients, N_PER_CM3_TO_N_PER_M3, RftError};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-/// The laws of the crate, by the name a scene uses (`kebab-case`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum LawKind {
-    /// [`Li2013`]: per-facet quasi-static RFT in the local vertical plane of motion.
-    Rft,
-    /// [`PaperLumped`]: the seed paper's lumped Eq. 5 on the stepper's lowest point.
-    Paper,
-    /// [`Agarwal2021`]: `rft` plus the inertial term of dynamic RFT.
-    DynamicRft,
-    /// [`Agarwal2023`]: 3D-RFT, per facet, for motion at any angle to the facet.
-    Rft3d,
+/// What the registry knows of a law: each law's file defines one as `DESCRIPTOR`.
+#[derive(Debug, Clone, Copy)]
+pub struct LawDescriptor {
+    /// The name a scene uses (`kebab-case`), unique.
+    pub name: &'static str,
+    /// One line on what the law is, with its source (the scene documentation's text).
+    pub description: &'static str,
+    /// Whether the law only resists motion (the simulation makes such laws implicit, through a
+    /// resistance joint per body); `false`: elastic, an ordinary external force.
+    pub resistive: bool,
+    /// Whether the law is defined for a plate stepper only ([`LawInputs::plate`]).
+    pub needs_plate: bool,
+    /// The law's limit as the speed goes to 0, which holds a body at rest, when it is another
+    /// law (`dynamic-rft`: `rft`); `None`: the law itself (rate-independent).
+    pub at_rest: Option<&'static LawDescriptor>,
+    /// Build the law once (for a run) from the medium's inputs (`zeta` checked before).
+    pub build: fn(&LawInputs) -> Result<Box<dyn StressLaw>, RftError>,
+}
+
+/// A registered law, by its descriptor (compared by name).
+#[derive(Clone, Copy)]
+pub struct LawKind(&'static LawDescriptor);
+
+impl PartialEq for LawKind {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.name == other.0.name
+    }
+}
+impl Eq for LawKind {}
+
+impl std::fmt::Debug for LawKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "LawKind({:?})", self.0.name)
+    }
+}
+
+impl Serialize for LawKind {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.0.name)
+    }
+}
+
+impl<'de> Deserialize<'de> for LawKind {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        LawKind::parse(&s).ok_or_else(|| serde::de::Error::unknown_variant(&s, &LawKind::NAMES))
+    }
 }
 
 /// The plate of a plate stepper (the lumped law needs it).
@@ -73,69 +115,81 @@ pub struct LawInputs {
     pub plate: Option<PlateInputs>,
 }
 
-impl LawKind {
-    /// Every law, in the order of the scene documentation.
-    pub const ALL: [LawKind; 4] = [
-        LawKind::Rft,
-        LawKind::Paper,
-        LawKind::DynamicRft,
-        LawKind::Rft3d,
-    ];
+const fn names() -> [&'static str; LAWS.len()] {
+    let mut a = [""; LAWS.len()];
+    let mut i = 0;
+    while i < LAWS.len() {
+        a[i] = LAWS[i].name;
+        i += 1;
+    }
+    a
+}
 
-    /// The names a scene may give, in the order of [`LawKind::ALL`].
-    pub const NAMES: [&'static str; 4] = ["rft", "paper", "dynamic-rft", "rft3d"];
+impl LawKind {
+    /// The law of a descriptor.
+    pub const fn of(d: &'static LawDescriptor) -> LawKind {
+        LawKind(d)
+    }
+
+    /// The default law of a scene: `rft3d` (README, "Which sand law").
+    pub const DEFAULT: LawKind = LawKind(&super::agarwal2023::DESCRIPTOR);
+
+    /// The names a scene may give, in registration order ([`super::LAWS`]).
+    pub const NAMES: [&'static str; LAWS.len()] = names();
+
+    /// Every law, in registration order.
+    pub fn all() -> impl Iterator<Item = LawKind> {
+        let laws: &'static [LawDescriptor] = &LAWS;
+        laws.iter().map(LawKind)
+    }
+
+    /// The law's descriptor.
+    pub fn descriptor(self) -> &'static LawDescriptor {
+        self.0
+    }
 
     /// The name a scene uses.
     pub fn name(self) -> &'static str {
-        match self {
-            LawKind::Rft => Self::NAMES[0],
-            LawKind::Paper => Self::NAMES[1],
-            LawKind::DynamicRft => Self::NAMES[2],
-            LawKind::Rft3d => Self::NAMES[3],
-        }
+        self.0.name
     }
 
     /// The law of a name, `None` for an unknown one.
     pub fn parse(s: &str) -> Option<LawKind> {
-        LawKind::ALL.into_iter().find(|k| k.name() == s)
+        LawKind::all().find(|k| k.name() == s)
     }
 
     /// One line on what the law is, with its source.
     pub fn description(self) -> &'static str {
-        match self {
-            LawKind::Rft => {
-                "per-facet quasi-static RFT (Li et al. 2013) in the local vertical plane of motion; resists motion"
-            }
-            LawKind::Paper => {
-                "the seed paper's lumped Eq. 5 on the stepper's lowest point (elastic, vertical; plate steppers only)"
-            }
-            LawKind::DynamicRft => {
-                "`rft` plus the inertial term `lambda rho (v.n)^2` (Agarwal et al. 2021)"
-            }
-            LawKind::Rft3d => {
-                "per-facet 3D-RFT (Agarwal, Goldman & Kamrin 2023): beta, gamma and psi per facet, surface friction cap; resists motion"
-            }
-        }
+        self.0.description
     }
 
     /// Whether the law needs a plate stepper ([`LawInputs::plate`]).
     pub fn needs_plate(self) -> bool {
-        self == LawKind::Paper
+        self.0.needs_plate
     }
 
-    /// The law's limit as the speed goes to 0, which holds a body at rest: `rft` for
-    /// `dynamic-rft` (its inertial term `lambda rho (v.n)^2` vanishes at rest), the law itself
-    /// for the others (rate-independent: they depend on the direction of motion only).
+    /// The law's limit as the speed goes to 0, which holds a body at rest (the law itself for
+    /// a rate-independent law).
     pub fn at_rest(self) -> LawKind {
-        match self {
-            LawKind::DynamicRft => LawKind::Rft,
-            k => k,
-        }
+        self.0.at_rest.map_or(self, LawKind)
     }
 
     /// Whether the law only resists motion (the simulation makes such laws implicit).
     pub fn is_resistive(self) -> bool {
-        self != LawKind::Paper
+        self.0.resistive
+    }
+
+    /// The names of the laws that act on any body (per-facet: resistive, no plate needed), in
+    /// registration order, quoted and joined for messages: `"rft", "dynamic-rft" or "rft3d"`.
+    pub fn per_facet_names_text() -> String {
+        let q: Vec<String> = LawKind::all()
+            .filter(|k| !k.needs_plate())
+            .map(|k| format!("\"{}\"", k.name()))
+            .collect();
+        match q.split_last() {
+            Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+            _ => q.join(""),
+        }
     }
 
     /// Build the law once (for a run). Fails on parameters the law cannot take, e.g. the
@@ -144,35 +198,14 @@ impl LawKind {
         if !(p.zeta.is_finite() && p.zeta >= 0.0) {
             return Err(RftError::InvalidZeta { value: p.zeta });
         }
-        let li = Li2013::new(p.coefficients, p.zeta);
-        Ok(match self {
-            LawKind::Rft => Box::new(li),
-            LawKind::DynamicRft => Box::new(Agarwal2021 {
-                quasi_static: li,
-                density_kg_per_m3: p.density_kg_per_m3,
-                lambda: p.lambda,
-            }),
-            LawKind::Paper => {
-                let plate = p.plate.ok_or_else(|| RftError::InvalidLaw {
-                    law: self.name(),
-                    reason: "the lumped law needs a plate stepper".into(),
-                })?;
-                Box::new(PaperLumped {
-                    coefficients: p.coefficients,
-                    zeta: p.zeta,
-                    slope_rad: plate.slope_rad,
-                    plate_area_m2: plate.area_m2,
-                })
-            }
-            LawKind::Rft3d => Box::new(rft3d(p)?),
-        })
+        (self.0.build)(p)
     }
 }
 
 /// `rft3d` from the inputs: `xi_n` from the medium's properties, or calibrated to `zeta`.
 pub fn rft3d(p: &LawInputs) -> Result<Agarwal2023, RftError> {
     let bad = |e: super::agarwal2023::Rft3dError| RftError::InvalidLaw {
-        law: LawKind::Rft3d.name(),
+        law: super::agarwal2023::DESCRIPTOR.name,
         reason: e.to_string(),
     };
     match p.internal_friction {
@@ -193,7 +226,7 @@ pub fn rft3d(p: &LawInputs) -> Result<Agarwal2023, RftError> {
                 .map_or(0.0, |s| s[2]);
             if alpha_z.is_nan() || alpha_z <= 0.0 {
                 return Err(RftError::InvalidLaw {
-                    law: LawKind::Rft3d.name(),
+                    law: super::agarwal2023::DESCRIPTOR.name,
                     reason: format!(
                         "the fit gives no push on a horizontal plate pushed down ({alpha_z})"
                     ),
@@ -230,13 +263,50 @@ mod tests {
     /// Every name parses back to its law, and the names are those serde reads and writes.
     #[test]
     fn names_round_trip() {
-        for k in LawKind::ALL {
+        for k in LawKind::all() {
             assert_eq!(LawKind::parse(k.name()), Some(k));
             let json = serde_json::to_string(&k).unwrap();
             assert_eq!(json, format!("\"{}\"", k.name()));
             assert_eq!(serde_json::from_str::<LawKind>(&json).unwrap(), k);
         }
         assert_eq!(LawKind::parse("nope"), None);
+        let e = serde_json::from_str::<LawKind>("\"nope\"")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown variant `nope`"), "{e}");
+    }
+
+    /// The registry is the list of descriptors: names unique and kebab-case, every law built
+    /// from its own descriptor gives a law of that name, the limit at rest is registered and
+    /// resistive, and the names are the shipped four in registration order.
+    #[test]
+    fn descriptors_are_consistent() {
+        let mut p = inputs();
+        p.plate = Some(PlateInputs {
+            slope_rad: 1.0,
+            area_m2: 0.01,
+        });
+        for (i, k) in LawKind::all().enumerate() {
+            assert_eq!(LawKind::NAMES[i], k.name());
+            assert_eq!(LawKind::NAMES.iter().filter(|n| **n == k.name()).count(), 1);
+            assert!(
+                k.name()
+                    .chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-')
+            );
+            assert!(!k.description().is_empty());
+            let law = k.build(&p).unwrap();
+            assert_eq!(law.name(), k.name());
+            assert_eq!(law.is_resistive(), k.is_resistive());
+            let r = k.at_rest();
+            assert!(LawKind::parse(r.name()).is_some() && r.is_resistive() == k.is_resistive());
+        }
+        assert_eq!(LawKind::NAMES, ["rft", "paper", "dynamic-rft", "rft3d"]);
+        assert_eq!(LawKind::DEFAULT.name(), "rft3d");
+        assert_eq!(
+            LawKind::per_facet_names_text(),
+            "\"rft\", \"dynamic-rft\" or \"rft3d\""
+        );
     }
 
     /// Calibrated to `zeta`, `rft3d` gives a horizontal plate pushed straight down exactly the
@@ -260,7 +330,8 @@ mod tests {
             )
             .force_n[2]
         };
-        let (rft, rft3d) = (f(LawKind::Rft), f(LawKind::Rft3d));
+        let named = |n: &str| LawKind::parse(n).unwrap();
+        let (rft, rft3d) = (f(named("rft")), f(named("rft3d")));
         // Bottom face at depth 0.052 m, area 0.008 m^2: 2e6 * 0.052 * 0.008 = 832 N.
         let closed = 2.0e6 * 0.052 * 0.1 * 0.08;
         assert!(
@@ -289,15 +360,16 @@ mod tests {
     /// The lumped law needs a plate; a bad zeta is refused for every law.
     #[test]
     fn bad_inputs_are_refused() {
-        assert!(LawKind::Paper.build(&inputs()).is_err());
+        let paper = LawKind::parse("paper").unwrap();
+        assert!(paper.build(&inputs()).is_err());
         let mut p = inputs();
         p.plate = Some(PlateInputs {
             slope_rad: 1.0,
             area_m2: 0.01,
         });
-        assert!(LawKind::Paper.build(&p).is_ok());
+        assert!(paper.build(&p).is_ok());
         p.zeta = f64::NAN;
-        for k in LawKind::ALL {
+        for k in LawKind::all() {
             assert!(k.build(&p).is_err(), "{k:?}");
         }
     }

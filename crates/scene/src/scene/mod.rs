@@ -144,10 +144,11 @@ pub use sandhopper_rft::law::LawKind as LawName;
 section! {
     default:
     pub struct Medium in "medium" {
-        pub law: LawName = (LawName::Rft3d) {
+        pub law: LawName = (LawName::DEFAULT) {
             unit: "-",
             allowed: Allowed::Choice(&LawName::NAMES),
-            meaning: "default `rft3d` (the one law here that is right for motion at any angle to a facet; see README, \"Which sand law\"); `rft`: per-facet quasi-static RFT (Li et al. 2013) in the local vertical plane of motion, resists motion; `paper`: the seed paper's lumped Eq. 5 on the stepper's lowest point (elastic, vertical; plate steppers only); `dynamic-rft`: `rft` plus the inertial term `lambda rho (v.n)^2` (Agarwal et al. 2021); `rft3d`: per-facet 3D-RFT (Agarwal, Goldman & Kamrin 2023) for motion at any angle to a facet, resists motion",
+            // The README adds each registered law's description (`KeySpec::meaning_text`).
+            meaning: "default `rft3d` (the one law here that is right for motion at any angle to a facet; see README, \"Which sand law\")",
         }
         /// `generic`, `lp-poppy`, `cp-poppy` or `custom` (then `custom_coefficients`).
         pub coefficients: String = ("generic".to_string()) {

@@ -15,7 +15,7 @@ pub fn markdown_table(section: &SectionSpec) -> String {
             k.unit,
             k.default.markdown(),
             k.allowed_short(),
-            k.meaning
+            k.meaning_text()
         ));
     }
     s

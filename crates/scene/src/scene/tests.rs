@@ -113,7 +113,7 @@ fn messages_name_line_key_and_allowed() {
     );
     let e = err("[medium]\nlaw = 3\n[stepper]\nmass_kg = 1\n", &[]);
     assert!(
-        e.starts_with("s.toml:2:7: `medium.law`: expected a string"),
+        e.starts_with("s.toml:2:7: `medium.law`: ") && e.contains("expected a string"),
         "{e}"
     );
 }
@@ -144,7 +144,7 @@ fn override_messages_name_the_set() {
 fn defaults_are_unchanged() {
     assert_eq!(World::default().gravity_m_per_s2, 9.81);
     let m = Medium::default();
-    assert_eq!(m.law, LawName::Rft3d);
+    assert_eq!(m.law, LawName::DEFAULT);
     assert_eq!(m.coefficients, "generic");
     assert_eq!(m.custom_coefficients, None);
     assert_eq!(
@@ -402,4 +402,29 @@ fn values_not_default_are_those_the_file_changed() {
             ("solver.dt_contact_s", "2e-5 s")
         ]
     );
+}
+
+/// A law is one file and one registration line: the scene's allowed names for `medium.law`
+/// are the registry's, and the README's text on it names every registered law with its
+/// description (generated from the registry, so the shipped `scenes/README.md` must hold it).
+#[test]
+fn readme_lists_every_registered_law() {
+    let names: Vec<&str> = sandhopper_rft::law::LawKind::all()
+        .map(|k| k.name())
+        .collect();
+    let spec = schema::spec_of("medium", "law").unwrap();
+    let schema::Allowed::Choice(choices) = spec.allowed else {
+        panic!("medium.law is not a choice");
+    };
+    assert_eq!(choices.to_vec(), names);
+    let text = spec.meaning_text();
+    let readme = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/README.md"),
+    )
+    .unwrap();
+    for k in sandhopper_rft::law::LawKind::all() {
+        let entry = format!("`{}`: {}", k.name(), k.description());
+        assert!(text.contains(&entry), "{entry}");
+        assert!(readme.contains(&entry), "scenes/README.md lacks {entry}");
+    }
 }

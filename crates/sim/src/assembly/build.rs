@@ -270,12 +270,16 @@ pub fn build_general(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
     let common = lg.common()?;
     let inputs = PhysicsInputs::resolve(&common)?;
     let any_sand = sc.body.iter().any(|b| b.sand && b.kind != PartKind::Fixed);
-    if any_sand && sc.medium.law == LawName::Paper {
+    if any_sand && sc.medium.law.needs_plate() {
         return Err(value_err(
             lg,
             "medium.law".into(),
-            "\"paper\"".into(),
-            "a per-facet law (\"rft\", \"dynamic-rft\" or \"rft3d\") in a general scene: the paper's lumped law is the hopper's flat plate's".into(),
+            format!("\"{}\"", sc.medium.law.name()),
+            format!(
+                "a per-facet law ({}) in a general scene: `{}` is the hopper's flat plate's",
+                LawName::per_facet_names_text(),
+                sc.medium.law.name()
+            ),
         ));
     }
     let mut phys = PhysicsWorld::new();
