@@ -215,3 +215,121 @@ fn heightfield_clipping_converges_with_refinement() {
     let mean = orders.iter().sum::<f64>() / orders.len() as f64;
     assert!(mean > 1.7, "mean order {mean}");
 }
+
+fn rft3d() -> Agarwal2023 {
+    Agarwal2023::from_medium(Rft3dMedium::new(1600.0, 0.4), 0.4).unwrap()
+}
+
+fn rot_y(a: f64) -> [[f64; 3]; 3] {
+    let (s, c) = a.sin_cos();
+    [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]
+}
+
+fn rot_z(a: f64) -> [[f64; 3]; 3] {
+    let (s, c) = a.sin_cos();
+    [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+}
+
+fn mat_vec(r: [[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|i| r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2])
+}
+
+fn mat_mul(a: [[f64; 3]; 3], b: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let mut r = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            r[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    r
+}
+
+/// The launch of `scenes/traverse_slope.toml`: the Table 1 plate (0.08 x 0.06 x 0.004 m),
+/// its axis leaning `lean` from the vertical towards uphill `+x` of a 15-degree hillside (so
+/// the plate is 30 degrees to the surface), its uphill edge 15 mm below the surface, pushed
+/// along its axis into the sand (down and downhill). Returns the wrench for a surface going
+/// down towards `downhill_az` and the pose and motion turned about the vertical by `yaw`.
+fn traverse_launch<L: sandhopper_rft::law::ElementLaw>(
+    law: &L,
+    lean_rad: f64,
+    yaw_rad: f64,
+    mirror: bool,
+) -> Wrench {
+    let (lx, ly, b) = (0.08, 0.06, 0.004);
+    let mesh = FacetMesh::from_trimesh(&TriMesh::subdivided_box([lx, ly, b], [16, 12, 1]).unwrap());
+    let slope = 15f64.to_radians();
+    let s = if mirror { -1.0 } else { 1.0 };
+    // Uphill is +x (the surface goes down towards azimuth pi); mirrored: uphill is -x.
+    let downhill_az = if mirror { 0.0 } else { std::f64::consts::PI } + yaw_rad;
+    let plane = Plane::hillside(0.0, slope, downhill_az);
+    let r = mat_mul(rot_z(yaw_rad), rot_y(s * lean_rad));
+    let axis = mat_vec(r, [0.0, 0.0, 1.0]);
+    // The deepest corner of the bottom face (uphill edge) 15 mm below the surface above it.
+    let corner_local = [s * lx / 2.0, ly / 2.0, -b / 2.0];
+    let c0 = mat_vec(r, corner_local);
+    let surface_at = |x: f64, y: f64| plane.height_m(x, y);
+    // Place the centre at the origin's column, then shift vertically.
+    let z = surface_at(c0[0], c0[1]) - 0.015 - c0[2];
+    let centre = [0.0, 0.0, z];
+    let v = axis.map(|a| -0.4 * a);
+    let m = motion(r, centre, v, [0.0; 3]);
+    integrate(
+        law,
+        &mesh,
+        &m,
+        &Terrain::plane(plane),
+        &mut KernelScratch::default(),
+        None,
+    )
+}
+
+/// On a hillside the laws are symmetric: turning the hillside, the body and its motion about
+/// the vertical together turns the wrench (gravity, and so the laws' angles and the vertical
+/// depth, are unchanged by such a turn), and the uphill/downhill mirror image of the traverse's
+/// launch gives the mirrored wrench; both laws push the plate of the traverse's launch uphill
+/// (`F_x > 0` along the lean). So a hop that leaves almost vertically and lands downhill of
+/// its start does not come from the law's force (`docs/physics/terrain.md`, "A hillside
+/// traverse").
+#[test]
+fn hillside_launch_is_symmetric_and_pushes_uphill() {
+    fn check<L: sandhopper_rft::law::ElementLaw>(law: &L, name: &str) {
+        let lean = 15f64.to_radians();
+        let w0 = traverse_launch(law, lean, 0.0, false);
+        let f = w0.force_n;
+        let scale = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+        assert!(f[2] > 0.0 && f[0] > 0.0, "{name}: {f:?}");
+        let tilt_deg = f[0].atan2(f[2]).to_degrees();
+        println!("{name}: launch force {f:?} N, {tilt_deg:.1} deg uphill of vertical");
+        for yaw in [0.4, 2.0, -1.3] {
+            let w = traverse_launch(law, lean, yaw, false);
+            let fr = mat_vec(rot_z(yaw), f);
+            let tr = mat_vec(rot_z(yaw), w0.torque_n_m);
+            for c in 0..3 {
+                assert!(
+                    (w.force_n[c] - fr[c]).abs() < 1e-9 * scale,
+                    "{name} yaw {yaw}"
+                );
+                assert!(
+                    (w.torque_n_m[c] - tr[c]).abs() < 1e-9 * scale,
+                    "{name} yaw {yaw}"
+                );
+            }
+        }
+        let wm = traverse_launch(law, lean, 0.0, true);
+        let fm = [-f[0], f[1], f[2]];
+        // A reflection x -> -x: the torque (a pseudovector) becomes (Tx, -Ty, -Tz).
+        let tm = [w0.torque_n_m[0], -w0.torque_n_m[1], -w0.torque_n_m[2]];
+        for c in 0..3 {
+            assert!(
+                (wm.force_n[c] - fm[c]).abs() < 1e-9 * scale,
+                "{name} mirror F"
+            );
+            assert!(
+                (wm.torque_n_m[c] - tm[c]).abs() < 1e-9 * scale,
+                "{name} mirror T"
+            );
+        }
+    }
+    check(&li(), "rft");
+    check(&rft3d(), "rft3d");
+}
