@@ -10,6 +10,8 @@
 //! * A curved heightfield: the linearly clipped corner depths converge with mesh refinement
 //!   (second order) to a fine reference.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use sandhopper_rft::Coefficients;
 use sandhopper_rft::kernel::{BodyMotion, FacetMesh, KernelScratch, Terrain, Wrench, integrate};
 use sandhopper_rft::law::agarwal2023::{Agarwal2023, Rft3dMedium};

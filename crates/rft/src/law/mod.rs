@@ -67,13 +67,13 @@ macro_rules! stress_law_via_kernel {
 pub(crate) use stress_law_via_kernel;
 
 /// The registration of the laws: each name is a law's file (module), which defines the law and
-/// its `DESCRIPTOR` ([`registry::LawDescriptor`]). Declares the modules and lists the
+/// its `DESCRIPTOR` ([`LawDescriptor`]). Declares the modules and lists the
 /// descriptors in [`LAWS`], in this order (the order of the scene documentation).
 macro_rules! laws {
     ($($file:ident),* $(,)?) => {
         $(pub mod $file;)*
         /// Every registered law's descriptor, in registration order.
-        pub const LAWS: [registry::LawDescriptor; [$(stringify!($file)),*].len()] =
+        pub const LAWS: [LawDescriptor; [$(stringify!($file)),*].len()] =
             [$($file::DESCRIPTOR),*];
     };
 }
@@ -81,4 +81,4 @@ macro_rules! laws {
 laws!(li2013, paper_lumped, agarwal2021, agarwal2023);
 
 pub mod registry;
-pub use registry::{LawInputs, LawKind, PlateInputs};
+pub use registry::{LawDescriptor, LawInputs, LawKind, PlateInputs};

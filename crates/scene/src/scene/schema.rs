@@ -336,23 +336,6 @@ pub struct KeySpec {
 }
 
 impl KeySpec {
-    /// The README's meaning column: [`Self::meaning`], and for the sand law's key (its choices
-    /// are the law registry's names) each registered law's description, so that a law added to
-    /// the registry is documented with no edit here.
-    pub fn meaning_text(&self) -> String {
-        let names: &[&str] = &sandhopper_rft::law::LawKind::NAMES;
-        match self.allowed {
-            Allowed::Choice(c) if c == names => {
-                let mut s = self.meaning.to_string();
-                for k in sandhopper_rft::law::LawKind::all() {
-                    s.push_str(&format!("; `{}`: {}", k.name(), k.description()));
-                }
-                s
-            }
-            _ => self.meaning.to_string(),
-        }
-    }
-
     /// The full "allowed" text of messages: `a number in [0, 90] (deg; 90 = horizontal plate)`.
     pub fn allowed_text(&self) -> String {
         let mut paren: Vec<&str> = Vec::new();

@@ -2,7 +2,7 @@
 //! values with units that `sandhopper check` prints, both from the declarations.
 
 use super::Scene;
-use super::schema::{KeyDefault, SectionSpec, spec_of};
+use super::schema::{Allowed, KeyDefault, KeySpec, SectionSpec, spec_of};
 
 /// The markdown table of a section's keys, as in `scenes/README.md`.
 pub fn markdown_table(section: &SectionSpec) -> String {
@@ -15,10 +15,27 @@ pub fn markdown_table(section: &SectionSpec) -> String {
             k.unit,
             k.default.markdown(),
             k.allowed_short(),
-            k.meaning_text()
+            meaning_text(k)
         ));
     }
     s
+}
+
+/// The README's meaning column of a key: its `meaning`, and for the sand law's key (its
+/// choices are the law registry's names) each registered law's description, so that a law
+/// added to the registry is documented with no edit here.
+pub fn meaning_text(k: &KeySpec) -> String {
+    let names: &[&str] = &sandhopper_rft::law::LawKind::NAMES;
+    match k.allowed {
+        Allowed::Choice(c) if c == names => {
+            let mut s = k.meaning.to_string();
+            for law in sandhopper_rft::law::LawKind::all() {
+                s.push_str(&format!("; `{}`: {}", law.name(), law.description()));
+            }
+            s
+        }
+        _ => k.meaning.to_string(),
+    }
 }
 
 /// `section.key`'s value in `scene` with its unit, as `sandhopper check` prints it: `9.81

@@ -417,7 +417,7 @@ fn readme_lists_every_registered_law() {
         panic!("medium.law is not a choice");
     };
     assert_eq!(choices.to_vec(), names);
-    let text = spec.meaning_text();
+    let text = super::table::meaning_text(spec);
     let readme = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/README.md"),
     )
