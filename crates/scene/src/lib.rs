@@ -49,6 +49,20 @@ pub enum SceneError {
         file: PathBuf,
         reason: String,
     },
+    /// A `[robot]`'s URDF: the element (and its line when known) and why it is refused.
+    #[error(
+        "{}{}: <{element}>: {reason} (robot.urdf of {})",
+        urdf.display(),
+        line.map(|l| format!(":{l}")).unwrap_or_default(),
+        scene.display()
+    )]
+    Urdf {
+        scene: PathBuf,
+        urdf: PathBuf,
+        line: Option<usize>,
+        element: String,
+        reason: String,
+    },
     #[error("{}: stepper.mesh_file: {source}", scene.display())]
     Mesh {
         scene: PathBuf,

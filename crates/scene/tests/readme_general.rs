@@ -37,7 +37,11 @@ fn readme_tables_are_the_declared_general_keys() {
     let write = std::env::var_os("SANDHOPPER_WRITE_README").is_some();
     let mut stale = Vec::new();
     for s in GENERAL_SECTIONS {
-        let h = format!("## General world: `[[{}]]`", s.name);
+        let h = if s.name == "robot" {
+            "## General world: `[robot]`".to_string()
+        } else {
+            format!("## General world: `[[{}]]`", s.name)
+        };
         let range = table_range(&text, &h)
             .unwrap_or_else(|| panic!("scenes/README.md has no `{h}` heading with a table"));
         let want = schema::markdown_table(s);

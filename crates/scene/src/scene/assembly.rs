@@ -18,6 +18,7 @@
 //! | `assembly.rs` | the three sections, [`GeneralScene`] |
 //! | `assembly_load.rs` | reading a general scene, `--set` by entry name |
 //! | `assembly_check.rs` | the checks across entries: names, joints' bodies, cycles, axes, drives |
+//! | `robot.rs` | `[robot]`: a URDF lowered into bodies and joints (`robot_mesh.rs`: its frames and meshes; `urdf_text.rs`: its elements and lines) |
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -401,7 +402,12 @@ section! {
 super::schema::view_other!(PartKind, PartShape, JointKind, DriveMode);
 
 /// The sections of the general world, for the README and `--set`.
-pub const GENERAL_SECTIONS: &[SectionSpec] = &[Part::SPEC, Joint::SPEC, Drive::SPEC];
+pub const GENERAL_SECTIONS: &[SectionSpec] = &[
+    Part::SPEC,
+    Joint::SPEC,
+    Drive::SPEC,
+    super::robot::Robot::SPEC,
+];
 
 /// The declaration of a general section (`body`, `joint`, `drive`).
 pub fn general_section(section: &str) -> Option<&'static SectionSpec> {
@@ -436,6 +442,10 @@ pub struct GeneralScene {
     pub joint: Vec<Joint>,
     #[serde(default)]
     pub drive: Vec<Drive>,
+    /// A URDF robot: its links and joints follow the file's `[[body]]`s and `[[joint]]`s in
+    /// [`LoadedGeneral::scene`] once loaded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<super::robot::Robot>,
     #[serde(default)]
     pub solver: Solver,
     #[serde(default)]
@@ -447,8 +457,11 @@ pub struct GeneralScene {
 /// A general scene with the file it came from.
 #[derive(Debug, Clone)]
 pub struct LoadedGeneral {
+    /// The scene, its `[robot]`'s links and joints appended to its bodies and joints.
     pub scene: GeneralScene,
     pub path: PathBuf,
+    /// The `[robot]` as lowered: the links' meshes (by body name), the URDF's names, notes.
+    pub robot: Option<super::robot::RobotModel>,
 }
 
 impl LoadedGeneral {

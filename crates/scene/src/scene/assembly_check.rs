@@ -92,7 +92,8 @@ impl Part {
         Some(Stepper::deserialize(toml::Value::Table(t)).map_err(|e| e.message().to_string()))
     }
 
-    fn check(&self, path: &Path, i: usize) -> Result<(), SceneError> {
+    /// `mesh_given`: its mesh is in memory (a `[robot]`'s link), not in `mesh_file`.
+    fn check(&self, path: &Path, i: usize, mesh_given: bool) -> Result<(), SceneError> {
         let n = self.label(i);
         self.check_keys(path).map_err(|e| rename(e, "body", &n))?;
         let key = |k: &str| format!("body.{n}.{k}");
@@ -124,7 +125,7 @@ impl Part {
             _ => {}
         }
         match (self.shape, &self.mesh_file) {
-            (PartShape::Mesh, None) => {
+            (PartShape::Mesh, None) if !mesh_given => {
                 return Err(value_error(
                     path,
                     &key("mesh_file"),
@@ -308,6 +309,16 @@ impl GeneralScene {
     /// Check the scene: the shared sections as a hopper scene's, every entry's keys, then the
     /// checks across entries.
     pub fn check(&self, path: &Path) -> Result<(), SceneError> {
+        self.check_with(path, &|_| false)
+    }
+
+    /// [`GeneralScene::check`], the bodies named by `mesh_given` having their mesh in memory
+    /// (a `[robot]`'s links).
+    pub fn check_with(
+        &self,
+        path: &Path,
+        mesh_given: &dyn Fn(&str) -> bool,
+    ) -> Result<(), SceneError> {
         self.common_scene(path)?.validate(path)?;
         if !matches!(self.stop.at, StopAt::Time | StopAt::Settle) {
             return Err(value_error(
@@ -320,12 +331,17 @@ impl GeneralScene {
             ));
         }
         if self.body.is_empty() {
-            return Err(value_error(path, "body", "(none)", "at least one [[body]]"));
+            return Err(value_error(
+                path,
+                "body",
+                "(none)",
+                "at least one [[body]] or a [robot]",
+            ));
         }
         // Bodies: their own keys, one name each, not the world's.
         let mut index: HashMap<&str, usize> = HashMap::new();
         for (i, b) in self.body.iter().enumerate() {
-            b.check(path, i)?;
+            b.check(path, i, mesh_given(&b.name))?;
             if b.name == WORLD {
                 return Err(value_error(
                     path,

@@ -9,7 +9,7 @@ use crate::SceneError;
 use serde::Deserialize;
 
 /// Whether a scene text is a general scene: `body` is an array of tables (`[[body]]`), or it
-/// has `[[joint]]` or `[[drive]]`. A text that is not TOML is not (its loader says why).
+/// has `[[joint]]`, `[[drive]]` or `[robot]`. A text that is not TOML is not (its loader says why).
 pub fn is_general(text: &str) -> bool {
     let Ok(t) = toml::from_str::<toml::Table>(text) else {
         return false;
@@ -17,6 +17,7 @@ pub fn is_general(text: &str) -> bool {
     matches!(t.get("body"), Some(toml::Value::Array(_)))
         || t.contains_key("joint")
         || t.contains_key("drive")
+        || t.contains_key("robot")
 }
 
 /// Read a general scene file, apply `--set` overrides, check it.
@@ -65,13 +66,21 @@ pub fn parse_general(
                 &format!("an array of tables, each written `[[{k}]]`, in a general scene"),
             ));
         }
-        if !entries && !COMMON_SECTIONS.contains(&k.as_str()) {
+        if k == "robot" && !matches!(v, toml::Value::Table(_)) {
+            return Err(value_error(
+                path,
+                k,
+                "(not a single table)",
+                "one `[robot]` table (one robot per scene)",
+            ));
+        }
+        if !entries && k != "robot" && !COMMON_SECTIONS.contains(&k.as_str()) {
             return Err(value_error(
                 path,
                 k,
                 "(present)",
                 &format!(
-                    "a general scene's sections: {}, and [[body]], [[joint]], [[drive]] ([stepper], [hopper], [motion] and [traverse] are the hopper scenes')",
+                    "a general scene's sections: {}, [robot], and [[body]], [[joint]], [[drive]] ([stepper], [hopper], [motion] and [traverse] are the hopper scenes')",
                     COMMON_SECTIONS.join(", ")
                 ),
             ));
@@ -95,10 +104,24 @@ pub fn parse_general(
     if !stop_at_given {
         scene.stop.at = StopAt::Time;
     }
-    scene.check(path)?;
+    // The robot's links and joints join the scene's bodies and joints.
+    let mut robot = None;
+    if let Some(r) = &scene.robot {
+        r.check_keys(path)?;
+        let lowered = super::robot::lower(r, path)?;
+        scene.body.extend(lowered.parts);
+        scene.joint.extend(lowered.joints);
+        let mut model = lowered.model;
+        let capped = super::robot::cap_drives(&model, &mut scene.drive);
+        model.notes.extend(capped);
+        robot = Some(model);
+    }
+    let given = |name: &str| robot.as_ref().is_some_and(|m| m.meshes.contains_key(name));
+    scene.check_with(path, &given)?;
     Ok(LoadedGeneral {
         scene,
         path: path.to_path_buf(),
+        robot,
     })
 }
 
@@ -106,6 +129,46 @@ pub fn parse_general(
 fn entry_name(section: &str, entry: &toml::Value) -> Option<String> {
     let key = if section == "drive" { "joint" } else { "name" };
     entry.get(key).and_then(|v| v.as_str()).map(str::to_string)
+}
+
+/// `--set robot.key=value`.
+fn robot_override(
+    table: &mut toml::Table,
+    spec: &str,
+    field: &str,
+    raw: &str,
+) -> Result<(), SceneError> {
+    let bad = |reason: String| SceneError::Override {
+        spec: spec.to_string(),
+        reason,
+    };
+    let Some(kspec) = super::robot::Robot::SPEC.key(field) else {
+        return Err(bad(format!(
+            "unknown key `{field}`; allowed in [robot]: {}",
+            super::robot::Robot::SPEC.key_names.join(", ")
+        )));
+    };
+    let raw = raw.trim();
+    let parsed = match toml::from_str::<toml::Table>(&format!("v = {raw}")).map(|mut t| t.remove("v")) {
+        Ok(Some(v @ (toml::Value::String(_) | toml::Value::Array(_)))) => v,
+        Ok(Some(_)) | Err(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
+        Ok(Some(v)) => v,
+        Ok(None) => toml::Value::String(raw.to_string()),
+        Err(e) => {
+            return Err(bad(format!(
+                "`{raw}` is not a TOML value ({}); `robot.{field}` allows {}",
+                e.message().trim(),
+                kspec.allowed_text()
+            )));
+        }
+    };
+    match table.get_mut("robot") {
+        Some(toml::Value::Table(t)) => {
+            t.insert(field.to_string(), parsed);
+            Ok(())
+        }
+        _ => Err(bad("the scene has no [robot]".into())),
+    }
 }
 
 /// Apply one `--set` to a general scene's table.
@@ -121,6 +184,7 @@ fn general_override(table: &mut toml::Table, spec: &str) -> Result<(), SceneErro
     };
     let parts: Vec<&str> = key.trim().split('.').collect();
     match parts.as_slice() {
+        ["robot", field] => robot_override(table, spec, field, raw),
         [section, _] if COMMON_SECTIONS.contains(section) => {
             super::overrides::apply_override(table, spec).map(|_| ())
         }
@@ -178,7 +242,7 @@ fn general_override(table: &mut toml::Table, spec: &str) -> Result<(), SceneErro
             }
         }
         _ => Err(bad(format!(
-            "the key must be section.key (sections: {}) or body.NAME.key, joint.NAME.key, drive.JOINT.key; got `{}`",
+            "the key must be section.key (sections: {}, robot) or body.NAME.key, joint.NAME.key, drive.JOINT.key; got `{}`",
             COMMON_SECTIONS.join(", "),
             key.trim()
         ))),

@@ -32,10 +32,13 @@ mod load;
 mod mass_keys;
 mod message;
 mod overrides;
+pub mod robot;
+mod robot_mesh;
 pub mod schema;
 mod stepper;
 mod table;
 mod terrain;
+mod urdf_text;
 mod validate;
 
 pub use assembly::{GeneralScene, LoadedGeneral};

@@ -45,7 +45,7 @@ use sandhopper_rft::mesh::TriMesh;
 use crate::scene::{Opening, Shape, Stepper};
 use builder::Builder;
 use profile::{extrude, revolve, simplify};
-pub use round::{capsule_mesh, sphere_mesh};
+pub use round::{capsule_mesh, cylinder_mesh, sphere_mesh};
 
 /// A shape's keys that do not fit together: the key, its value, and what is allowed.
 #[derive(Debug, Clone, PartialEq)]

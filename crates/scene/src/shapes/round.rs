@@ -49,6 +49,19 @@ pub fn capsule_mesh(radius_m: f64, length_m: f64, segments: usize) -> TriMesh {
     b.finish_centred()
 }
 
+/// A cylinder of axis `z` centred at the origin, radius `radius_m`, length `length_m` (a URDF
+/// `<cylinder>`), `segments` sectors around `z`.
+pub fn cylinder_mesh(radius_m: f64, length_m: f64, segments: usize) -> TriMesh {
+    let h = 0.5 * length_m;
+    let mut b = Builder::default();
+    revolve(
+        &mut b,
+        &[[0.0, -h], [radius_m, -h], [radius_m, h], [0.0, h]],
+        segments,
+    );
+    b.finish_centred()
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
@@ -68,6 +81,17 @@ mod tests {
         let (e32, e64) = (err(32), err(64));
         assert!(e64 < 0.01, "{e64}");
         assert!((e32 / e64 - 4.0).abs() < 0.5, "ratio {}", e32 / e64);
+    }
+
+    /// The cylinder's volume is its inscribed prism's, `segments/2 sin(2 pi/segments) r^2 L`,
+    /// to round-off; centred at the origin.
+    #[test]
+    fn the_cylinder_is_its_inscribed_prism() {
+        let (r, l, n) = (0.3, 0.8, 48);
+        let mp = mass_properties(&cylinder_mesh(r, l, n), 1.0).unwrap();
+        let want = 0.5 * n as f64 * (2.0 * PI / n as f64).sin() * r * r * l;
+        assert!((mp.volume_m3 - want).abs() < 1e-12 * want, "{} {want}", mp.volume_m3);
+        assert!(mp.center_of_mass_m.iter().all(|c| c.abs() < 1e-12));
     }
 
     /// A capsule is a cylinder and a sphere: `pi r^2 L + 4/3 pi r^3`, centred at the origin.

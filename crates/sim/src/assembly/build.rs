@@ -130,6 +130,10 @@ pub fn rotation_of(deg: [f64; 3]) -> DQuat {
 /// A body's mesh in its own frame.
 fn part_mesh(lg: &LoadedGeneral, b: &Part) -> Result<TriMesh, SimError> {
     let key = |k: &str| format!("body.{}.{k}", b.name);
+    // A `[robot]`'s link: its collision geometries, merged in the link frame when loaded.
+    if let Some(m) = lg.robot.as_ref().and_then(|r| r.meshes.get(&b.name)) {
+        return Ok(m.clone());
+    }
     Ok(match b.shape {
         PartShape::Box => TriMesh::subdivided_box(b.size_m, [BOX_CELLS; 3])
             .map_err(|e| value_err(lg, key("size_m"), format!("{:?}", b.size_m), e.to_string()))?,

@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""Write the shipped URDF robots under scenes/robots/.
+
+    python3 tools/make_robots.py
+
+cube_hopper/cube_hopper.urdf: the cube of scenes/cube_hopper.toml as a URDF (a 0.1 m cube of
+1 kg, a flywheel of 0.2 kg, radius 0.04 m, thickness 0.01 m, at its centre on a continuous
+joint about y). The masses and inertias are those of the meshes the [[body]] version is built
+from: a uniform box, m (b^2 + c^2) / 12; the flywheel a prism on the regular 32-gon inscribed
+in its circle (the `disk` shape, `segments = 32`), whose area moment about its axis is
+J = A R^2 (2 + cos(2 pi / n)) / 6 and about a diameter J / 2, so
+I_axial = m R^2 (2 + cos(2 pi / n)) / 6 and I_diameter = I_axial / 2 + m t^2 / 12.
+"""
+
+import math
+import pathlib
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+
+def cube_hopper() -> str:
+    a, m_cube = 0.1, 1.0
+    r, t, m_wheel, n = 0.04, 0.01, 0.2, 32
+    i_cube = m_cube * (a * a + a * a) / 12.0
+    i_axial = m_wheel * r * r * (2.0 + math.cos(2.0 * math.pi / n)) / 6.0
+    i_diam = 0.5 * i_axial + m_wheel * t * t / 12.0
+    # The wheel link's frame is the cube's; its axis is y, so the disk's axial moment is Iyy.
+    return f"""<?xml version="1.0"?>
+<!-- Written by tools/make_robots.py: the cube of scenes/cube_hopper.toml. -->
+<robot name="cube_hopper">
+  <link name="cube">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="{m_cube!r}"/>
+      <inertia ixx="{i_cube!r}" ixy="0" ixz="0" iyy="{i_cube!r}" iyz="0" izz="{i_cube!r}"/>
+    </inertial>
+    <visual><geometry><box size="{a!r} {a!r} {a!r}"/></geometry></visual>
+    <collision><geometry><box size="{a!r} {a!r} {a!r}"/></geometry></collision>
+  </link>
+  <link name="wheel">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="{m_wheel!r}"/>
+      <inertia ixx="{i_diam!r}" ixy="0" ixz="0" iyy="{i_axial!r}" iyz="0" izz="{i_diam!r}"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="{math.pi / 2!r} 0 0"/>
+      <geometry><cylinder radius="{r!r}" length="{t!r}"/></geometry>
+    </visual>
+  </link>
+  <joint name="axle" type="continuous">
+    <parent link="cube"/>
+    <child link="wheel"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit effort="1.0" velocity="1000.0"/>
+  </joint>
+  <transmission name="axle_motor">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="axle"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="wheel_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+</robot>
+"""
+
+
+def main() -> None:
+    out = ROOT / "scenes" / "robots" / "cube_hopper" / "cube_hopper.urdf"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(cube_hopper())
+    print(f"wrote {out.relative_to(ROOT)}")
+
+
+if __name__ == "__main__":
+    main()
