@@ -1,6 +1,7 @@
 //! `sandhopper check SCENE` for a general scene (`[[body]]`, `[[joint]]`, `[[drive]]`): load
 //! and check it, build its world (every mesh imported, every body's mass properties, every
-//! joint), and print what was built, without running it.
+//! joint), and print what was built, without running it; a `[robot]`'s links and joints by
+//! their URDF names and lines first.
 
 use crate::cmd_check::{CheckArgs, law_name};
 use anyhow::Result;
@@ -31,6 +32,9 @@ pub fn run(a: &CheckArgs) -> Result<()> {
         sc.medium.zeta,
         sc.medium.surface_z_m
     );
+    if let Some(r) = &lg.robot {
+        print_robot(r);
+    }
     for p in &gw.parts {
         let c = p.mass.center_of_mass_m;
         let i = p.mass.inertia_about_com_kg_m2;
@@ -61,4 +65,54 @@ pub fn run(a: &CheckArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// A `[robot]`'s URDF: each link (its line, collisions, sand, fixed), each joint (type,
+/// limits, whether it was built), and the notes (what was ignored or capped).
+fn print_robot(r: &sandhopper_scene::scene::robot::RobotModel) {
+    println!(
+        "robot {} from {}: {} links, {} joints{}",
+        r.name,
+        r.urdf.display(),
+        r.links.len(),
+        r.joints.len(),
+        if r.prefix.is_empty() {
+            String::new()
+        } else {
+            format!(", names prefixed `{}`", r.prefix)
+        }
+    );
+    for l in &r.links {
+        println!(
+            "link {} (line {}): body {}{}, {} collision geometries, sand {}{}",
+            l.name,
+            l.line,
+            r.prefix,
+            l.name,
+            l.collisions,
+            if l.sand { "yes" } else { "no" },
+            if l.fixed { ", fixed (the base)" } else { "" }
+        );
+    }
+    for j in &r.joints {
+        let caps = match (j.effort > 0.0, j.velocity > 0.0) {
+            (false, false) => String::new(),
+            _ => format!(", effort {} velocity {}", j.effort, j.velocity),
+        };
+        println!(
+            "urdf joint {} (line {}): {}{}{}",
+            j.name,
+            j.line,
+            j.urdf_type,
+            caps,
+            if j.built {
+                ""
+            } else {
+                ", welded inside the fixed base (no joint)"
+            }
+        );
+    }
+    for n in &r.notes {
+        println!("note: {n}");
+    }
 }

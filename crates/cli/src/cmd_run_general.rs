@@ -19,6 +19,9 @@ pub fn is_general(a: &RunArgs) -> bool {
 pub fn run(a: &RunArgs) -> Result<()> {
     // Everything the user gave is checked before any file or directory is created.
     let lg = sandhopper_scene::scene::load_general(&a.scene, &a.set).map_err(SimError::from)?;
+    for n in lg.robot.iter().flat_map(|r| &r.notes) {
+        eprintln!("note: {n}");
+    }
     if a.viz.wants_history() {
         return Err(crate::exit::input(
             "--rerun/--save-rrd: the viewer does not draw general scenes ([[body]]) yet; run without it",

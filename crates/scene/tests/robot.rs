@@ -89,9 +89,16 @@ fn a_urdf_lowers_into_bodies_and_joints() {
     assert_eq!(upper.mass_kg, Some(2.0));
     assert!(close(upper.center_of_mass_m.unwrap(), [0.0, 0.0, -0.1]));
     let i = upper.inertia_kg_m2.as_ref().unwrap();
-    assert!((i[0] - 0.03).abs() < 1e-15 && (i[4] - 0.01).abs() < 1e-15 && (i[8] - 0.02).abs() < 1e-15, "{i:?}");
+    assert!(
+        (i[0] - 0.03).abs() < 1e-15 && (i[4] - 0.01).abs() < 1e-15 && (i[8] - 0.02).abs() < 1e-15,
+        "{i:?}"
+    );
     let foot = &sc.body[2];
-    assert!((foot.rotation_deg[0] - 90.0).abs() < 1e-12, "{:?}", foot.rotation_deg);
+    assert!(
+        (foot.rotation_deg[0] - 90.0).abs() < 1e-12,
+        "{:?}",
+        foot.rotation_deg
+    );
     let model = lg.robot.as_ref().unwrap();
     let box_and_sphere = model.meshes["upper"].triangles.len();
     assert!(box_and_sphere > 6 * 32, "{box_and_sphere}");
@@ -112,11 +119,18 @@ fn a_urdf_lowers_into_bodies_and_joints() {
 #[test]
 fn robot_keys_are_set_by_name() {
     let scene = SCENE.replace("joint = \"hip\"", "joint = \"r_hip\"");
-    let lg = load(ARM, &scene, &["robot.prefix=r_", "robot.sand_links=[\"foot\"]"]).unwrap();
+    let lg = load(
+        ARM,
+        &scene,
+        &["robot.prefix=r_", "robot.sand_links=[\"foot\"]"],
+    )
+    .unwrap();
     assert_eq!(lg.scene.body[1].name, "r_upper");
     assert_eq!(lg.scene.joint[0].parent, "r_base");
     assert!(!lg.scene.body[1].sand && lg.scene.body[2].sand);
-    let e = load(ARM, SCENE, &["robot.sand_links=[\"toe\"]"]).unwrap_err().to_string();
+    let e = load(ARM, SCENE, &["robot.sand_links=[\"toe\"]"])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("robot.sand_links") && e.contains("foot"), "{e}");
 }
 
@@ -140,7 +154,10 @@ fn a_missing_mesh_is_refused_with_its_line() {
     let e = refused(&u);
     let line = line_of(&u, "meshes/foot.stl");
     assert!(e.contains(&format!("arm.urdf:{line}:")), "{e}");
-    assert!(e.contains("meshes/foot.stl") && e.contains("not found"), "{e}");
+    assert!(
+        e.contains("meshes/foot.stl") && e.contains("not found"),
+        "{e}"
+    );
     let u = ARM.replace(
         r#"<cylinder radius="0.02" length="0.01"/>"#,
         r#"<mesh filename="package://arm_pkg/foot.stl"/>"#,
@@ -153,7 +170,10 @@ fn an_unknown_joint_type_is_refused_with_its_line() {
     let u = ARM.replace(r#"type="prismatic""#, r#"type="slider""#);
     let e = refused(&u);
     assert!(e.contains(&format!(":{}:", line_of(&u, "slider"))), "{e}");
-    assert!(e.contains("knee") && e.contains("unknown joint type"), "{e}");
+    assert!(
+        e.contains("knee") && e.contains("unknown joint type"),
+        "{e}"
+    );
     let u = ARM.replace(r#"type="prismatic""#, r#"type="floating""#);
     assert!(refused(&u).contains("unsupported joint type"));
 }
@@ -163,7 +183,10 @@ fn a_joint_to_a_missing_link_is_refused() {
     let u = ARM.replace(r#"<parent link="upper"/>"#, r#"<parent link="thigh"/>"#);
     let e = refused(&u);
     assert!(e.contains("knee") && e.contains("\"thigh\""), "{e}");
-    assert!(e.contains(&format!(":{}:", line_of(&u, "name=\"knee\""))), "{e}");
+    assert!(
+        e.contains(&format!(":{}:", line_of(&u, "name=\"knee\""))),
+        "{e}"
+    );
 }
 
 #[test]
@@ -190,7 +213,13 @@ fn two_links_of_one_name_are_refused() {
     let u = ARM.replace(r#"<link name="foot">"#, r#"<link name="upper">"#);
     let e = refused(&u);
     assert!(e.contains("second link") && e.contains("upper"), "{e}");
-    assert!(e.contains(&format!(":{}:", line_of(&u, "<inertial><mass value=\"0.5\"") - 1)), "{e}");
+    assert!(
+        e.contains(&format!(
+            ":{}:",
+            line_of(&u, "<inertial><mass value=\"0.5\"") - 1
+        )),
+        "{e}"
+    );
 }
 
 #[test]
@@ -200,9 +229,17 @@ fn a_moving_link_without_inertial_is_refused() {
         "",
     );
     let e = refused(&u);
-    assert!(e.contains("foot") && e.contains("no <inertial>") && e.contains("knee"), "{e}");
+    assert!(
+        e.contains("foot") && e.contains("no <inertial>") && e.contains("knee"),
+        "{e}"
+    );
     // The floating base needs one too; as a fixed base it does not.
-    let e = load(ARM, &SCENE.replace("fixed_base = true", "fixed_base = false"), &[]).unwrap_err();
+    let e = load(
+        ARM,
+        &SCENE.replace("fixed_base = true", "fixed_base = false"),
+        &[],
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("floating base"), "{e}");
 }
 
@@ -210,7 +247,10 @@ fn a_moving_link_without_inertial_is_refused() {
 fn unsupported_elements_are_refused_and_transmissions_ignored() {
     let u = ARM.replace("<dynamics damping=\"0.1\"/>", "<mimic joint=\"knee\"/>");
     let e = refused(&u);
-    assert!(e.contains("<mimic>") && e.contains(&format!(":{}:", line_of(&u, "mimic"))), "{e}");
+    assert!(
+        e.contains("<mimic>") && e.contains(&format!(":{}:", line_of(&u, "mimic"))),
+        "{e}"
+    );
     let u = ARM.replace("damping=\"0.1\"", "damping=\"0.1\" friction=\"0.5\"");
     assert!(refused(&u).contains("friction"));
     let u = ARM.replace(
@@ -219,7 +259,10 @@ fn unsupported_elements_are_refused_and_transmissions_ignored() {
     );
     let lg = load(&u, SCENE, &[]).unwrap();
     let notes = &lg.robot.unwrap().notes;
-    assert!(notes.iter().any(|n| n.contains("transmission")), "{notes:?}");
+    assert!(
+        notes.iter().any(|n| n.contains("transmission")),
+        "{notes:?}"
+    );
 }
 
 /// The lowering needs the URDF's directory: a path relative to the scene.
@@ -227,6 +270,8 @@ fn unsupported_elements_are_refused_and_transmissions_ignored() {
 fn a_missing_urdf_names_the_key() {
     let e = load_general(Path::new("/nonexistent/scene.toml"), &[]).unwrap_err();
     assert!(matches!(e, SceneError::SceneRead { .. }));
-    let e = load(ARM, &SCENE.replace("arm.urdf", "leg.urdf"), &[]).unwrap_err().to_string();
+    let e = load(ARM, &SCENE.replace("arm.urdf", "leg.urdf"), &[])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("robot.urdf") && e.contains("leg.urdf"), "{e}");
 }

@@ -249,3 +249,54 @@ fn a_two_link_urdf_pendulum_swings_in_its_first_mode() {
         );
     }
 }
+
+/// `cube_hopper_urdf.toml` is `cube_hopper.toml` read from a URDF: the same cube mesh, masses,
+/// inertias (the wheel's of the 32-gon prism, written by `tools/make_robots.py`) and drive,
+/// the wheel's frame turned (its axis `y` in the link frame instead of the disk's `z`
+/// turned onto `y`): the mass properties agree to 1e-16 relative, not to the bit. The tip
+/// over an edge through the sand amplifies round-off: the cube's mass changed by 1e-15
+/// relative in `cube_hopper.toml` alone moves its final position by 1.1e-8 m (measured
+/// 2026-12-22). The runs agree within 1e-6 m of the cube's 0.1 m travel (1e-5 of it), its
+/// turn within 1e-5 rad, the wheel's angle and the drive's work within 1e-6 relative.
+#[test]
+fn the_urdf_cube_hopper_is_the_cube_hopper() {
+    use sandhopper_sim::assembly::{GeneralOptions, run_general};
+    let run = |name: &str| {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenes")
+            .join(name);
+        let lg = load_general(&path, &[]).expect("scene");
+        run_general(&lg, GeneralOptions::default()).expect("run")
+    };
+    let (a, b) = (run("cube_hopper_urdf.toml"), run("cube_hopper.toml"));
+    let (ca, cb) = (&a.summary.bodies["cube"], &b.summary.bodies["cube"]);
+    for k in 0..3 {
+        assert!(
+            (ca.position_m[k] - cb.position_m[k]).abs() < 1e-6,
+            "{:?} vs {:?}",
+            ca.position_m,
+            cb.position_m
+        );
+    }
+    // The same turn (q and -q alike).
+    let dot: f64 = (0..4)
+        .map(|k| ca.rotation_quat[k] * cb.rotation_quat[k])
+        .sum();
+    assert!(
+        1.0 - dot.abs() < 1e-12,
+        "{:?} vs {:?}",
+        ca.rotation_quat,
+        cb.rotation_quat
+    );
+    let (ja, jb) = (&a.summary.joints["axle"], &b.summary.joints["axle"]);
+    assert!(
+        (ja.position - jb.position).abs() < 1e-6 * jb.position.abs().max(1.0),
+        "{} vs {}",
+        ja.position,
+        jb.position
+    );
+    let (ea, eb) = (a.summary.energy.drive_in_j, b.summary.energy.drive_in_j);
+    assert!(eb > 0.0 && (ea - eb).abs() < 1e-6 * eb, "{ea} vs {eb}");
+    // And it tips over as the original does: one side length along -x.
+    assert!((ca.position_m[0] + 0.1).abs() < 0.02, "{:?}", ca.position_m);
+}

@@ -149,19 +149,20 @@ fn robot_override(
         )));
     };
     let raw = raw.trim();
-    let parsed = match toml::from_str::<toml::Table>(&format!("v = {raw}")).map(|mut t| t.remove("v")) {
-        Ok(Some(v @ (toml::Value::String(_) | toml::Value::Array(_)))) => v,
-        Ok(Some(_)) | Err(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
-        Ok(Some(v)) => v,
-        Ok(None) => toml::Value::String(raw.to_string()),
-        Err(e) => {
-            return Err(bad(format!(
-                "`{raw}` is not a TOML value ({}); `robot.{field}` allows {}",
-                e.message().trim(),
-                kspec.allowed_text()
-            )));
-        }
-    };
+    let parsed =
+        match toml::from_str::<toml::Table>(&format!("v = {raw}")).map(|mut t| t.remove("v")) {
+            Ok(Some(v @ (toml::Value::String(_) | toml::Value::Array(_)))) => v,
+            Ok(Some(_)) | Err(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
+            Ok(Some(v)) => v,
+            Ok(None) => toml::Value::String(raw.to_string()),
+            Err(e) => {
+                return Err(bad(format!(
+                    "`{raw}` is not a TOML value ({}); `robot.{field}` allows {}",
+                    e.message().trim(),
+                    kspec.allowed_text()
+                )));
+            }
+        };
     match table.get_mut("robot") {
         Some(toml::Value::Table(t)) => {
             t.insert(field.to_string(), parsed);

@@ -25,7 +25,9 @@ use sandhopper_rft::mesh::TriMesh;
 
 use super::assembly::{Drive, DriveMode, Joint, Part};
 use super::declare::section;
-use super::robot_mesh::{Frame, apply, geometry_mesh, matrix_rpy, merge, mul, rpy_matrix, transpose};
+use super::robot_mesh::{
+    Frame, apply, geometry_mesh, matrix_rpy, merge, mul, rpy_matrix, transpose,
+};
 use super::schema::{Allowed, Bounds};
 use super::urdf_text;
 use crate::SceneError;
@@ -145,8 +147,7 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
         ),
     })?;
     let els = urdf_text::elements(&text).map_err(|(l, why)| err(Some(l), "robot", why))?;
-    let checked =
-        urdf_text::check_elements(&els).map_err(|(l, el, why)| err(Some(l), &el, why))?;
+    let checked = urdf_text::check_elements(&els).map_err(|(l, el, why)| err(Some(l), &el, why))?;
     let idx = urdf_text::index(&els).map_err(|(l, el, why)| err(Some(l), &el, why))?;
     let model = urdf_rs::read_from_string(&text)
         .map_err(|e| err(None, "robot", format!("does not parse: {e}")))?;
@@ -165,12 +166,19 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
                 return Err(err(
                     joint_line(&j.name),
                     &el,
-                    format!("its {role} link \"{l}\" is not a link of the file ({})", names.join(", ")),
+                    format!(
+                        "its {role} link \"{l}\" is not a link of the file ({})",
+                        names.join(", ")
+                    ),
                 ));
             }
         }
         if j.parent.link == j.child.link {
-            return Err(err(joint_line(&j.name), &el, "joins a link to itself".into()));
+            return Err(err(
+                joint_line(&j.name),
+                &el,
+                "joins a link to itself".into(),
+            ));
         }
         if let Some(first) = parent_joint.insert(j.child.link.as_str(), j) {
             return Err(err(
@@ -222,12 +230,18 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
     }
     if order.len() < links.len() {
         let reached: BTreeSet<&str> = order.iter().copied().collect();
-        let off = links.keys().copied().find(|l| !reached.contains(l)).unwrap_or(root);
+        let off = links
+            .keys()
+            .copied()
+            .find(|l| !reached.contains(l))
+            .unwrap_or(root);
         let j = parent_joint.get(off).map(|j| j.name.as_str()).unwrap_or("");
         return Err(err(
             joint_line(j),
             &format!("joint name=\"{j}\""),
-            format!("the joints through link \"{off}\" form a cycle (it is not reached from the root \"{root}\")"),
+            format!(
+                "the joints through link \"{off}\" form a cycle (it is not reached from the root \"{root}\")"
+            ),
         ));
     }
 
@@ -249,7 +263,9 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
             Some(j) => {
                 let pf = world[j.parent.link.as_str()];
                 world.insert(l, pf.then(&Frame::origin(&j.origin)));
-                if j.joint_type == urdf_rs::JointType::Fixed && fixed.contains(j.parent.link.as_str()) {
+                if j.joint_type == urdf_rs::JointType::Fixed
+                    && fixed.contains(j.parent.link.as_str())
+                {
                     fixed.insert(l);
                 }
             }
@@ -290,7 +306,11 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
         let mut pieces = Vec::new();
         for (c, col) in l.collision.iter().enumerate() {
             let m = geometry_mesh(&col.geometry, &urdf_dir, &package_dirs).map_err(|why| {
-                err(lines.collisions.get(c).copied().or(Some(lines.line)), &format!("{el} collision"), why)
+                err(
+                    lines.collisions.get(c).copied().or(Some(lines.line)),
+                    &format!("{el} collision"),
+                    why,
+                )
             })?;
             pieces.push((Frame::origin(&col.origin), m));
         }
@@ -301,9 +321,13 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
         let mut put = |k: &str, v: toml::Value| {
             t.insert(k.into(), v);
         };
-        let arr = |v: &[f64]| toml::Value::Array(v.iter().map(|x| toml::Value::Float(*x)).collect());
+        let arr =
+            |v: &[f64]| toml::Value::Array(v.iter().map(|x| toml::Value::Float(*x)).collect());
         put("name", toml::Value::String(body.clone()));
-        put("kind", toml::Value::String(if is_fixed { "fixed" } else { "dynamic" }.into()));
+        put(
+            "kind",
+            toml::Value::String(if is_fixed { "fixed" } else { "dynamic" }.into()),
+        );
         put("shape", toml::Value::String("mesh".into()));
         put("position_m", arr(&f.p));
         put("rotation_deg", arr(&matrix_rpy(&f.r).map(f64::to_degrees)));
@@ -313,7 +337,11 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
             let i = &l.inertial;
             let m = i.mass.value;
             if !(m.is_finite() && m > 0.0) {
-                return Err(err(Some(lines.line), &format!("{el} inertial mass"), format!("value = {m}: a mass > 0 (kg)")));
+                return Err(err(
+                    Some(lines.line),
+                    &format!("{el} inertial mass"),
+                    format!("value = {m}: a mass > 0 (kg)"),
+                ));
             }
             let inn = &i.inertia;
             let local = [
@@ -349,11 +377,17 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
             return Err(err(
                 Some(lines.line),
                 &el,
-                format!("has no <inertial> but {why}: give it <inertial> with <mass>, <origin> and <inertia> (only a fixed base and the links welded to it by fixed joints may have none)"),
+                format!(
+                    "has no <inertial> but {why}: give it <inertial> with <mass>, <origin> and <inertia> (only a fixed base and the links welded to it by fixed joints may have none)"
+                ),
             ));
         }
         let part = Part::deserialize(toml::Value::Table(t)).map_err(|e| {
-            err(Some(lines.line), &el, format!("does not make a body: {}", e.message()))
+            err(
+                Some(lines.line),
+                &el,
+                format!("does not make a body: {}", e.message()),
+            )
         })?;
         parts.push(part);
         meshes.insert(body, mesh);
@@ -372,7 +406,8 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
         let (line, has_limit) = idx.joints.get(&j.name).copied().unwrap_or((0, false));
         let el = format!("joint name=\"{}\"", j.name);
         let urdf_type = format!("{:?}", j.joint_type).to_lowercase();
-        let welded = fixed.contains(j.child.link.as_str()) && fixed.contains(j.parent.link.as_str());
+        let welded =
+            fixed.contains(j.child.link.as_str()) && fixed.contains(j.parent.link.as_str());
         joint_infos.push(JointInfo {
             name: j.name.clone(),
             line,
@@ -390,39 +425,87 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
             urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic => {
                 let (lo, hi) = (j.limit.lower, j.limit.upper);
                 if !has_limit {
-                    return Err(err(Some(line), &el, format!("a {urdf_type} joint needs <limit lower upper effort velocity> (a free revolute joint is `continuous`)")));
+                    return Err(err(
+                        Some(line),
+                        &el,
+                        format!(
+                            "a {urdf_type} joint needs <limit lower upper effort velocity> (a free revolute joint is `continuous`)"
+                        ),
+                    ));
                 }
                 if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-                    return Err(err(Some(line), &format!("{el} limit"), format!("lower = {lo}, upper = {hi}: finite, lower <= upper")));
+                    return Err(err(
+                        Some(line),
+                        &format!("{el} limit"),
+                        format!("lower = {lo}, upper = {hi}: finite, lower <= upper"),
+                    ));
                 }
-                let kind = if j.joint_type == urdf_rs::JointType::Revolute { "revolute" } else { "prismatic" };
+                let kind = if j.joint_type == urdf_rs::JointType::Revolute {
+                    "revolute"
+                } else {
+                    "prismatic"
+                };
                 (kind, Some([lo, hi]))
             }
             urdf_rs::JointType::Continuous => ("revolute", None),
             urdf_rs::JointType::Fixed => ("fixed", None),
-            _ => return Err(err(Some(line), &el, format!("type \"{urdf_type}\" is not supported; supported: revolute, continuous, prismatic, fixed"))),
+            _ => {
+                return Err(err(
+                    Some(line),
+                    &el,
+                    format!(
+                        "type \"{urdf_type}\" is not supported; supported: revolute, continuous, prismatic, fixed"
+                    ),
+                ));
+            }
         };
         let axial = kind != "fixed";
         if axial && axis_local.iter().all(|a| *a == 0.0) {
-            return Err(err(Some(line), &format!("{el} axis"), "xyz = \"0 0 0\": a direction of non-zero length".into()));
+            return Err(err(
+                Some(line),
+                &format!("{el} axis"),
+                "xyz = \"0 0 0\": a direction of non-zero length".into(),
+            ));
         }
         let damping = j.dynamics.as_ref().map_or(0.0, |d| d.damping);
         if !(damping.is_finite() && damping >= 0.0) || (!axial && damping != 0.0) {
-            return Err(err(Some(line), &format!("{el} dynamics"), format!("damping = {damping}: >= 0, on a revolute, continuous or prismatic joint")));
+            return Err(err(
+                Some(line),
+                &format!("{el} dynamics"),
+                format!("damping = {damping}: >= 0, on a revolute, continuous or prismatic joint"),
+            ));
         }
         for (what, v) in [("effort", j.limit.effort), ("velocity", j.limit.velocity)] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(err(Some(line), &format!("{el} limit"), format!("{what} = {v}: >= 0")));
+                return Err(err(
+                    Some(line),
+                    &format!("{el} limit"),
+                    format!("{what} = {v}: >= 0"),
+                ));
             }
         }
         let mut t = toml::Table::new();
-        let arr = |v: &[f64]| toml::Value::Array(v.iter().map(|x| toml::Value::Float(*x)).collect());
-        t.insert("name".into(), toml::Value::String(format!("{}{}", robot.prefix, j.name)));
+        let arr =
+            |v: &[f64]| toml::Value::Array(v.iter().map(|x| toml::Value::Float(*x)).collect());
+        t.insert(
+            "name".into(),
+            toml::Value::String(format!("{}{}", robot.prefix, j.name)),
+        );
         t.insert("kind".into(), toml::Value::String(kind.into()));
-        t.insert("parent".into(), toml::Value::String(format!("{}{}", robot.prefix, j.parent.link)));
-        t.insert("child".into(), toml::Value::String(format!("{}{}", robot.prefix, j.child.link)));
+        t.insert(
+            "parent".into(),
+            toml::Value::String(format!("{}{}", robot.prefix, j.parent.link)),
+        );
+        t.insert(
+            "child".into(),
+            toml::Value::String(format!("{}{}", robot.prefix, j.child.link)),
+        );
         t.insert("anchor_m".into(), arr(&cf.p));
-        let axis = if axial { apply(&cf.r, axis_local) } else { [0.0, 0.0, 1.0] };
+        let axis = if axial {
+            apply(&cf.r, axis_local)
+        } else {
+            [0.0, 0.0, 1.0]
+        };
         t.insert("axis".into(), arr(&axis));
         if let Some(l) = limits {
             t.insert("limits".into(), arr(&l));
@@ -431,7 +514,11 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
             t.insert("damping".into(), toml::Value::Float(damping));
         }
         joints.push(Joint::deserialize(toml::Value::Table(t)).map_err(|e| {
-            err(Some(line), &el, format!("does not make a joint: {}", e.message()))
+            err(
+                Some(line),
+                &el,
+                format!("does not make a joint: {}", e.message()),
+            )
         })?);
     }
     Ok(Lowered {

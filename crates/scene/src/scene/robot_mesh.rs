@@ -170,7 +170,9 @@ pub fn geometry_mesh(
             let s = scale.map_or([1.0; 3], |s| *s);
             for (k, v) in s.iter().enumerate() {
                 if !(v.is_finite() && *v != 0.0) {
-                    return Err(format!("mesh `{filename}`: scale[{k}] = {v}: a finite, non-zero factor"));
+                    return Err(format!(
+                        "mesh `{filename}`: scale[{k}] = {v}: a finite, non-zero factor"
+                    ));
                 }
             }
             let imported = mesh_io::load_mesh(
@@ -222,7 +224,11 @@ mod tests {
     /// `matrix_rpy` inverts `rpy_matrix`, away from and at the pole.
     #[test]
     fn rpy_round_trips() {
-        for a in [[0.3, -0.4, 2.0], [-1.0, 1.2, -3.0], [0.0, std::f64::consts::FRAC_PI_2, 0.7]] {
+        for a in [
+            [0.3, -0.4, 2.0],
+            [-1.0, 1.2, -3.0],
+            [0.0, std::f64::consts::FRAC_PI_2, 0.7],
+        ] {
             let m = rpy_matrix(a);
             let back = rpy_matrix(matrix_rpy(&m));
             for i in 0..3 {

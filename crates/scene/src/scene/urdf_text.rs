@@ -57,7 +57,10 @@ pub fn elements(text: &str) -> Result<Vec<Element>, (usize, String)> {
             None
         };
         if rest.starts_with("<!") || rest.starts_with("<?") {
-            pos = next.ok_or((line_at(start), "a comment or declaration that never closes".into()))?;
+            pos = next.ok_or((
+                line_at(start),
+                "a comment or declaration that never closes".into(),
+            ))?;
             continue;
         }
         // A tag: up to the '>' outside quotes.
@@ -82,7 +85,10 @@ pub fn elements(text: &str) -> Result<Vec<Element>, (usize, String)> {
             match stack.pop() {
                 Some(k) if out[k].name == name => {}
                 _ => {
-                    return Err((line_at(start), format!("`</{name}>` closes no open `<{name}>`")));
+                    return Err((
+                        line_at(start),
+                        format!("`</{name}>` closes no open `<{name}>`"),
+                    ));
                 }
             }
             continue;
@@ -293,7 +299,10 @@ pub fn index(els: &[Element]) -> Result<Index, (usize, String, String)> {
                     return Err((
                         e.line,
                         format!("link name=\"{name}\""),
-                        format!("a second link of this name (the first is on line {})", first.line),
+                        format!(
+                            "a second link of this name (the first is on line {})",
+                            first.line
+                        ),
                     ));
                 }
                 link_of.insert(k, name);
@@ -305,7 +314,11 @@ pub fn index(els: &[Element]) -> Result<Index, (usize, String, String)> {
             }
             "robot/link/collision/geometry" => {
                 if let Some(l) = enclosing(2).and_then(|i| link_of.get(&i)) {
-                    idx.links.entry(l.clone()).or_default().collisions.push(e.line);
+                    idx.links
+                        .entry(l.clone())
+                        .or_default()
+                        .collisions
+                        .push(e.line);
                 }
             }
             "robot/joint" => {

@@ -90,7 +90,11 @@ mod tests {
         let (r, l, n) = (0.3, 0.8, 48);
         let mp = mass_properties(&cylinder_mesh(r, l, n), 1.0).unwrap();
         let want = 0.5 * n as f64 * (2.0 * PI / n as f64).sin() * r * r * l;
-        assert!((mp.volume_m3 - want).abs() < 1e-12 * want, "{} {want}", mp.volume_m3);
+        assert!(
+            (mp.volume_m3 - want).abs() < 1e-12 * want,
+            "{} {want}",
+            mp.volume_m3
+        );
         assert!(mp.center_of_mass_m.iter().all(|c| c.abs() < 1e-12));
     }
 
