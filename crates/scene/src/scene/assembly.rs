@@ -18,7 +18,7 @@
 //! | `assembly.rs` | the three sections, [`GeneralScene`] |
 //! | `assembly_load.rs` | reading a general scene, `--set` by entry name |
 //! | `assembly_check.rs` | the checks across entries: names, joints' bodies, cycles, axes, drives |
-//! | `robot.rs` | `[robot]`: a URDF lowered into bodies and joints (`robot_mesh.rs`: its frames and meshes; `urdf_text.rs`: its elements and lines) |
+//! | `robot.rs` | `[robot]`: a URDF lowered into bodies and joints (`robot_model.rs`: its keys and what it keeps; `robot_mesh.rs`: its frames and meshes; `urdf_text.rs`: its elements and lines) |
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -406,7 +406,7 @@ pub const GENERAL_SECTIONS: &[SectionSpec] = &[
     Part::SPEC,
     Joint::SPEC,
     Drive::SPEC,
-    super::robot::Robot::SPEC,
+    super::robot_model::Robot::SPEC,
 ];
 
 /// The declaration of a general section (`body`, `joint`, `drive`).
@@ -445,7 +445,7 @@ pub struct GeneralScene {
     /// A URDF robot: its links and joints follow the file's `[[body]]`s and `[[joint]]`s in
     /// [`LoadedGeneral::scene`] once loaded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub robot: Option<super::robot::Robot>,
+    pub robot: Option<super::robot_model::Robot>,
     #[serde(default)]
     pub solver: Solver,
     #[serde(default)]
@@ -461,7 +461,7 @@ pub struct LoadedGeneral {
     pub scene: GeneralScene,
     pub path: PathBuf,
     /// The `[robot]` as lowered: the links' meshes (by body name), the URDF's names, notes.
-    pub robot: Option<super::robot::RobotModel>,
+    pub robot: Option<super::robot_model::RobotModel>,
 }
 
 impl LoadedGeneral {

@@ -34,6 +34,7 @@ mod message;
 mod overrides;
 pub mod robot;
 mod robot_mesh;
+mod robot_model;
 pub mod schema;
 mod stepper;
 mod table;
