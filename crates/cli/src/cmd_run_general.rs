@@ -20,6 +20,9 @@ pub fn is_general(a: &RunArgs) -> bool {
 pub fn run(a: &RunArgs) -> Result<()> {
     // Everything the user gave is checked before any file or directory is created.
     let lg = sandhopper_scene::scene::load_general(&a.scene, &a.set).map_err(SimError::from)?;
+    for n in lg.robot.iter().flat_map(|r| &r.notes) {
+        eprintln!("note: {n}");
+    }
     let built = GeneralRun::new(&lg)?;
     if let Some(dir) = &a.out
         && dir.exists()

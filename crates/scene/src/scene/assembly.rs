@@ -19,6 +19,7 @@
 //! | `assembly_load.rs` | reading a general scene, `--set` by entry name |
 //! | `assembly_check.rs` | the checks across entries: names, joints' bodies, cycles, axes, drives |
 //! | `assembly_hopper.rs` | the hopper mechanism (a `prismatic` joint with `lock_at_rest`) as the hopper's sections |
+//! | `robot.rs` | `[robot]`: a URDF lowered into bodies and joints (`robot_model.rs`: its keys and what it keeps; `robot_mesh.rs`: its frames and meshes; `urdf_text.rs`: its elements and lines) |
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -445,7 +446,12 @@ section! {
 super::schema::view_other!(PartKind, PartShape, JointKind, DriveMode, LockedAxes);
 
 /// The sections of the general world, for the README and `--set`.
-pub const GENERAL_SECTIONS: &[SectionSpec] = &[Part::SPEC, Joint::SPEC, Drive::SPEC];
+pub const GENERAL_SECTIONS: &[SectionSpec] = &[
+    Part::SPEC,
+    Joint::SPEC,
+    Drive::SPEC,
+    super::robot_model::Robot::SPEC,
+];
 
 /// The declaration of a general section (`body`, `joint`, `drive`).
 pub fn general_section(section: &str) -> Option<&'static SectionSpec> {
@@ -480,6 +486,10 @@ pub struct GeneralScene {
     pub joint: Vec<Joint>,
     #[serde(default)]
     pub drive: Vec<Drive>,
+    /// A URDF robot: its links and joints follow the file's `[[body]]`s and `[[joint]]`s in
+    /// [`LoadedGeneral::scene`] once loaded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<super::robot_model::Robot>,
     #[serde(default)]
     pub solver: Solver,
     #[serde(default)]
@@ -491,8 +501,11 @@ pub struct GeneralScene {
 /// A general scene with the file it came from.
 #[derive(Debug, Clone)]
 pub struct LoadedGeneral {
+    /// The scene, its `[robot]`'s links and joints appended to its bodies and joints.
     pub scene: GeneralScene,
     pub path: PathBuf,
+    /// The `[robot]` as lowered: the links' meshes (by body name), the URDF's names, notes.
+    pub robot: Option<super::robot_model::RobotModel>,
 }
 
 impl LoadedGeneral {
