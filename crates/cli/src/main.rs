@@ -10,6 +10,7 @@ mod cmd_optimize;
 mod cmd_paper;
 mod cmd_run;
 mod cmd_run_general;
+mod cmd_run_wheel;
 mod cmd_sweep;
 mod exit;
 mod hop_progress;
@@ -60,6 +61,7 @@ fn main() -> ExitCode {
         Command::Paper(a) => cmd_paper::run(&a),
         // A general scene (`[[body]]`, `[[joint]]`, `[[drive]]`) has its own run.
         Command::Run(a) if cmd_run_general::is_general(&a) => cmd_run_general::run(&a),
+        Command::Run(a) if cmd_run_wheel::is_wheel(&a) => cmd_run_wheel::run(&a),
         Command::Run(a) => cmd_run::run(&a),
         Command::Check(a) if cmd_check_general::is_general(&a) => cmd_check_general::run(&a),
         Command::Check(a) => cmd_check::run(&a),

@@ -37,6 +37,7 @@ mod stepper;
 mod table;
 mod terrain;
 mod validate;
+pub mod wheel_testbed;
 
 pub use assembly::{GeneralScene, LoadedGeneral};
 pub use assembly_check::WORLD;
@@ -48,6 +49,7 @@ pub use overrides::{SetValue, set_text};
 pub use schema::{SectionSpec, allowed_of, keys_of};
 pub use stepper::{OpenSurface, Opening, Shape, Stepper};
 pub use terrain::Terrain;
+pub use wheel_testbed::{LoadedWheel, WheelTestbed, is_wheel_testbed, load_wheel_testbed};
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};

@@ -37,6 +37,7 @@ mod round;
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests;
+mod wheel;
 
 use std::f64::consts::PI;
 
@@ -46,6 +47,7 @@ use crate::scene::{Opening, Shape, Stepper};
 use builder::Builder;
 use profile::{extrude, revolve, simplify};
 pub use round::{capsule_mesh, sphere_mesh};
+pub use wheel::{WheelSpec, wheel_mesh};
 
 /// A shape's keys that do not fit together: the key, its value, and what is allowed.
 #[derive(Debug, Clone, PartialEq)]
