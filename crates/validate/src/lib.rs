@@ -7,11 +7,15 @@
 
 pub mod case;
 pub mod error;
+pub mod wheel;
 
 pub use case::{Case, CaseResult, Ctx, Figure, Headline, Series};
 pub use error::ValidateError;
 
 /// Every case, in the order of the report.
 pub fn cases() -> Vec<Box<dyn Case>> {
-    Vec::new()
+    vec![
+        Box::new(wheel::WheelPrescribedSinkage),
+        Box::new(wheel::WheelFreeSinkage),
+    ]
 }
