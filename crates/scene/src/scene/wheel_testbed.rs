@@ -411,6 +411,7 @@ pub fn parse_wheel_testbed(
             );
         bad(&key, "(as written)", &msg)
     })?;
+    testbed.check_keys(path)?;
     // Lower at the file's surface and gravity; if `--set` moved either, lower again at the
     // loaded values.
     let mut surface = table

@@ -162,7 +162,12 @@ pub fn run_wheel(lw: &LoadedWheel) -> Result<WheelSummary, SimError> {
         }
         let l = run.sand_load(rig.wheel);
         let f = l.force_n;
-        let deepest = super::state::deepest_m(gw, &gw.parts[rig.wheel]);
+        // The coupling's depth of the lowest vertex when in the sand (the same number).
+        let deepest = if l.in_sand {
+            l.depth_m
+        } else {
+            super::state::deepest_m(gw, &gw.parts[rig.wheel])
+        };
         let Some(mover) = gw.world.phys.bodies.get(gw.parts[rig.mover].handle) else {
             break;
         };
