@@ -176,14 +176,14 @@ impl WheelTestbed {
                 ),
             ));
         }
-        if let Some(h) = self.sinkage_m {
-            if h >= 2.0 * self.reach_m() {
-                return Err(err(
-                    "sinkage_m",
-                    h,
-                    format!("less than the wheel's height {} m", 2.0 * self.reach_m()),
-                ));
-            }
+        if let Some(h) = self.sinkage_m
+            && h >= 2.0 * self.reach_m()
+        {
+            return Err(err(
+                "sinkage_m",
+                h,
+                format!("less than the wheel's height {} m", 2.0 * self.reach_m()),
+            ));
         }
         if self.grousers > 0 && self.grouser_height_m > 0.0 {
             let pitch = 2.0 * std::f64::consts::PI * self.radius_m / self.grousers as f64;

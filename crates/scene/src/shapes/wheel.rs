@@ -59,10 +59,10 @@ fn profile(s: &WheelSpec) -> Vec<(f64, f64)> {
     // At a block's falling wall (its higher angle) the profile comes back in: top first.
     for c in &centres {
         let hi = c + half;
-        if let Some(i) = out.iter().position(|p| p.0 == hi && p.1 == r) {
-            if out.get(i + 1).is_some_and(|p| p.0 == hi && p.1 == top) {
-                out.swap(i, i + 1);
-            }
+        if let Some(i) = out.iter().position(|p| p.0 == hi && p.1 == r)
+            && out.get(i + 1).is_some_and(|p| p.0 == hi && p.1 == top)
+        {
+            out.swap(i, i + 1);
         }
     }
     out
