@@ -1,11 +1,12 @@
 //! `sandhopper run SCENE` for a testbed scene (`[wheel_testbed]`): the run to `stop.t_max_s`
 //! and its summary (the sand's forces on the wheel, its sinkage and slip, averaged over the
-//! steady window) printed or as JSON; `--out DIR` writes `summary.json`.
+//! steady window, and the general world's summary under `general`) printed or as JSON;
+//! `--out DIR` writes `history.csv` (the general world's) and `summary.json`.
 
 use crate::cmd_run::RunArgs;
 use crate::exit::NumericalError;
 use anyhow::{Context, Result};
-use sandhopper_sim::assembly::run_wheel;
+use sandhopper_sim::assembly::{run_wheel_recorded, write_general};
 use sandhopper_sim::{SimError, output};
 
 /// Whether `a.scene` is a testbed scene (an unreadable file is not: the hopper's loader says
@@ -32,19 +33,29 @@ pub fn run(a: &RunArgs) -> Result<()> {
         output::prepare_dir(dir).with_context(|| format!("--out {}", dir.display()))?;
     }
     let t0 = std::time::Instant::now();
-    let s = match run_wheel(&lw) {
-        Ok(s) => s,
+    let (s, general) = match run_wheel_recorded(&lw, a.out.is_some()) {
+        Ok(r) => r,
         Err(e @ SimError::Numerical { .. }) => {
             return Err(anyhow::Error::new(NumericalError(e.to_string())));
         }
         Err(e) => return Err(e.into()),
     };
-    let json = serde_json::to_string_pretty(&s)?;
+    // The testbed's averages, and the general world's summary under `general`.
+    let mut value = serde_json::to_value(&s)?;
+    if let Some(m) = value.as_object_mut() {
+        m.insert("general".into(), serde_json::to_value(&general.summary)?);
+    }
+    let json = serde_json::to_string_pretty(&value)?;
     if let Some(dir) = &a.out {
+        write_general(dir, &general).with_context(|| format!("--out {}", dir.display()))?;
         let path = dir.join("summary.json");
         std::fs::write(&path, format!("{json}\n"))
             .with_context(|| format!("--out {}", dir.display()))?;
-        eprintln!("wrote {}", path.display());
+        eprintln!(
+            "wrote {} and {}",
+            dir.join("history.csv").display(),
+            path.display()
+        );
     }
     if a.json {
         println!("{json}");

@@ -24,8 +24,13 @@ def _is_general(path: pathlib.Path) -> bool:
     )
 
 
+def _is_testbed(path: pathlib.Path) -> bool:
+    """A testbed scene (``[wheel_testbed]``): the command line runs it."""
+    return any(line.strip() == "[wheel_testbed]" for line in path.read_text().splitlines())
+
+
 # The shipped hopper scenes (the ones the bindings load).
-SCENES = [p for p in ALL_SCENES if not _is_general(p)]
+SCENES = [p for p in ALL_SCENES if not _is_general(p) and not _is_testbed(p)]
 GENERAL_SCENES = [p for p in ALL_SCENES if _is_general(p)]
 
 

@@ -31,6 +31,8 @@ fn shipped() -> Vec<(PathBuf, String)> {
         })
         // General scenes (`[[body]]`) have their own fuzz test (`general_fuzz.rs`).
         .filter(|(_, t)| !scene::is_general(t))
+        // The wheel testbed (`[wheel_testbed]`) is tested in `wheel_testbed.rs`.
+        .filter(|(_, t)| !scene::is_wheel_testbed(t))
         .collect();
     v.sort();
     assert!(v.len() >= 6, "shipped scenes: {v:?}");

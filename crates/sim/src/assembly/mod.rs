@@ -21,4 +21,4 @@ pub mod wheel;
 pub use build::{GeneralWorld, build_general};
 pub use report::{GeneralBooks, GeneralResult, GeneralSummary, write_general};
 pub use run::{GeneralOptions, GeneralRun, run_general, run_general_built};
-pub use wheel::{WheelSummary, build_wheel, run_wheel};
+pub use wheel::{WheelSummary, build_wheel, run_wheel, run_wheel_recorded};

@@ -7,6 +7,7 @@
 
 use super::build::{GeneralWorld, Target, build_general};
 use super::files::Series;
+use super::report::GeneralResult;
 use super::run::GeneralRun;
 use crate::SimError;
 use rapier3d_f64::glamx::DVec3;
@@ -113,10 +114,26 @@ pub fn build_wheel(lw: &LoadedWheel) -> Result<GeneralWorld, SimError> {
 
 /// Run the testbed to `stop.t_max_s` and average over the steady window.
 pub fn run_wheel(lw: &LoadedWheel) -> Result<WheelSummary, SimError> {
+    run_wheel_recorded(lw, false).map(|(s, _)| s)
+}
+
+/// [`run_wheel`], with the general world's summary and, when `record_history`, its history
+/// rows (every `output.history_dt_s`), as `sandhopper run --out` writes them.
+pub fn run_wheel_recorded(
+    lw: &LoadedWheel,
+    record_history: bool,
+) -> Result<(WheelSummary, GeneralResult), SimError> {
     let gw = build_wheel(lw)?;
     let rig = rig_of(&gw)?;
     let wheel_facets = gw.parts[rig.wheel].mesh.triangles.len();
     let mut run = GeneralRun::of(gw);
+    let columns = run.columns();
+    let sample_s = run.world.world.inputs.sampling.contact_s;
+    let mut rows = Vec::new();
+    if record_history {
+        rows.push(run.row());
+    }
+    let mut next_sample = sample_s;
     let wt = &lw.testbed;
     let t_max = lw.general.scene.stop.t_max_s;
     let from = wt.average_from_s;
@@ -156,6 +173,10 @@ pub fn run_wheel(lw: &LoadedWheel) -> Result<WheelSummary, SimError> {
                 quantity: "position or velocity is not finite".into(),
                 hint: "a smaller solver.dt_contact_s".into(),
             });
+        }
+        if record_history && (run.t_s + 1e-12 >= next_sample || last) {
+            rows.push(run.row());
+            next_sample = run.t_s + sample_s;
         }
         if run.t_s <= from + 1e-12 {
             continue;
@@ -206,7 +227,12 @@ pub fn run_wheel(lw: &LoadedWheel) -> Result<WheelSummary, SimError> {
     } else {
         lw.general.scene.scene.name.clone()
     };
-    Ok(WheelSummary {
+    let general = GeneralResult {
+        summary: run.summary(&name, "time"),
+        columns,
+        rows,
+    };
+    let s = WheelSummary {
         scene: name,
         law: lw.general.scene.medium.law.name().to_string(),
         drawbar_n: m[0],
@@ -223,5 +249,6 @@ pub fn run_wheel(lw: &LoadedWheel) -> Result<WheelSummary, SimError> {
         end_time_s: run.t_s,
         steps: run.steps,
         wheel_facets,
-    })
+    };
+    Ok((s, general))
 }
