@@ -44,6 +44,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
     let mut value = serde_json::to_value(&s)?;
     if let Some(m) = value.as_object_mut() {
         m.insert("general".into(), serde_json::to_value(&general.summary)?);
+        m.insert("complete".into(), serde_json::Value::Bool(true));
     }
     let json = serde_json::to_string_pretty(&value)?;
     if let Some(dir) = &a.out {
