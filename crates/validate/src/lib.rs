@@ -27,6 +27,7 @@ pub mod plate;
 pub mod report;
 pub mod stats;
 pub mod user;
+pub mod wheel;
 
 pub use case::{Case, CaseResult, Ctx, Figure, Headline, Series};
 pub use error::ValidateError;
@@ -38,6 +39,8 @@ pub fn cases() -> Vec<Box<dyn Case>> {
         Box::new(footpad::Footpad),
         Box::new(li2013::Identities),
         Box::new(li2013::Table2),
+        Box::new(wheel::WheelPrescribedSinkage),
+        Box::new(wheel::WheelFreeSinkage),
     ]
 }
 

@@ -28,6 +28,7 @@ pub mod run;
 pub mod runs;
 pub mod state;
 pub mod watch;
+pub mod wheel;
 
 pub use access::DriveError;
 pub use build::GeneralWorld;
@@ -36,3 +37,4 @@ pub use report::{GeneralBooks, GeneralResult, GeneralSummary, write_general};
 pub use run::{GeneralOptions, GeneralRun};
 pub use runs::{run_general, run_general_built};
 pub use watch::run_general_watched;
+pub use wheel::{WheelSummary, build_wheel, run_wheel, run_wheel_recorded};
