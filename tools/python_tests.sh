@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The Python bindings' tests (crates/py): a virtual environment in a cache folder outside the
-# clone (created once, reused), maturin, numpy, pandas and pytest from PyPI, the extension built
+# clone (created once, reused), maturin, numpy, pandas, pytest and gymnasium (pinned: the
+# `sandhopper.gym` environments) from PyPI, the extension built
 # with the shared CARGO_TARGET_DIR (the same features as `cargo build --release` and
 # `cargo test --release --workspace`, so rapier and rerun are not compiled again; checked
 # below), then pytest on crates/py/tests.
@@ -26,6 +27,11 @@ if ! "$VENV/bin/python" -c 'import maturin, numpy, pandas, pytest' 2>/dev/null \
     echo "== pip install maturin numpy pandas pytest"
     "$VENV/bin/python" -m pip install --quiet --upgrade pip
     "$VENV/bin/python" -m pip install --quiet "maturin>=1.9,<2" numpy pandas pytest
+fi
+GYMNASIUM=1.4.0
+if ! "$VENV/bin/python" -c "import gymnasium, sys; sys.exit(gymnasium.__version__ != '$GYMNASIUM')" 2>/dev/null; then
+    echo "== pip install gymnasium==$GYMNASIUM"
+    "$VENV/bin/python" -m pip install --quiet "gymnasium==$GYMNASIUM"
 fi
 
 rapier_rlibs() { ls "$CARGO_TARGET_DIR/release/deps" 2>/dev/null | grep -c '^librapier3d_f64-.*\.rlib$' || true; }
