@@ -7,7 +7,7 @@ the best parameters so far, try a Gaussian perturbation; keep it when its return
 the rewards: metres gained towards the goal minus 0.1 m per joule of spring energy, minus 1
 for a topple) over the same few goals is higher. Needs ``pip install "./crates/py[gym]"``.
 
-    python examples/python/random_search_hopper.py [--iterations 12] [--goals 1] [--max-hops 5]
+    python examples/python/random_search_hopper.py [--iterations 10] [--goals 1] [--max-hops 5]
 """
 
 import argparse
@@ -38,7 +38,7 @@ def episode_return(env, theta, seed):
     return total
 
 
-def search(iterations=12, goals=1, max_hops=5, seed=0, log=print):
+def search(iterations=10, goals=1, max_hops=5, seed=0, log=print):
     """Random search over the policy's four parameters; returns (best return, parameters,
     returns of every try)."""
     env = HopperEnv(scene=ROOT / "scenes/traverse_flat.toml", max_hops=max_hops)
@@ -66,7 +66,7 @@ def search(iterations=12, goals=1, max_hops=5, seed=0, log=print):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--iterations", type=int, default=12, help="perturbations tried")
+    ap.add_argument("--iterations", type=int, default=10, help="perturbations tried")
     ap.add_argument("--goals", type=int, default=1, help="goals (seeds) each try is scored on")
     ap.add_argument("--max-hops", type=int, default=5, help="hops an episode may take")
     ap.add_argument("--seed", type=int, default=0)
