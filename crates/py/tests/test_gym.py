@@ -72,8 +72,10 @@ def test_robot_env_seeds_reproducibly():
         assert np.array_equal(x, y)
 
 
-def test_zero_lean_hops_straight_up_and_reward_is_the_stated_formula():
-    env = HopperEnv(scene=FLAT, max_hops=3, energy_weight_per_j=0.25)
+@pytest.mark.parametrize("scene", ["traverse_flat.toml", "paper_vertical.toml"])
+def test_zero_lean_hops_straight_up_and_reward_is_the_stated_formula(scene):
+    # paper_vertical.toml: the single hop of the paper, made a one-hop traverse by the env.
+    env = HopperEnv(scene=ROOT / "scenes" / scene, max_hops=3, energy_weight_per_j=0.25)
     obs0, info0 = env.reset(seed=0)
     d = 0.037
     obs1, r, term, trunc, info = env.step([0.0, d])
@@ -135,8 +137,10 @@ def test_robot_env_progress_and_energy_are_the_books():
     assert total_progress == pytest.approx(obs[2] - x0, abs=1e-12)
     # One side length (0.1 m) along -x, as the scene's own pulse does.
     assert total_progress == pytest.approx(-0.1, abs=0.02)
-    # The wheel was spun up: positive work, at most torque x the wheel's turn in the pulse.
+    # The wheel was spun up by a torque along its spin (positive work) and then left alone
+    # (none): the per-period |work| adds up to the drive's work in the books.
     assert total_energy > 0.0
+    assert total_energy == pytest.approx(env.world.energy()["drive_work_j"], rel=1e-12)
 
 
 def test_robot_env_custom_reward_and_bounds():

@@ -87,7 +87,9 @@ class HopperEnv(gymnasium.Env):
     ``precompression_range_m``, checked to lie in the ranges the scene allows (lean within
     +-89 deg, precompression in [0, ``hopper.natural_length_m``)).
 
-    One step is one hop, a run of ``scene`` with ``traverse.hops = 1``: launch, flight,
+    ``scene``: a hopper scene (default ``scenes/traverse_flat.toml``; ``paper_vertical.toml``
+    works too: the env sets ``hopper.guide = "free"`` and ``stop.at = "settle"``). One step is
+    one hop, a run of ``scene`` with ``traverse.hops = 1``: launch, flight,
     landing, settling (``stop.settle_speed_m_per_s``). Flat sand is the same everywhere, so
     each hop starts from the scene's rest state (the landed hopper set upright, as the
     traverse's re-arm does) and the hops are chained by adding the body's displacements.
@@ -137,7 +139,7 @@ class HopperEnv(gymnasium.Env):
                              f"got {precompression_range_m!r}")
         if int(max_hops) < 1:
             raise ValueError(f"max_hops: at least 1, got {max_hops!r}")
-        sets.update({"traverse.hops": 1, "hopper.guide": "free"})
+        sets.update({"traverse.hops": 1, "hopper.guide": "free", "stop.at": "settle"})
         self._base = _sh.Scene.load(self.scene_path, set=sets)
         self.goal_distance_m = (float(goal_distance_m[0]), float(goal_distance_m[1]))
         self.goal_radius_m = float(goal_radius_m)
@@ -284,7 +286,7 @@ class RobotEnv(gymnasium.Env):
         joints = {j.get("name"): j for j in table.get("joint", [])}
         drives = {d.get("joint"): d for d in table.get("drive", [])}
         given = dict(action_bounds or {})
-        unknown = sorted(set_ for set_ in given if set_ not in self.drives)
+        unknown = sorted(j for j in given if j not in self.drives)
         if unknown:
             raise ValueError(f"action_bounds: {unknown} are not driven joints; drives: {self.drives}")
         lo, hi = [], []
