@@ -15,9 +15,8 @@ use sandhopper_sim::run::books::Books;
 use sandhopper_sim::run::plugin::Plugin;
 use sandhopper_sim::run::{Clock, Run, RunOptions, coupling_of};
 use sandhopper_sim::world::{self, SimWorld, com_of};
-use std::cell::Cell;
 use std::ops::ControlFlow;
-use std::rc::Rc;
+use std::sync::{Arc, Mutex};
 
 /// Half of gravity taken off every body after the lock.
 #[derive(Debug, Default)]
@@ -26,7 +25,7 @@ struct Lighten {
     start: Option<Vec<DVec3>>,
     /// The body's centre of mass and vertical velocity at the first state after the lock with
     /// both bodies out of the sand (shared with the test: the run owns the plug-in).
-    at_lock: Rc<Cell<Option<(f64, f64)>>>,
+    at_lock: Arc<Mutex<Option<(f64, f64)>>>,
 }
 
 fn locked(w: &SimWorld) -> bool {
@@ -59,10 +58,14 @@ impl Plugin for Lighten {
         self.start = Some(coms(w));
     }
     fn after_rapier(&mut self, w: &SimWorld, loads: &[SandLoad], _clock: Clock, _dt_s: f64) {
-        if self.start.is_some() && self.at_lock.get().is_none() && loads.iter().all(|l| !l.in_sand)
+        if self.start.is_some()
+            && self.at_lock.lock().is_ok_and(|v| v.is_none())
+            && loads.iter().all(|l| !l.in_sand)
         {
             let rb = w.phys.bodies.get(w.bodies[1].handle).unwrap();
-            self.at_lock.set(Some((com_of(rb).z, rb.linvel().z)));
+            if let Ok(mut v) = self.at_lock.lock() {
+                *v = Some((com_of(rb).z, rb.linvel().z));
+            }
         }
     }
     fn book(&mut self, w: &SimWorld, books: &mut Books, _dt_s: f64) {
@@ -84,7 +87,7 @@ fn hop(lighten: bool) -> (f64, Option<(f64, f64)>, f64) {
     let g = w.inputs.gravity_m_per_s2;
     let coupling = coupling_of(&w);
     let mut run = Run::start(w, coupling, &mut RunOptions::default()).unwrap();
-    let seen = Rc::new(Cell::new(None));
+    let seen = Arc::new(Mutex::new(None));
     if lighten {
         run.register(Box::new(Lighten {
             start: None,
@@ -94,7 +97,8 @@ fn hop(lighten: bool) -> (f64, Option<(f64, f64)>, f64) {
     while let ControlFlow::Continue(()) = run.advance(None) {}
     assert!(run.error().is_none(), "{:?}", run.error());
     let apex_z = run.tracker.start_com_m.z + run.tracker.max_rise_m;
-    (apex_z, seen.get(), g)
+    let at_lock = seen.lock().ok().and_then(|v| *v);
+    (apex_z, at_lock, g)
 }
 
 #[test]

@@ -5,8 +5,9 @@
 //! `stop.t_max_s`, with the sand's force on the wheel and the motion averaged (time-weighted)
 //! over `[average_from_s, t_max_s]`.
 
-use super::build::{GeneralWorld, Target, build_general};
+use super::build::{GeneralWorld, Target};
 use super::files::Series;
+use super::hopper::build_general;
 use super::report::GeneralResult;
 use super::run::GeneralRun;
 use crate::SimError;

@@ -29,7 +29,7 @@ use crate::world::SimWorld;
 use std::ops::ControlFlow;
 
 /// A mechanism, controller or tracker of a run (module docs).
-pub trait Plugin: std::fmt::Debug {
+pub trait Plugin: std::fmt::Debug + Send + Sync {
     /// Its name, for messages.
     fn name(&self) -> &'static str;
     /// Whether it applies forces in the coming step (then the step is not ballistic).
