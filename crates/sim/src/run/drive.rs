@@ -39,6 +39,8 @@ pub enum DriveError {
     NotFinite { what: &'static str, value: Vec<f64> },
     #[error("the scene has no spring (no `[body]`)")]
     NoSpring,
+    #[error("the run has no drive registered (its plug-ins were replaced)")]
+    NoDrive,
     #[error("the spring is locked (it reached natural length); its target no longer acts")]
     SpringLocked,
 }

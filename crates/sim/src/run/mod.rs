@@ -9,7 +9,7 @@
 //! | 2 | sample | [`sample`] | state at `t`, last loads, books | history row, recorder snapshot |
 //! | 3 | check stop and guard | [`stop`] | tracker, last guard verdict | stop reason |
 //! | 4 | apply the sand | [`sand`] | poses, velocities | user forces, sand-joint caps |
-//! | 4b | apply the drive | [`drive`] | the controller's wrenches | user forces (a plain run: none) |
+//! | 4b | apply the drive | [`drive`] (a plug-in) | the controller's wrenches | user forces (a plain run: none) |
 //! | 5 | step rapier | [`sand::step_rapier`] (a flight step: [`sand::correct_flight_lag`]) | everything | poses, velocities, `t += dt` |
 //! | 6 | read the sand | [`sand`] | motor impulses | loads of the step |
 //! | 7 | book the flows | [`books`] | loads, spring, drive | sand work, damper, drive work |
@@ -25,7 +25,8 @@
 //! the sand at 4 (`before_sand`), after the drive at 4b (`actuate`; a plug-in that `drives`
 //! turns off the flight-lag correction at 5), after the read at 6 (`after_rapier`), after the
 //! world's flows at 7 (`book`), after the tracker at 10 (`track`), and in the summary and the
-//! result (`summarize`, `finish`). The loads on the foot (`output.foot_loads`) are one.
+//! result (`summarize`, `finish`). The drive ([`drive`], first) and the loads on the foot
+//! (`output.foot_loads`) are two.
 //!
 //! With `[traverse]` ([`traverse`]) the hop cycle runs beside them: the rest step at 1 while
 //! the hopper is at rest, its own end at 3, the attitude torque and the re-arm drive's target
@@ -205,8 +206,6 @@ pub struct Run {
     plugins: Plugins,
     /// A plug-in's verdict at the last track (stops the run at the next check).
     plugin_stop: Option<StopReason>,
-    /// A controller's wrenches (none in a plain run).
-    drive: drive::Drive,
     /// Hop after hop (`[traverse]`).
     pub traverse: Option<Traverse>,
     /// Settle before firing (`hopper.settle_before_fire`).
@@ -283,6 +282,7 @@ impl Run {
             [opts.frame_dt_contact_s, opts.frame_dt_flight_s],
             n,
         );
+        let plugins = Plugins::of_scene(&w, false);
         Some(Run {
             w,
             coupling,
@@ -293,9 +293,8 @@ impl Run {
             loads,
             error: None,
             lock,
-            plugins: Plugins::default(),
+            plugins,
             plugin_stop: None,
-            drive: drive::Drive::new(n),
             footprints,
             traverse,
             hold,
@@ -380,19 +379,14 @@ impl Run {
             dt,
             drawn.then_some(&mut self.sampler.facet_loads),
         );
-        // 4b. Apply the drive and the traverse's actuators.
-        let driven = self.drive.is_active();
-        if driven {
-            self.drive.apply(&mut self.w);
+        // 4b. Apply the actuators (the drive's wrenches, then the traverse's).
+        let forced = self.plugins.drives();
+        for p in &mut self.plugins.0 {
+            p.actuate(&mut self.w, self.clock, dt);
         }
         if let Some(tr) = &mut self.traverse {
             tr.before_step(&mut self.w, &self.loads, self.clock.t_s, dt);
         }
-        let plugged = self.plugins.drives();
-        for p in &mut self.plugins.0 {
-            p.actuate(&mut self.w, self.clock, dt);
-        }
-        let forced = driven || plugged;
         sand::step_rapier(&mut self.w, dt);
         if !choice.near && !forced {
             sand::correct_flight_lag(&mut self.w, dt);
@@ -407,15 +401,11 @@ impl Run {
         }
         // 7. Book the flows.
         self.books.book_flows(&self.w, &self.loads);
-        if driven {
-            let work = self.drive.work_j(&self.w, dt);
-            self.books.book_drive_work(&self.w, work);
+        for p in &mut self.plugins.0 {
+            p.book(&self.w, &mut self.books, dt);
         }
         if let Some(tr) = &self.traverse {
             tr.book(&self.w, &mut self.books, dt);
-        }
-        for p in &mut self.plugins.0 {
-            p.book(&self.w, &mut self.books, dt);
         }
         // 8. Decide the lock (not while a re-arm compresses the spring).
         let rearming = self
@@ -507,12 +497,18 @@ impl Run {
         torque_n_m: [f64; 3],
     ) -> Result<(), drive::DriveError> {
         self.held_dt_s = None;
-        self.drive.set_wrench(&self.w, k, force_n, torque_n_m)
+        let w = &self.w;
+        let drive = self.plugins.get_mut::<drive::Drive>();
+        drive
+            .ok_or(drive::DriveError::NoDrive)?
+            .set_wrench(w, k, force_n, torque_n_m)
     }
 
     /// The external force and torque held on body `k` (zeros when none).
     pub fn external_wrench(&self, k: usize) -> ([f64; 3], [f64; 3]) {
-        self.drive.wrench(k)
+        self.plugins
+            .get::<drive::Drive>()
+            .map_or_else(Default::default, |d| d.wrench(k))
     }
 
     /// Move the spring motor's target deflection to `x0_m` (rest length `L + x0_m`; `x < 0`

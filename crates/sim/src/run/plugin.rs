@@ -21,6 +21,7 @@
 
 use super::books::Books;
 use super::clock::{Clock, RunResult};
+use super::drive::Drive;
 use super::step_size::StepChoice;
 use super::summary::{StopReason, Summary};
 use crate::coupling::SandLoad;
@@ -29,7 +30,7 @@ use crate::world::SimWorld;
 use std::ops::ControlFlow;
 
 /// A mechanism, controller or tracker of a run (module docs).
-pub trait Plugin: std::fmt::Debug {
+pub trait Plugin: std::fmt::Debug + std::any::Any {
     /// Its name, for messages.
     fn name(&self) -> &'static str;
     /// Whether it applies forces in the coming step (then the step is not ballistic).
@@ -70,6 +71,7 @@ impl Plugins {
     /// The plug-ins a scene asks for (one line each).
     pub fn of_scene(w: &SimWorld, foot_loads: bool) -> Plugins {
         let mut p = Plugins::default();
+        p.0.push(Box::new(Drive::new(w.bodies.len())));
         if foot_loads && let Some(f) = FootLoads::new(w) {
             p.0.push(Box::new(f));
         }
@@ -78,6 +80,41 @@ impl Plugins {
 
     pub fn drives(&self) -> bool {
         self.0.iter().any(|p| p.drives())
+    }
+
+    /// The first registered plug-in of type `T` (the drive, for the run's commands).
+    pub fn get<T: Plugin>(&self) -> Option<&T> {
+        self.0
+            .iter()
+            .find_map(|p| (p.as_ref() as &dyn std::any::Any).downcast_ref::<T>())
+    }
+
+    /// The first registered plug-in of type `T`, to change it.
+    pub fn get_mut<T: Plugin>(&mut self) -> Option<&mut T> {
+        self.0
+            .iter_mut()
+            .find_map(|p| (p.as_mut() as &mut dyn std::any::Any).downcast_mut::<T>())
+    }
+}
+
+/// The drive as a plug-in: its wrenches at 4b, their work at 7.
+impl Plugin for Drive {
+    fn name(&self) -> &'static str {
+        "drive"
+    }
+    fn drives(&self) -> bool {
+        self.is_active()
+    }
+    fn actuate(&mut self, w: &mut SimWorld, _clock: Clock, _dt_s: f64) {
+        if self.is_active() {
+            self.apply(w);
+        }
+    }
+    fn book(&mut self, w: &SimWorld, books: &mut Books, dt_s: f64) {
+        if self.is_active() {
+            let work = self.work_j(w, dt_s);
+            books.book_drive_work(w, work);
+        }
     }
 }
 
