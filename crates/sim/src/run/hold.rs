@@ -132,16 +132,26 @@ mod tests {
         set_motion(&mut w, lift_m, 0.0);
         let c = coupling_of(&w);
         let mut run = Run::start(w, c, &mut RunOptions::default()).expect("bodies");
-        assert!(run.hold.is_some_and(|h| h.holding()), "held at the start");
+        assert!(
+            run.plugins
+                .get::<super::Hold>()
+                .is_some_and(|h| h.holding()),
+            "held at the start"
+        );
         let (mut spring_at_release_j, mut max_residual_j) = (f64::NAN, 0.0f64);
         while let ControlFlow::Continue(()) = run.advance(None) {
             max_residual_j = max_residual_j.max(run.books.now.residual_j.abs());
-            if spring_at_release_j.is_nan() && run.hold.is_some_and(|h| !h.holding()) {
+            if spring_at_release_j.is_nan()
+                && run
+                    .plugins
+                    .get::<super::Hold>()
+                    .is_some_and(|h| !h.holding())
+            {
                 spring_at_release_j = spring_energy_j(&run.w);
             }
         }
         assert!(run.error().is_none(), "{:?}", run.error());
-        let hold = run.hold.expect("hold");
+        let hold = *run.plugins.get::<super::Hold>().expect("hold");
         Outcome {
             hold,
             spring_at_release_j,

@@ -25,8 +25,8 @@
 //! the sand at 4 (`before_sand`), after the drive at 4b (`actuate`; a plug-in that `drives`
 //! turns off the flight-lag correction at 5), after the read at 6 (`after_rapier`), after the
 //! world's flows at 7 (`book`), after the tracker at 10 (`track`), and in the summary and the
-//! result (`summarize`, `finish`). The drive ([`drive`], first) and the loads on the foot
-//! (`output.foot_loads`) are two.
+//! result (`summarize`, `finish`). The drive ([`drive`], first), the hold ([`hold`]) and the
+//! loads on the foot (`output.foot_loads`) are three.
 //!
 //! With `[traverse]` ([`traverse`]) the hop cycle runs beside them: the rest step at 1 while
 //! the hopper is at rest, its own end at 3, the attitude torque and the re-arm drive's target
@@ -35,9 +35,10 @@
 //! grid after 10, and when the cycle has recorded a hop its crater is dug there (the world's
 //! terrain replaced before the next step).
 //!
-//! With `hopper.settle_before_fire` ([`hold`]) the spring is held at its precompression until
-//! the hopper rests in the sand: the lock watch (8) and the tracker (10) wait for the release,
-//! then restart from the settled state.
+//! With `hopper.settle_before_fire` ([`hold`], a plug-in) the spring is held at its
+//! precompression until the hopper rests in the sand: while a plug-in `holds`, the lock watch
+//! (8) and the tracker (10) wait, and its `track_held` at 10 says the release, from which they
+//! restart on the settled state.
 //!
 //! The scene is resolved once ([`crate::inputs::PhysicsInputs`], held by the world): stages
 //! read SI values and radians, never the scene's degrees. [`summary`] turns the final state into
@@ -134,7 +135,8 @@ pub fn run_built(
         law: coupling.law_name(),
         notes,
     };
-    let Some(mut run) = Run::start(w, coupling, &mut opts) else {
+    let foot_loads = ls.scene.output.foot_loads;
+    let Some(mut run) = Run::start_with(w, coupling, &mut opts, foot_loads) else {
         let why = StopReason::BodiesMissing;
         return Ok(RunResult {
             summary: Summary::failed(label.scene, label.law, notes, why),
@@ -148,7 +150,6 @@ pub fn run_built(
             }),
         });
     };
-    run.plugins = Plugins::of_scene(&run.w, ls.scene.output.foot_loads);
     let reason = loop {
         if let ControlFlow::Break(reason) =
             run.advance_with(opts.recorder.as_deref_mut(), opts.progress.as_deref_mut())
@@ -208,8 +209,6 @@ pub struct Run {
     plugin_stop: Option<StopReason>,
     /// Hop after hop (`[traverse]`).
     pub traverse: Option<Traverse>,
-    /// Settle before firing (`hopper.settle_before_fire`).
-    pub hold: Option<hold::Hold>,
     /// Footprints that persist between hops (`terrain.footprints`).
     pub footprints: Option<crater::Footprints>,
     /// The last step, when it left every body held at rest by the sand (the next may double).
@@ -224,11 +223,18 @@ impl Run {
 
     /// Open the books and the tracker at t = 0 and tell the recorder the bodies. `None` if the
     /// world lacks its bodies.
-    pub fn start(mut w: SimWorld, coupling: Coupling, opts: &mut RunOptions<'_>) -> Option<Run> {
-        let hold = match w.inputs.settle_before_fire_max_s {
-            Some(max_s) => hold::Hold::start(&mut w, max_s),
-            None => None,
-        };
+    pub fn start(w: SimWorld, coupling: Coupling, opts: &mut RunOptions<'_>) -> Option<Run> {
+        Run::start_with(w, coupling, opts, false)
+    }
+
+    /// [`Run::start`], with the loads on the foot when `foot_loads`.
+    fn start_with(
+        mut w: SimWorld,
+        coupling: Coupling,
+        opts: &mut RunOptions<'_>,
+        foot_loads: bool,
+    ) -> Option<Run> {
+        let plugins = Plugins::of_scene(&mut w, foot_loads);
         let n = w.bodies.len();
         let mut loads = vec![SandLoad::default(); n];
         // Depth at t = 0 for the first row.
@@ -282,7 +288,6 @@ impl Run {
             [opts.frame_dt_contact_s, opts.frame_dt_flight_s],
             n,
         );
-        let plugins = Plugins::of_scene(&w, false);
         Some(Run {
             w,
             coupling,
@@ -297,7 +302,6 @@ impl Run {
             plugin_stop: None,
             footprints,
             traverse,
-            hold,
             held_dt_s: None,
         })
     }
@@ -412,7 +416,7 @@ impl Run {
             .traverse
             .as_ref()
             .is_some_and(|t| matches!(t.phase, Phase::Rearm(_)));
-        let holding = self.hold.as_ref().is_some_and(|h| h.holding());
+        let holding = self.plugins.holds();
         if !rearming
             && !holding
             && let Some(ev) = self.lock.decide(&mut self.w, self.clock.t_s, dt)
@@ -426,11 +430,12 @@ impl Run {
         let settle = self.w.inputs.stop.settle_speed_m_per_s;
         let (t, step) = (self.clock.t_s, self.clock.step);
         if holding {
-            if let Some(h) = self.hold.as_mut()
-                && h.observe(&mut self.w, t, settle)
-            {
-                let depth = Some(h.depth_m);
-                let Some(tracker) = Tracker::start(&self.w, depth) else {
+            let clock = self.clock;
+            let released = (self.plugins.0.iter_mut())
+                .filter(|p| p.holds())
+                .find_map(|p| p.track_held(&mut self.w, clock));
+            if let Some(depth) = released {
+                let Some(tracker) = Tracker::start(&self.w, Some(depth)) else {
                     return ControlFlow::Break(StopReason::BodiesMissing);
                 };
                 self.tracker = tracker;
@@ -537,15 +542,6 @@ impl Run {
         );
         for p in &self.plugins.0 {
             p.summarize(&mut summary);
-        }
-        if let Some(h) = &self.hold
-            && let Some(released_s) = h.released_s
-        {
-            summary.settle_hold = Some(summary::SettleHold {
-                released_s,
-                at_rest: h.at_rest,
-                depth_m: h.depth_m,
-            });
         }
         if let Some(tr) = &self.traverse {
             let d = tr.travelled_m(&self.w);

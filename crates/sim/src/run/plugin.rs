@@ -16,14 +16,17 @@
 //! | [`Plugin::actuate`] | 4b, the actuators | add forces and torques for the step |
 //! | [`Plugin::after_rapier`] | 6, after rapier and the sand's read | read the loads of the step |
 //! | [`Plugin::book`] | 7, book the flows | book its work |
+//! | [`Plugin::holds`] | 8, decide the lock; 10, track | hold the lock watch, the tracker and a traverse back |
+//! | [`Plugin::track_held`] | 10, track, while it holds | release: the tracker and the lock watch restart |
 //! | [`Plugin::track`] | 10, track | observe; stop the run |
 //! | [`Plugin::summarize`], [`Plugin::finish`] | the summary, the result | add to them |
 
 use super::books::Books;
 use super::clock::{Clock, RunResult};
 use super::drive::Drive;
+use super::hold::Hold;
 use super::step_size::StepChoice;
-use super::summary::{StopReason, Summary};
+use super::summary::{SettleHold, StopReason, Summary};
 use crate::coupling::SandLoad;
 use crate::foot_loads::FootLoads;
 use crate::world::SimWorld;
@@ -48,6 +51,16 @@ pub trait Plugin: std::fmt::Debug + std::any::Any {
     fn after_rapier(&mut self, _w: &SimWorld, _loads: &[SandLoad], _clock: Clock, _dt_s: f64) {}
     /// Stage 7: book the work it did in the step.
     fn book(&mut self, _w: &SimWorld, _books: &mut Books, _dt_s: f64) {}
+    /// Stages 8 and 10: whether it holds the run back (then no lock watch at 8, and the
+    /// tracker and a traverse wait at 10).
+    fn holds(&self) -> bool {
+        false
+    }
+    /// Stage 10 while it holds the run back: `Some(depth)` releases it, and the tracker and the
+    /// lock watch restart from the state now (the stepper `depth` deep).
+    fn track_held(&mut self, _w: &mut SimWorld, _clock: Clock) -> Option<f64> {
+        None
+    }
     /// Stage 10: observe the step's end; `Break` stops the run there.
     fn track(
         &mut self,
@@ -69,9 +82,17 @@ pub struct Plugins(pub Vec<Box<dyn Plugin>>);
 
 impl Plugins {
     /// The plug-ins a scene asks for (one line each).
-    pub fn of_scene(w: &SimWorld, foot_loads: bool) -> Plugins {
+    /// Called once, before the run's books and tracker open (a hold changes the spring).
+    pub fn of_scene(w: &mut SimWorld, foot_loads: bool) -> Plugins {
         let mut p = Plugins::default();
         p.0.push(Box::new(Drive::new(w.bodies.len())));
+        if let Some(h) = w
+            .inputs
+            .settle_before_fire_max_s
+            .and_then(|s| Hold::start(w, s))
+        {
+            p.0.push(Box::new(h));
+        }
         if foot_loads && let Some(f) = FootLoads::new(w) {
             p.0.push(Box::new(f));
         }
@@ -80,6 +101,10 @@ impl Plugins {
 
     pub fn drives(&self) -> bool {
         self.0.iter().any(|p| p.drives())
+    }
+
+    pub fn holds(&self) -> bool {
+        self.0.iter().any(|p| p.holds())
     }
 
     /// The first registered plug-in of type `T` (the drive, for the run's commands).
@@ -114,6 +139,30 @@ impl Plugin for Drive {
         if self.is_active() {
             let work = self.work_j(w, dt_s);
             books.book_drive_work(w, work);
+        }
+    }
+}
+
+/// Settle before firing (`hopper.settle_before_fire`) as a plug-in: it holds the run back
+/// until the release.
+impl Plugin for Hold {
+    fn name(&self) -> &'static str {
+        "settle before fire"
+    }
+    fn holds(&self) -> bool {
+        self.holding()
+    }
+    fn track_held(&mut self, w: &mut SimWorld, clock: Clock) -> Option<f64> {
+        let settle = w.inputs.stop.settle_speed_m_per_s;
+        self.observe(w, clock.t_s, settle).then_some(self.depth_m)
+    }
+    fn summarize(&self, summary: &mut Summary) {
+        if let Some(released_s) = self.released_s {
+            summary.settle_hold = Some(SettleHold {
+                released_s,
+                at_rest: self.at_rest,
+                depth_m: self.depth_m,
+            });
         }
     }
 }
