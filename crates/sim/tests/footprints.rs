@@ -17,6 +17,7 @@ mod common;
 use common::{go, shipped_path};
 use sandhopper_scene::scene::{self, LoadedScene};
 use sandhopper_sim::coupling::lowest_z;
+use sandhopper_sim::run::crater::Footprints;
 use sandhopper_sim::run::{Run, RunOptions, RunResult, StopReason, coupling_of, run};
 use sandhopper_sim::world;
 use std::ops::ControlFlow;
@@ -151,7 +152,7 @@ fn a_vertical_hop_digs_its_crater_and_the_next_starts_in_it() {
         if let ControlFlow::Break(why) = r.advance(None) {
             break why;
         }
-        let fp = r.footprints.as_ref().unwrap();
+        let fp = r.plugin::<Footprints>().unwrap();
         if fp.dug == checked {
             continue;
         }

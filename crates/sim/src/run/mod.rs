@@ -25,15 +25,15 @@
 //! the sand at 4 (`before_sand`), after the drive at 4b (`actuate`; a plug-in that `drives`
 //! turns off the flight-lag correction at 5), after the read at 6 (`after_rapier`), after the
 //! world's flows at 7 (`book`), after the tracker at 10 (`track`), and in the summary and the
-//! result (`summarize`, `finish`). The drive ([`drive`], first), the hold ([`hold`]) and the
-//! loads on the foot (`output.foot_loads`) are three.
+//! result (`summarize`, `finish`). The drive ([`drive`], first), the hold ([`hold`]), the
+//! footprints ([`crater`]) and the loads on the foot (`output.foot_loads`) are four.
 //!
 //! With `[traverse]` ([`traverse`]) the hop cycle runs beside them: the rest step at 1 while
 //! the hopper is at rest, its own end at 3, the attitude torque and the re-arm drive's target
 //! after 4, their work booked at 7, no lock watch while re-arming at 8, the cycle after 10.
-//! With `terrain.footprints` ([`crater`]) the bodies in the sand are pressed onto the carried
-//! grid after 10, and when the cycle has recorded a hop its crater is dug there (the world's
-//! terrain replaced before the next step).
+//! With `terrain.footprints` ([`crater`], a plug-in: `track_hops`, after the cycle at 10) the
+//! bodies in the sand are pressed onto the carried grid, and when the cycle has recorded a hop
+//! its crater is dug there (the world's terrain replaced before the next step).
 //!
 //! With `hopper.settle_before_fire` ([`hold`], a plug-in) the spring is held at its
 //! precompression until the hopper rests in the sand: while a plug-in `holds`, the lock watch
@@ -209,8 +209,6 @@ pub struct Run {
     plugin_stop: Option<StopReason>,
     /// Hop after hop (`[traverse]`).
     pub traverse: Option<Traverse>,
-    /// Footprints that persist between hops (`terrain.footprints`).
-    pub footprints: Option<crater::Footprints>,
     /// The last step, when it left every body held at rest by the sand (the next may double).
     held_dt_s: Option<f64>,
 }
@@ -282,7 +280,6 @@ impl Run {
                 (None, _) => {}
             }
         }
-        let footprints = crater::Footprints::start(&w);
         let sampler = Sampler::new(
             opts.record_history,
             [opts.frame_dt_contact_s, opts.frame_dt_flight_s],
@@ -300,7 +297,6 @@ impl Run {
             lock,
             plugins,
             plugin_stop: None,
-            footprints,
             traverse,
             held_dt_s: None,
         })
@@ -456,16 +452,12 @@ impl Run {
             if self.tracker.left_terrain {
                 tr.left_terrain(&self.books);
             }
-            if let Some(fp) = self.footprints.as_mut()
-                && let Err(e) = fp.after_step(
-                    &mut self.w,
-                    &self.loads,
-                    &mut tr.hops,
-                    t,
-                    recorder.as_deref_mut(),
-                )
-            {
-                self.error = Some(e);
+            for p in &mut self.plugins.0 {
+                let (w, loads, clock) = (&mut self.w, &self.loads, self.clock);
+                if let Err(e) = p.track_hops(w, loads, &mut tr.hops, clock, recorder.as_deref_mut())
+                {
+                    self.error = Some(e);
+                }
             }
             if let Some(phase) = entered {
                 if matches!(phase, Phase::Hop) {
@@ -580,6 +572,11 @@ impl Run {
             p.finish(&mut result);
         }
         result
+    }
+
+    /// The first registered plug-in of type `T` (the footprints, the hold, ...).
+    pub fn plugin<T: Plugin>(&self) -> Option<&T> {
+        self.plugins.get::<T>()
     }
 
     /// Register a plug-in ([`plugin`]): called at its stages from the next pass on, after the

@@ -18,17 +18,21 @@
 //! | [`Plugin::book`] | 7, book the flows | book its work |
 //! | [`Plugin::holds`] | 8, decide the lock; 10, track | hold the lock watch, the tracker and a traverse back |
 //! | [`Plugin::track_held`] | 10, track, while it holds | release: the tracker and the lock watch restart |
+//! | [`Plugin::track_hops`] | 10, track, after a traverse's cycle | amend the last hop; change the terrain; stop as numerical |
 //! | [`Plugin::track`] | 10, track | observe; stop the run |
 //! | [`Plugin::summarize`], [`Plugin::finish`] | the summary, the result | add to them |
 
 use super::books::Books;
 use super::clock::{Clock, RunResult};
+use super::crater::Footprints;
 use super::drive::Drive;
 use super::hold::Hold;
 use super::step_size::StepChoice;
 use super::summary::{SettleHold, StopReason, Summary};
+use crate::SimError;
 use crate::coupling::SandLoad;
 use crate::foot_loads::FootLoads;
+use crate::recorder::{HopRecord, Recorder};
 use crate::world::SimWorld;
 use std::ops::ControlFlow;
 
@@ -61,6 +65,18 @@ pub trait Plugin: std::fmt::Debug + std::any::Any {
     fn track_held(&mut self, _w: &mut SimWorld, _clock: Clock) -> Option<f64> {
         None
     }
+    /// Stage 10, after a traverse's cycle: the hops it recorded so far (the last one may be
+    /// amended) and the recorder. An error (a bug) ends the run as numerical.
+    fn track_hops(
+        &mut self,
+        _w: &mut SimWorld,
+        _loads: &[SandLoad],
+        _hops: &mut [HopRecord],
+        _clock: Clock,
+        _recorder: Option<&mut (dyn Recorder + '_)>,
+    ) -> Result<(), SimError> {
+        Ok(())
+    }
     /// Stage 10: observe the step's end; `Break` stops the run there.
     fn track(
         &mut self,
@@ -92,6 +108,9 @@ impl Plugins {
             .and_then(|s| Hold::start(w, s))
         {
             p.0.push(Box::new(h));
+        }
+        if let Some(f) = Footprints::start(w) {
+            p.0.push(Box::new(f));
         }
         if foot_loads && let Some(f) = FootLoads::new(w) {
             p.0.push(Box::new(f));
@@ -164,6 +183,24 @@ impl Plugin for Hold {
                 depth_m: self.depth_m,
             });
         }
+    }
+}
+
+/// Footprints that persist between hops (`terrain.footprints`) as a plug-in: the bodies pressed
+/// onto the carried grid after each step of a traverse, a recorded hop's crater dug.
+impl Plugin for Footprints {
+    fn name(&self) -> &'static str {
+        "footprints"
+    }
+    fn track_hops(
+        &mut self,
+        w: &mut SimWorld,
+        loads: &[SandLoad],
+        hops: &mut [HopRecord],
+        clock: Clock,
+        recorder: Option<&mut (dyn Recorder + '_)>,
+    ) -> Result<(), SimError> {
+        self.after_step(w, loads, hops, clock.t_s, recorder)
     }
 }
 
