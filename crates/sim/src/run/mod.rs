@@ -13,7 +13,7 @@
 //! | 5 | step rapier | [`sand::step_rapier`] (a flight step: [`sand::correct_flight_lag`]) | everything | poses, velocities, `t += dt` |
 //! | 6 | read the sand | [`sand`] | motor impulses | loads of the step |
 //! | 7 | book the flows | [`books`] | loads, spring, drive | sand work, damper, drive work |
-//! | 8 | decide the lock | [`lock`] | spring | the inelastic exchange, lock joint, lock loss, release time |
+//! | 8 | decide the lock | [`lock`] (a plug-in, `decide_lock`) | spring | the inelastic exchange, lock joint, lock loss, release time |
 //! | 9 | book the state | [`books`] | state | kinetic, potential, spring, residual |
 //! | 10 | track | [`track`] | state, loads | rise, apex, landing, settling, drag |
 //! | 11 | guard | [`stop::guard`] | state, books | an error for the next check |
@@ -25,8 +25,9 @@
 //! the sand at 4 (`before_sand`), after the drive at 4b (`actuate`; a plug-in that `drives`
 //! turns off the flight-lag correction at 5), after the read at 6 (`after_rapier`), after the
 //! world's flows at 7 (`book`), after the tracker at 10 (`track`), and in the summary and the
-//! result (`summarize`, `finish`). The drive ([`drive`], first), the hold ([`hold`]), the
-//! footprints ([`crater`]) and the loads on the foot (`output.foot_loads`) are four.
+//! result (`summarize`, `finish`). The drive ([`drive`], first), the hold ([`hold`]), the lock
+//! watch ([`lock`]: `decide_lock` at 8, `restart` when the run starts over at 10), the
+//! footprints ([`crater`]) and the loads on the foot (`output.foot_loads`) are five.
 //!
 //! With `[traverse]` ([`traverse`]) the hop cycle runs beside them: the rest step at 1 while
 //! the hopper is at rest, its own end at 3, the attitude torque and the re-arm drive's target
@@ -200,8 +201,6 @@ pub struct Run {
     pub loads: Vec<SandLoad>,
     /// The guard's verdict on the last step (stops the run at the next check).
     error: Option<SimError>,
-    /// Watches the spring for its lock.
-    lock: lock::LockWatch,
     /// The plug-ins, called in order at their stages ([`plugin`]; the loads on the foot,
     /// `output.foot_loads`, are one).
     plugins: Plugins,
@@ -246,7 +245,6 @@ impl Run {
         }
         let tracker = Tracker::start(&w, depth0)?;
         let books = Books::open(&w);
-        let lock = lock::LockWatch::new(&w);
         let traverse = match w.inputs.traverse {
             Some(_) => Some(Traverse::start(&w, &books)?),
             None => None,
@@ -294,7 +292,6 @@ impl Run {
             tracker,
             loads,
             error: None,
-            lock,
             plugins,
             plugin_stop: None,
             traverse,
@@ -413,12 +410,13 @@ impl Run {
             .as_ref()
             .is_some_and(|t| matches!(t.phase, Phase::Rearm(_)));
         let holding = self.plugins.holds();
-        if !rearming
-            && !holding
-            && let Some(ev) = self.lock.decide(&mut self.w, self.clock.t_s, dt)
-        {
-            self.books.book_lock_loss(ev.loss_j);
-            self.tracker.release_time_s.get_or_insert(ev.t_s);
+        if !rearming && !holding {
+            for p in &mut self.plugins.0 {
+                if let Some(ev) = p.decide_lock(&mut self.w, self.clock, dt) {
+                    self.books.book_lock_loss(ev.loss_j);
+                    self.tracker.release_time_s.get_or_insert(ev.t_s);
+                }
+            }
         }
         // 9. Book the state.
         self.books.book_state(&self.w);
@@ -435,7 +433,9 @@ impl Run {
                     return ControlFlow::Break(StopReason::BodiesMissing);
                 };
                 self.tracker = tracker;
-                self.lock = lock::LockWatch::new(&self.w);
+                for p in &mut self.plugins.0 {
+                    p.restart(&self.w);
+                }
             }
         } else if self
             .tracker
@@ -461,7 +461,9 @@ impl Run {
             }
             if let Some(phase) = entered {
                 if matches!(phase, Phase::Hop) {
-                    self.lock = lock::LockWatch::new(&self.w);
+                    for p in &mut self.plugins.0 {
+                        p.restart(&self.w);
+                    }
                 }
                 let recorded = matches!(phase, Phase::Rearm(_))
                     .then(|| tr.hops.last())

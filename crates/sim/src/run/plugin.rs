@@ -16,6 +16,8 @@
 //! | [`Plugin::actuate`] | 4b, the actuators | add forces and torques for the step |
 //! | [`Plugin::after_rapier`] | 6, after rapier and the sand's read | read the loads of the step |
 //! | [`Plugin::book`] | 7, book the flows | book its work |
+//! | [`Plugin::decide_lock`] | 8, decide the lock | lock the spring (its loss booked) |
+//! | [`Plugin::restart`] | 10, track, when the run starts over | restart its watch |
 //! | [`Plugin::holds`] | 8, decide the lock; 10, track | hold the lock watch, the tracker and a traverse back |
 //! | [`Plugin::track_held`] | 10, track, while it holds | release: the tracker and the lock watch restart |
 //! | [`Plugin::track_hops`] | 10, track, after a traverse's cycle | amend the last hop; change the terrain; stop as numerical |
@@ -27,6 +29,7 @@ use super::clock::{Clock, RunResult};
 use super::crater::Footprints;
 use super::drive::Drive;
 use super::hold::Hold;
+use super::lock::{LockEvent, LockWatch};
 use super::step_size::StepChoice;
 use super::summary::{SettleHold, StopReason, Summary};
 use crate::SimError;
@@ -55,6 +58,13 @@ pub trait Plugin: std::fmt::Debug + std::any::Any {
     fn after_rapier(&mut self, _w: &SimWorld, _loads: &[SandLoad], _clock: Clock, _dt_s: f64) {}
     /// Stage 7: book the work it did in the step.
     fn book(&mut self, _w: &SimWorld, _books: &mut Books, _dt_s: f64) {}
+    /// Stage 8: decide the lock after the step (not while a re-arm or a hold runs); an event's
+    /// loss is booked and its time is the release time.
+    fn decide_lock(&mut self, _w: &mut SimWorld, _clock: Clock, _dt_s: f64) -> Option<LockEvent> {
+        None
+    }
+    /// Stage 10: the run starts over from the state now (a hold's release, a traverse's hop).
+    fn restart(&mut self, _w: &SimWorld) {}
     /// Stages 8 and 10: whether it holds the run back (then no lock watch at 8, and the
     /// tracker and a traverse wait at 10).
     fn holds(&self) -> bool {
@@ -109,6 +119,7 @@ impl Plugins {
         {
             p.0.push(Box::new(h));
         }
+        p.0.push(Box::new(LockWatch::new(w)));
         if let Some(f) = Footprints::start(w) {
             p.0.push(Box::new(f));
         }
@@ -183,6 +194,19 @@ impl Plugin for Hold {
                 depth_m: self.depth_m,
             });
         }
+    }
+}
+
+/// The lock watch as a plug-in: it decides the lock at 8 and starts over with the run.
+impl Plugin for LockWatch {
+    fn name(&self) -> &'static str {
+        "lock watch"
+    }
+    fn decide_lock(&mut self, w: &mut SimWorld, clock: Clock, dt_s: f64) -> Option<LockEvent> {
+        self.decide(w, clock.t_s, dt_s)
+    }
+    fn restart(&mut self, w: &SimWorld) {
+        *self = LockWatch::new(w);
     }
 }
 
