@@ -9,11 +9,11 @@
 //! | 2 | sample | [`sample`] | state at `t`, last loads, books | history row, recorder snapshot |
 //! | 3 | check stop and guard | [`stop`] | tracker, last guard verdict | stop reason |
 //! | 4 | apply the sand | [`sand`] | poses, velocities | user forces, sand-joint caps |
-//! | 4b | apply the drive | [`drive`] | the controller's wrenches | user forces (a plain run: none) |
+//! | 4b | apply the drive | [`drive`] (a plug-in) | the controller's wrenches | user forces (a plain run: none) |
 //! | 5 | step rapier | [`sand::step_rapier`] (a flight step: [`sand::correct_flight_lag`]) | everything | poses, velocities, `t += dt` |
 //! | 6 | read the sand | [`sand`] | motor impulses | loads of the step |
 //! | 7 | book the flows | [`books`] | loads, spring, drive | sand work, damper, drive work |
-//! | 8 | decide the lock | [`lock`] | spring | the inelastic exchange, lock joint, lock loss, release time |
+//! | 8 | decide the lock | [`lock`] (a plug-in, `decide_lock`) | spring | the inelastic exchange, lock joint, lock loss, release time |
 //! | 9 | book the state | [`books`] | state | kinetic, potential, spring, residual |
 //! | 10 | track | [`track`] | state, loads | rise, apex, landing, settling, drag |
 //! | 11 | guard | [`stop::guard`] | state, books | an error for the next check |
@@ -25,18 +25,21 @@
 //! the sand at 4 (`before_sand`), after the drive at 4b (`actuate`; a plug-in that `drives`
 //! turns off the flight-lag correction at 5), after the read at 6 (`after_rapier`), after the
 //! world's flows at 7 (`book`), after the tracker at 10 (`track`), and in the summary and the
-//! result (`summarize`, `finish`). The loads on the foot (`output.foot_loads`) are one.
+//! result (`summarize`, `finish`). The drive ([`drive`], first), the hold ([`hold`]), the lock
+//! watch ([`lock`]: `decide_lock` at 8, `restart` when the run starts over at 10), the
+//! footprints ([`crater`]) and the loads on the foot (`output.foot_loads`) are five.
 //!
 //! With `[traverse]` ([`traverse`]) the hop cycle runs beside them: the rest step at 1 while
 //! the hopper is at rest, its own end at 3, the attitude torque and the re-arm drive's target
 //! after 4, their work booked at 7, no lock watch while re-arming at 8, the cycle after 10.
-//! With `terrain.footprints` ([`crater`]) the bodies in the sand are pressed onto the carried
-//! grid after 10, and when the cycle has recorded a hop its crater is dug there (the world's
-//! terrain replaced before the next step).
+//! With `terrain.footprints` ([`crater`], a plug-in: `track_hops`, after the cycle at 10) the
+//! bodies in the sand are pressed onto the carried grid, and when the cycle has recorded a hop
+//! its crater is dug there (the world's terrain replaced before the next step).
 //!
-//! With `hopper.settle_before_fire` ([`hold`]) the spring is held at its precompression until
-//! the hopper rests in the sand: the lock watch (8) and the tracker (10) wait for the release,
-//! then restart from the settled state.
+//! With `hopper.settle_before_fire` ([`hold`], a plug-in) the spring is held at its
+//! precompression until the hopper rests in the sand: while a plug-in `holds`, the lock watch
+//! (8) and the tracker (10) wait, and its `track_held` at 10 says the release, from which they
+//! restart on the settled state.
 //!
 //! The scene is resolved once ([`crate::inputs::PhysicsInputs`], held by the world): stages
 //! read SI values and radians, never the scene's degrees. [`summary`] turns the final state into
@@ -133,7 +136,8 @@ pub fn run_built(
         law: coupling.law_name(),
         notes,
     };
-    let Some(mut run) = Run::start(w, coupling, &mut opts) else {
+    let foot_loads = ls.scene.output.foot_loads;
+    let Some(mut run) = Run::start_with(w, coupling, &mut opts, foot_loads) else {
         let why = StopReason::BodiesMissing;
         return Ok(RunResult {
             summary: Summary::failed(label.scene, label.law, notes, why),
@@ -147,7 +151,6 @@ pub fn run_built(
             }),
         });
     };
-    run.plugins = Plugins::of_scene(&run.w, ls.scene.output.foot_loads);
     let reason = loop {
         if let ControlFlow::Break(reason) =
             run.advance_with(opts.recorder.as_deref_mut(), opts.progress.as_deref_mut())
@@ -198,21 +201,13 @@ pub struct Run {
     pub loads: Vec<SandLoad>,
     /// The guard's verdict on the last step (stops the run at the next check).
     error: Option<SimError>,
-    /// Watches the spring for its lock.
-    lock: lock::LockWatch,
     /// The plug-ins, called in order at their stages ([`plugin`]; the loads on the foot,
     /// `output.foot_loads`, are one).
     plugins: Plugins,
     /// A plug-in's verdict at the last track (stops the run at the next check).
     plugin_stop: Option<StopReason>,
-    /// A controller's wrenches (none in a plain run).
-    drive: drive::Drive,
     /// Hop after hop (`[traverse]`).
     pub traverse: Option<Traverse>,
-    /// Settle before firing (`hopper.settle_before_fire`).
-    pub hold: Option<hold::Hold>,
-    /// Footprints that persist between hops (`terrain.footprints`).
-    pub footprints: Option<crater::Footprints>,
     /// The last step, when it left every body held at rest by the sand (the next may double).
     held_dt_s: Option<f64>,
 }
@@ -225,11 +220,18 @@ impl Run {
 
     /// Open the books and the tracker at t = 0 and tell the recorder the bodies. `None` if the
     /// world lacks its bodies.
-    pub fn start(mut w: SimWorld, coupling: Coupling, opts: &mut RunOptions<'_>) -> Option<Run> {
-        let hold = match w.inputs.settle_before_fire_max_s {
-            Some(max_s) => hold::Hold::start(&mut w, max_s),
-            None => None,
-        };
+    pub fn start(w: SimWorld, coupling: Coupling, opts: &mut RunOptions<'_>) -> Option<Run> {
+        Run::start_with(w, coupling, opts, false)
+    }
+
+    /// [`Run::start`], with the loads on the foot when `foot_loads`.
+    fn start_with(
+        mut w: SimWorld,
+        coupling: Coupling,
+        opts: &mut RunOptions<'_>,
+        foot_loads: bool,
+    ) -> Option<Run> {
+        let plugins = Plugins::of_scene(&mut w, foot_loads);
         let n = w.bodies.len();
         let mut loads = vec![SandLoad::default(); n];
         // Depth at t = 0 for the first row.
@@ -243,7 +245,6 @@ impl Run {
         }
         let tracker = Tracker::start(&w, depth0)?;
         let books = Books::open(&w);
-        let lock = lock::LockWatch::new(&w);
         let traverse = match w.inputs.traverse {
             Some(_) => Some(Traverse::start(&w, &books)?),
             None => None,
@@ -277,7 +278,6 @@ impl Run {
                 (None, _) => {}
             }
         }
-        let footprints = crater::Footprints::start(&w);
         let sampler = Sampler::new(
             opts.record_history,
             [opts.frame_dt_contact_s, opts.frame_dt_flight_s],
@@ -292,13 +292,9 @@ impl Run {
             tracker,
             loads,
             error: None,
-            lock,
-            plugins: Plugins::default(),
+            plugins,
             plugin_stop: None,
-            drive: drive::Drive::new(n),
-            footprints,
             traverse,
-            hold,
             held_dt_s: None,
         })
     }
@@ -380,19 +376,14 @@ impl Run {
             dt,
             drawn.then_some(&mut self.sampler.facet_loads),
         );
-        // 4b. Apply the drive and the traverse's actuators.
-        let driven = self.drive.is_active();
-        if driven {
-            self.drive.apply(&mut self.w);
+        // 4b. Apply the actuators (the drive's wrenches, then the traverse's).
+        let forced = self.plugins.drives();
+        for p in &mut self.plugins.0 {
+            p.actuate(&mut self.w, self.clock, dt);
         }
         if let Some(tr) = &mut self.traverse {
             tr.before_step(&mut self.w, &self.loads, self.clock.t_s, dt);
         }
-        let plugged = self.plugins.drives();
-        for p in &mut self.plugins.0 {
-            p.actuate(&mut self.w, self.clock, dt);
-        }
-        let forced = driven || plugged;
         sand::step_rapier(&mut self.w, dt);
         if !choice.near && !forced {
             sand::correct_flight_lag(&mut self.w, dt);
@@ -407,28 +398,25 @@ impl Run {
         }
         // 7. Book the flows.
         self.books.book_flows(&self.w, &self.loads);
-        if driven {
-            let work = self.drive.work_j(&self.w, dt);
-            self.books.book_drive_work(&self.w, work);
+        for p in &mut self.plugins.0 {
+            p.book(&self.w, &mut self.books, dt);
         }
         if let Some(tr) = &self.traverse {
             tr.book(&self.w, &mut self.books, dt);
-        }
-        for p in &mut self.plugins.0 {
-            p.book(&self.w, &mut self.books, dt);
         }
         // 8. Decide the lock (not while a re-arm compresses the spring).
         let rearming = self
             .traverse
             .as_ref()
             .is_some_and(|t| matches!(t.phase, Phase::Rearm(_)));
-        let holding = self.hold.as_ref().is_some_and(|h| h.holding());
-        if !rearming
-            && !holding
-            && let Some(ev) = self.lock.decide(&mut self.w, self.clock.t_s, dt)
-        {
-            self.books.book_lock_loss(ev.loss_j);
-            self.tracker.release_time_s.get_or_insert(ev.t_s);
+        let holding = self.plugins.holds();
+        if !rearming && !holding {
+            for p in &mut self.plugins.0 {
+                if let Some(ev) = p.decide_lock(&mut self.w, self.clock, dt) {
+                    self.books.book_lock_loss(ev.loss_j);
+                    self.tracker.release_time_s.get_or_insert(ev.t_s);
+                }
+            }
         }
         // 9. Book the state.
         self.books.book_state(&self.w);
@@ -436,15 +424,18 @@ impl Run {
         let settle = self.w.inputs.stop.settle_speed_m_per_s;
         let (t, step) = (self.clock.t_s, self.clock.step);
         if holding {
-            if let Some(h) = self.hold.as_mut()
-                && h.observe(&mut self.w, t, settle)
-            {
-                let depth = Some(h.depth_m);
-                let Some(tracker) = Tracker::start(&self.w, depth) else {
+            let clock = self.clock;
+            let released = (self.plugins.0.iter_mut())
+                .filter(|p| p.holds())
+                .find_map(|p| p.track_held(&mut self.w, clock));
+            if let Some(depth) = released {
+                let Some(tracker) = Tracker::start(&self.w, Some(depth)) else {
                     return ControlFlow::Break(StopReason::BodiesMissing);
                 };
                 self.tracker = tracker;
-                self.lock = lock::LockWatch::new(&self.w);
+                for p in &mut self.plugins.0 {
+                    p.restart(&self.w);
+                }
             }
         } else if self
             .tracker
@@ -461,20 +452,18 @@ impl Run {
             if self.tracker.left_terrain {
                 tr.left_terrain(&self.books);
             }
-            if let Some(fp) = self.footprints.as_mut()
-                && let Err(e) = fp.after_step(
-                    &mut self.w,
-                    &self.loads,
-                    &mut tr.hops,
-                    t,
-                    recorder.as_deref_mut(),
-                )
-            {
-                self.error = Some(e);
+            for p in &mut self.plugins.0 {
+                let (w, loads, clock) = (&mut self.w, &self.loads, self.clock);
+                if let Err(e) = p.track_hops(w, loads, &mut tr.hops, clock, recorder.as_deref_mut())
+                {
+                    self.error = Some(e);
+                }
             }
             if let Some(phase) = entered {
                 if matches!(phase, Phase::Hop) {
-                    self.lock = lock::LockWatch::new(&self.w);
+                    for p in &mut self.plugins.0 {
+                        p.restart(&self.w);
+                    }
                 }
                 let recorded = matches!(phase, Phase::Rearm(_))
                     .then(|| tr.hops.last())
@@ -507,12 +496,18 @@ impl Run {
         torque_n_m: [f64; 3],
     ) -> Result<(), drive::DriveError> {
         self.held_dt_s = None;
-        self.drive.set_wrench(&self.w, k, force_n, torque_n_m)
+        let w = &self.w;
+        let drive = self.plugins.get_mut::<drive::Drive>();
+        drive
+            .ok_or(drive::DriveError::NoDrive)?
+            .set_wrench(w, k, force_n, torque_n_m)
     }
 
     /// The external force and torque held on body `k` (zeros when none).
     pub fn external_wrench(&self, k: usize) -> ([f64; 3], [f64; 3]) {
-        self.drive.wrench(k)
+        self.plugins
+            .get::<drive::Drive>()
+            .map_or_else(Default::default, |d| d.wrench(k))
     }
 
     /// Move the spring motor's target deflection to `x0_m` (rest length `L + x0_m`; `x < 0`
@@ -541,15 +536,6 @@ impl Run {
         );
         for p in &self.plugins.0 {
             p.summarize(&mut summary);
-        }
-        if let Some(h) = &self.hold
-            && let Some(released_s) = h.released_s
-        {
-            summary.settle_hold = Some(summary::SettleHold {
-                released_s,
-                at_rest: h.at_rest,
-                depth_m: h.depth_m,
-            });
         }
         if let Some(tr) = &self.traverse {
             let d = tr.travelled_m(&self.w);
@@ -588,6 +574,11 @@ impl Run {
             p.finish(&mut result);
         }
         result
+    }
+
+    /// The first registered plug-in of type `T` (the footprints, the hold, ...).
+    pub fn plugin<T: Plugin>(&self) -> Option<&T> {
+        self.plugins.get::<T>()
     }
 
     /// Register a plug-in ([`plugin`]): called at its stages from the next pass on, after the

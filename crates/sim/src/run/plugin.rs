@@ -16,20 +16,31 @@
 //! | [`Plugin::actuate`] | 4b, the actuators | add forces and torques for the step |
 //! | [`Plugin::after_rapier`] | 6, after rapier and the sand's read | read the loads of the step |
 //! | [`Plugin::book`] | 7, book the flows | book its work |
+//! | [`Plugin::decide_lock`] | 8, decide the lock | lock the spring (its loss booked) |
+//! | [`Plugin::restart`] | 10, track, when the run starts over | restart its watch |
+//! | [`Plugin::holds`] | 8, decide the lock; 10, track | hold the lock watch, the tracker and a traverse back |
+//! | [`Plugin::track_held`] | 10, track, while it holds | release: the tracker and the lock watch restart |
+//! | [`Plugin::track_hops`] | 10, track, after a traverse's cycle | amend the last hop; change the terrain; stop as numerical |
 //! | [`Plugin::track`] | 10, track | observe; stop the run |
 //! | [`Plugin::summarize`], [`Plugin::finish`] | the summary, the result | add to them |
 
 use super::books::Books;
 use super::clock::{Clock, RunResult};
+use super::crater::Footprints;
+use super::drive::Drive;
+use super::hold::Hold;
+use super::lock::{LockEvent, LockWatch};
 use super::step_size::StepChoice;
-use super::summary::{StopReason, Summary};
+use super::summary::{SettleHold, StopReason, Summary};
+use crate::SimError;
 use crate::coupling::SandLoad;
 use crate::foot_loads::FootLoads;
+use crate::recorder::{HopRecord, Recorder};
 use crate::world::SimWorld;
 use std::ops::ControlFlow;
 
 /// A mechanism, controller or tracker of a run (module docs).
-pub trait Plugin: std::fmt::Debug + Send + Sync {
+pub trait Plugin: std::fmt::Debug + std::any::Any + Send + Sync {
     /// Its name, for messages.
     fn name(&self) -> &'static str;
     /// Whether it applies forces in the coming step (then the step is not ballistic).
@@ -47,6 +58,35 @@ pub trait Plugin: std::fmt::Debug + Send + Sync {
     fn after_rapier(&mut self, _w: &SimWorld, _loads: &[SandLoad], _clock: Clock, _dt_s: f64) {}
     /// Stage 7: book the work it did in the step.
     fn book(&mut self, _w: &SimWorld, _books: &mut Books, _dt_s: f64) {}
+    /// Stage 8: decide the lock after the step (not while a re-arm or a hold runs); an event's
+    /// loss is booked and its time is the release time.
+    fn decide_lock(&mut self, _w: &mut SimWorld, _clock: Clock, _dt_s: f64) -> Option<LockEvent> {
+        None
+    }
+    /// Stage 10: the run starts over from the state now (a hold's release, a traverse's hop).
+    fn restart(&mut self, _w: &SimWorld) {}
+    /// Stages 8 and 10: whether it holds the run back (then no lock watch at 8, and the
+    /// tracker and a traverse wait at 10).
+    fn holds(&self) -> bool {
+        false
+    }
+    /// Stage 10 while it holds the run back: `Some(depth)` releases it, and the tracker and the
+    /// lock watch restart from the state now (the stepper `depth` deep).
+    fn track_held(&mut self, _w: &mut SimWorld, _clock: Clock) -> Option<f64> {
+        None
+    }
+    /// Stage 10, after a traverse's cycle: the hops it recorded so far (the last one may be
+    /// amended) and the recorder. An error (a bug) ends the run as numerical.
+    fn track_hops(
+        &mut self,
+        _w: &mut SimWorld,
+        _loads: &[SandLoad],
+        _hops: &mut [HopRecord],
+        _clock: Clock,
+        _recorder: Option<&mut (dyn Recorder + '_)>,
+    ) -> Result<(), SimError> {
+        Ok(())
+    }
     /// Stage 10: observe the step's end; `Break` stops the run there.
     fn track(
         &mut self,
@@ -68,8 +108,21 @@ pub struct Plugins(pub Vec<Box<dyn Plugin>>);
 
 impl Plugins {
     /// The plug-ins a scene asks for (one line each).
-    pub fn of_scene(w: &SimWorld, foot_loads: bool) -> Plugins {
+    /// Called once, before the run's books and tracker open (a hold changes the spring).
+    pub fn of_scene(w: &mut SimWorld, foot_loads: bool) -> Plugins {
         let mut p = Plugins::default();
+        p.0.push(Box::new(Drive::new(w.bodies.len())));
+        if let Some(h) = w
+            .inputs
+            .settle_before_fire_max_s
+            .and_then(|s| Hold::start(w, s))
+        {
+            p.0.push(Box::new(h));
+        }
+        p.0.push(Box::new(LockWatch::new(w)));
+        if let Some(f) = Footprints::start(w) {
+            p.0.push(Box::new(f));
+        }
         if foot_loads && let Some(f) = FootLoads::new(w) {
             p.0.push(Box::new(f));
         }
@@ -78,6 +131,100 @@ impl Plugins {
 
     pub fn drives(&self) -> bool {
         self.0.iter().any(|p| p.drives())
+    }
+
+    pub fn holds(&self) -> bool {
+        self.0.iter().any(|p| p.holds())
+    }
+
+    /// The first registered plug-in of type `T` (the drive, for the run's commands).
+    pub fn get<T: Plugin>(&self) -> Option<&T> {
+        self.0
+            .iter()
+            .find_map(|p| (p.as_ref() as &dyn std::any::Any).downcast_ref::<T>())
+    }
+
+    /// The first registered plug-in of type `T`, to change it.
+    pub fn get_mut<T: Plugin>(&mut self) -> Option<&mut T> {
+        self.0
+            .iter_mut()
+            .find_map(|p| (p.as_mut() as &mut dyn std::any::Any).downcast_mut::<T>())
+    }
+}
+
+/// The drive as a plug-in: its wrenches at 4b, their work at 7.
+impl Plugin for Drive {
+    fn name(&self) -> &'static str {
+        "drive"
+    }
+    fn drives(&self) -> bool {
+        self.is_active()
+    }
+    fn actuate(&mut self, w: &mut SimWorld, _clock: Clock, _dt_s: f64) {
+        if self.is_active() {
+            self.apply(w);
+        }
+    }
+    fn book(&mut self, w: &SimWorld, books: &mut Books, dt_s: f64) {
+        if self.is_active() {
+            let work = self.work_j(w, dt_s);
+            books.book_drive_work(w, work);
+        }
+    }
+}
+
+/// Settle before firing (`hopper.settle_before_fire`) as a plug-in: it holds the run back
+/// until the release.
+impl Plugin for Hold {
+    fn name(&self) -> &'static str {
+        "settle before fire"
+    }
+    fn holds(&self) -> bool {
+        self.holding()
+    }
+    fn track_held(&mut self, w: &mut SimWorld, clock: Clock) -> Option<f64> {
+        let settle = w.inputs.stop.settle_speed_m_per_s;
+        self.observe(w, clock.t_s, settle).then_some(self.depth_m)
+    }
+    fn summarize(&self, summary: &mut Summary) {
+        if let Some(released_s) = self.released_s {
+            summary.settle_hold = Some(SettleHold {
+                released_s,
+                at_rest: self.at_rest,
+                depth_m: self.depth_m,
+            });
+        }
+    }
+}
+
+/// The lock watch as a plug-in: it decides the lock at 8 and starts over with the run.
+impl Plugin for LockWatch {
+    fn name(&self) -> &'static str {
+        "lock watch"
+    }
+    fn decide_lock(&mut self, w: &mut SimWorld, clock: Clock, dt_s: f64) -> Option<LockEvent> {
+        self.decide(w, clock.t_s, dt_s)
+    }
+    fn restart(&mut self, w: &SimWorld) {
+        *self = LockWatch::new(w);
+    }
+}
+
+/// Footprints that persist between hops (`terrain.footprints`) as a plug-in: the bodies pressed
+/// onto the carried grid after each step of a traverse, a recorded hop's crater dug.
+impl Plugin for Footprints {
+    fn name(&self) -> &'static str {
+        "footprints"
+    }
+    fn track_hops(
+        &mut self,
+        w: &mut SimWorld,
+        loads: &[SandLoad],
+        hops: &mut [HopRecord],
+        clock: Clock,
+        recorder: Option<&mut (dyn Recorder + '_)>,
+    ) -> Result<(), SimError> {
+        self.after_step(w, loads, hops, clock.t_s, recorder)
     }
 }
 
