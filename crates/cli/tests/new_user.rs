@@ -229,9 +229,12 @@ fn rrd_paths_are_checked_before_the_run() {
 }
 
 /// The printed summary of a drag is its forces over the window: the mean drag of the buried
-/// plate is the closed form `0.185e6 zeta w d^2` = 0.185e6 * 2 * 0.08 * 0.05^2 = 74.0 N
-/// (physics.md section 1), no force across the motion under `rft`, and no hop lines (apex,
-/// energy books) that mean nothing for a drag.
+/// plate is the closed form of its leading face, `0.185e6 zeta w d^2` = 0.185e6 * 2 * 0.08 *
+/// 0.05^2 = 74.0 N (physics.md section 1), plus its bottom edge (b x w at depth d, edge-on and
+/// facing down, so loaded at `alpha_x(0, 0)` = C11 + C01 + CM11 = 0.136 of the generic set,
+/// docs/physics/edge-on.md): 1e6 zeta b w d * 0.136 = 2e6 * 0.001 * 0.08 * 0.05 * 0.136 =
+/// 1.088 N; no force across the motion under `rft`, and no hop lines (apex, energy books)
+/// that mean nothing for a drag.
 #[test]
 fn a_drag_prints_its_forces_not_a_hop() {
     let tmp = tempfile::tempdir().unwrap();
@@ -251,7 +254,8 @@ fn a_drag_prints_its_forces_not_a_hop() {
             .unwrap()
     };
     let drag = value("mean drag force");
-    assert!((drag - 74.0).abs() < 0.01 * 74.0, "{drag}\n{out}");
+    let expected = 0.185e6 * 2.0 * 0.08 * 0.05f64.powi(2) + 2e6 * 0.001 * 0.08 * 0.05 * 0.136;
+    assert!((drag - expected).abs() < 1e-3 * expected, "{drag}\n{out}");
     assert!(value("mean side force").abs() < 1e-9, "{out}");
     assert!(out.contains("averaged over              [0, 0.2"), "{out}");
     for absent in ["apex", "energy books", "max body rise"] {
