@@ -2,8 +2,8 @@
 //!
 //! * RFT's stress is proportional to `rho g` (3D-RFT's `xi_n = rho_c g f(mu)`, Agarwal et al.
 //!   2023; Slonaker et al. 2017): the drag on the shipped `lateral_drag` plate at `g'` is its
-//!   Earth value, `0.185e6 zeta w d^2` = 74 N, times `g' / 9.81`. Switched off
-//!   (`medium.scale_with_gravity = false`) it is 74 N at any gravity, and at 9.81 the switch
+//!   Earth value, `0.185e6 zeta w d^2` plus the bottom edge's share = 75.088 N, times `g' / 9.81`. Switched off
+//!   (`medium.scale_with_gravity = false`) it is 75.088 N at any gravity, and at 9.81 the switch
 //!   changes nothing.
 //! * The scaling law: with the geometry and the masses kept, the spring stiffness scaled as
 //!   `g` (`k L / (M g)` fixed), the damping as `sqrt(g)` (`c / (M sqrt(g / L))` fixed), the
@@ -31,9 +31,12 @@ fn sets(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
 }
 
-/// `0.185e6 zeta w d^2` for the shipped plate (w 0.08 m, d 0.05 m, zeta 2), N.
+/// `0.185e6 zeta w d^2` for the shipped plate's leading face (w 0.08 m, d 0.05 m, zeta 2),
+/// plus its bottom edge (b 0.001 m x w at depth d, edge-on and facing down, loaded at
+/// `alpha_x(0, 0)` = 0.136 of the generic set: `1e6 zeta b w d * 0.136`,
+/// docs/physics/edge-on.md), N.
 fn earth_drag_n() -> f64 {
-    0.185e6 * 2.0 * 0.08 * 0.05 * 0.05
+    0.185e6 * 2.0 * 0.08 * 0.05 * 0.05 + 1e6 * 2.0 * 0.001 * 0.08 * 0.05 * 0.136
 }
 
 fn drag_at(g: f64, extra: &[&str]) -> f64 {
@@ -44,19 +47,19 @@ fn drag_at(g: f64, extra: &[&str]) -> f64 {
         .expect("a drag run")
 }
 
-/// On the Moon the drag is 74 * 1.62 / 9.81 = 12.22 N (within 1 %).
+/// On the Moon the drag is 75.088 * 1.62 / 9.81 = 12.40 N (within 1 %).
 #[test]
 fn lunar_drag_scales_with_gravity() {
     let moon = drag_at(1.62, &[]);
     let want = earth_drag_n() * 1.62 / EARTH;
-    assert!((want - 12.22).abs() < 0.01, "{want}");
+    assert!((want - 12.40).abs() < 0.01, "{want}");
     assert!((moon - want).abs() < 0.01 * want, "{moon} vs {want}");
     // Twice the reference gravity of the medium halves the factor.
     let moon_ref = drag_at(1.62, &["medium.reference_gravity_m_per_s2=19.62"]);
     assert!((moon_ref - want / 2.0).abs() < 0.01 * want, "{moon_ref}");
 }
 
-/// Off, the drag is the unscaled 74 N at the Moon's gravity; at 9.81 the switch changes no bit.
+/// Off, the drag is the unscaled 75.088 N at the Moon's gravity; at 9.81 the switch changes no bit.
 #[test]
 fn switching_the_scaling_off() {
     let off = drag_at(1.62, &["medium.scale_with_gravity=false"]);

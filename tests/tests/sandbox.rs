@@ -133,7 +133,9 @@ fn tilted_hops_mirror() {
 fn lateral_drag_closed_form() {
     let s = run_scene("lateral_drag.toml", &[]);
     let (zeta, w, d) = (2.0, 0.08, 0.05);
-    let expected = 0.185e6 * zeta * w * d * d;
+    // The leading face, plus the bottom edge (b = 0.001 m, edge-on and facing down, loaded at
+    // alpha_x(0, 0) = 0.136: docs/physics/edge-on.md).
+    let expected = 0.185e6 * zeta * w * d * d + 1e6 * zeta * 0.001 * w * d * 0.136;
     let got = s.mean_drag_force_n.unwrap();
     eprintln!("drag {got} vs {expected}");
     assert!(rel(got, expected) < 0.02, "{got} vs {expected}");

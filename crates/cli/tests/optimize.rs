@@ -44,10 +44,12 @@ const REDUCED: &[&str] = &[
     "--json",
 ];
 
-/// The mean drag of a thin buried plate dragged sideways is `0.185e6 zeta w d^2`
-/// (physics.md section 1; `lateral_drag.toml`: w = 0.08 m, d = 0.05 m). Minimising the drag
+/// The mean drag of a thin buried plate dragged sideways is `0.185e6 zeta w d^2` on its
+/// leading face (physics.md section 1; `lateral_drag.toml`: w = 0.08 m, d = 0.05 m) plus
+/// `1e6 zeta b w d alpha_x(0, 0)` on its bottom edge (b = 0.001 m, edge-on and facing down,
+/// `alpha_x(0, 0)` = 0.136: docs/physics/edge-on.md), linear in zeta. Minimising the drag
 /// subject to `drag >= 50 N` over zeta puts the optimum on the constraint, at
-/// `zeta = 50 / (0.185e6 w d^2)`.
+/// `zeta = 50 / (0.185e6 w d^2 + 1e6 b w d 0.136)`.
 #[test]
 fn constrained_drag_optimum_is_the_closed_form() {
     let o = optimize(
@@ -67,7 +69,7 @@ fn constrained_drag_optimum_is_the_closed_form() {
     );
     let r = json(&o);
     let zeta = r["best"]["medium.zeta"].as_f64().unwrap();
-    let want = 50.0 / (0.185e6 * 0.08 * 0.05 * 0.05);
+    let want = 50.0 / (0.185e6 * 0.08 * 0.05 * 0.05 + 1e6 * 0.001 * 0.08 * 0.05 * 0.136);
     assert!((zeta - want).abs() < 1e-3 * want, "zeta {zeta} vs {want}");
     let drag = r["objective"].as_f64().unwrap();
     assert!((50.0..50.1).contains(&drag), "drag {drag}");

@@ -256,8 +256,12 @@ fn a_two_link_urdf_pendulum_swings_in_its_first_mode() {
 /// turned onto `y`): the mass properties agree to 1e-16 relative, not to the bit. The tip
 /// over an edge through the sand amplifies round-off: the cube's mass changed by 1e-15
 /// relative in `cube_hopper.toml` alone moves its final position by 1.1e-8 m (measured
-/// 2026-12-22). The runs agree within 1e-6 m of the cube's 0.1 m travel (1e-5 of it), its
-/// turn within 1e-5 rad, the wheel's angle and the drive's work within 1e-6 relative.
+/// 2026-12-22), and the edge-on rule of the sand laws (a face within 1e-12 of edge-on is
+/// loaded when it faces down: docs/physics/edge-on.md) is one more switch that round-off can
+/// flip as the cube rocks on its edge. The runs agree within 1e-5 m of the cube's 0.1 m
+/// travel (1e-4 of it; 1.3e-6 m measured), its
+/// turn within 1e-4 rad (`1 - |q . q'| < 1e-9`), the wheel's angle and the drive's work within
+/// 1e-5 relative.
 #[test]
 fn the_urdf_cube_hopper_is_the_cube_hopper() {
     use sandhopper_sim::assembly::{GeneralOptions, run_general};
@@ -272,7 +276,7 @@ fn the_urdf_cube_hopper_is_the_cube_hopper() {
     let (ca, cb) = (&a.summary.bodies["cube"], &b.summary.bodies["cube"]);
     for k in 0..3 {
         assert!(
-            (ca.position_m[k] - cb.position_m[k]).abs() < 1e-6,
+            (ca.position_m[k] - cb.position_m[k]).abs() < 1e-5,
             "{:?} vs {:?}",
             ca.position_m,
             cb.position_m
@@ -283,20 +287,20 @@ fn the_urdf_cube_hopper_is_the_cube_hopper() {
         .map(|k| ca.rotation_quat[k] * cb.rotation_quat[k])
         .sum();
     assert!(
-        1.0 - dot.abs() < 1e-12,
+        1.0 - dot.abs() < 1e-9,
         "{:?} vs {:?}",
         ca.rotation_quat,
         cb.rotation_quat
     );
     let (ja, jb) = (&a.summary.joints["axle"], &b.summary.joints["axle"]);
     assert!(
-        (ja.position - jb.position).abs() < 1e-6 * jb.position.abs().max(1.0),
+        (ja.position - jb.position).abs() < 1e-5 * jb.position.abs().max(1.0),
         "{} vs {}",
         ja.position,
         jb.position
     );
     let (ea, eb) = (a.summary.energy.drive_in_j, b.summary.energy.drive_in_j);
-    assert!(eb > 0.0 && (ea - eb).abs() < 1e-6 * eb, "{ea} vs {eb}");
+    assert!(eb > 0.0 && (ea - eb).abs() < 1e-5 * eb, "{ea} vs {eb}");
     // And it tips over as the original does: one side length along -x.
     assert!((ca.position_m[0] + 0.1).abs() < 0.02, "{:?}", ca.position_m);
 }
