@@ -82,6 +82,9 @@ fn one() -> f64 {
 #[derive(Debug, Clone)]
 pub struct UserCase {
     pub path: PathBuf,
+    /// The path the report names: relative to the checkout's root when found by [`discover`],
+    /// so that a report does not depend on where the checkout lives.
+    pub shown: PathBuf,
     pub file: CaseFile,
     name: &'static str,
     title: &'static str,
@@ -127,6 +130,7 @@ impl UserCase {
         );
         Ok(UserCase {
             path: path.to_path_buf(),
+            shown: path.to_path_buf(),
             file,
             name,
             title,
@@ -150,7 +154,14 @@ pub fn discover(root: &Path) -> Result<Vec<UserCase>, ValidateError> {
         .filter(|p| p.is_file())
         .collect();
     paths.sort();
-    paths.iter().map(|p| UserCase::load(p)).collect()
+    paths
+        .iter()
+        .map(|p| {
+            let mut c = UserCase::load(p)?;
+            c.shown = p.strip_prefix(root).unwrap_or(p).to_path_buf();
+            Ok(c)
+        })
+        .collect()
 }
 
 fn col(columns: &[String], name: &str, case: &str) -> Result<usize, ValidateError> {
@@ -205,7 +216,7 @@ impl Case for UserCase {
         let data = Table::read(&self.rel(&c.data))?;
         let mut md = format!(
             "User case `{}`: scene `{}`, data `{}`.\n\n| quantity | RMS | bias | tolerance | n |\n|---|---|---|---|---|\n",
-            self.path.display(),
+            self.shown.display(),
             c.scene.display(),
             c.data.display()
         );
@@ -277,7 +288,7 @@ impl Case for UserCase {
             markdown: md,
             headlines,
             figures,
-            details: serde_json::json!({ "case_file": self.path.display().to_string() }),
+            details: serde_json::json!({ "case_file": self.shown.display().to_string() }),
         })
     }
 }
