@@ -7,8 +7,9 @@ Checks, each printing `ok: ...` or one `violation: ...` line per offence:
    ARCHITECTURE.md (the sentence "no source file ... above N lines"), except the files listed
    there under "Longer files" with a reason. A listed file that is within the limit, or does
    not exist, is reported too, so the list stays true.
-2. Import circles: within each crate, a graph of files, one edge from a file to every file of
-   its crate that it names by path (`use crate::a::b`, `super::x`, `self::x`, a child module
+2. Import circles: within each crate, a graph of files (every `.rs` file under `src/`, also
+   one that a macro declares as a module), one edge from a file to every file of its crate
+   that it names by path (`use crate::a::b`, `super::x`, `self::x`, a child module
    `x::f` after `mod x;`, in `use` lines and in expressions alike; test code, i.e. items under
    `#[cfg(test)]`, is left out). A cycle in that graph is a violation, printed with the line
    that makes each edge, unless ARCHITECTURE.md lists its files under "Circles that remain"
@@ -165,6 +166,22 @@ class Crate:
         self.test_files = set()
         for root in crate_roots(src_dir):
             self.walk(root, ())
+        # Every file of the crate is a node, also one that no `mod x;` line declares (a module
+        # a macro declares, `$(pub mod $file;)*`): its module path is its place in the tree.
+        for dirpath, _, files in os.walk(src_dir):
+            for f in sorted(files):
+                path = os.path.join(dirpath, f)
+                if not f.endswith(".rs") or path in self.code or path in self.test_files:
+                    continue
+                parts = os.path.relpath(path, src_dir)[:-3].split(os.sep)
+                if parts[0] == "bin" or parts[-1] in ("lib", "main"):
+                    continue
+                if parts[-1] == "mod":
+                    parts = parts[:-1]
+                modpath = tuple(parts)
+                if modpath in self.modules or self.under_test(path):
+                    continue
+                self.walk(path, modpath)
 
     def walk(self, path, modpath):
         if path in self.code:
@@ -187,6 +204,10 @@ class Crate:
             for cand in (os.path.join(d, name + ".rs"), os.path.join(d, name, "mod.rs")):
                 if os.path.exists(cand):
                     self.test_files.add(cand)
+
+    def under_test(self, path):
+        """Whether a file lies in the folder of a test-only module (`#[cfg(test)] mod tests;`)."""
+        return any(path.startswith(child_dir(t) + os.sep) for t in self.test_files)
 
     def resolve(self, base, rest):
         """The file a path names: the longest file module among `base`, `base::rest[0]`, ..."""

@@ -36,11 +36,11 @@ impl ElementLaw for Agarwal2021 {
     }
 }
 
-super::stress_law_via_kernel!(Agarwal2021, DESCRIPTOR.name);
+super::descriptor::stress_law_via_kernel!(Agarwal2021, DESCRIPTOR.name);
 
 /// The registry's entry ([`super::registry`]): at rest its inertial term vanishes, so the
 /// holding law is [`super::li2013`]'s.
-pub const DESCRIPTOR: super::registry::LawDescriptor = super::registry::LawDescriptor {
+pub const DESCRIPTOR: super::descriptor::LawDescriptor = super::descriptor::LawDescriptor {
     name: "dynamic-rft",
     description: "`rft` plus the inertial term `lambda rho (v.n)^2` (Agarwal et al. 2021)",
     resistive: true,

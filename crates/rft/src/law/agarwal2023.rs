@@ -541,15 +541,52 @@ impl ElementLaw for Agarwal2023 {
     }
 }
 
-super::stress_law_via_kernel!(Agarwal2023, DESCRIPTOR.name);
+super::descriptor::stress_law_via_kernel!(Agarwal2023, DESCRIPTOR.name);
 
 /// The registry's entry ([`super::registry`]; `xi_n` from the medium or calibrated to `zeta`:
-/// [`super::registry::rft3d`]).
-pub const DESCRIPTOR: super::registry::LawDescriptor = super::registry::LawDescriptor {
+/// [`rft3d`]).
+pub const DESCRIPTOR: super::descriptor::LawDescriptor = super::descriptor::LawDescriptor {
     name: "rft3d",
     description: "per-facet 3D-RFT (Agarwal, Goldman & Kamrin 2023): beta, gamma and psi per facet, surface friction cap; for motion at any angle to a facet, resists motion",
     resistive: true,
     needs_plate: false,
     at_rest: None,
-    build: |p| Ok(Box::new(super::registry::rft3d(p)?)),
+    build: |p| Ok(Box::new(rft3d(p)?)),
 };
+
+/// `rft3d` from the registry's inputs: `xi_n` from the medium's properties, or calibrated to
+/// `zeta` (see [`super::registry`], "`rft3d` calibrated to `zeta`").
+pub fn rft3d(p: &super::descriptor::LawInputs) -> Result<Agarwal2023, crate::RftError> {
+    let bad = |e: Rft3dError| crate::RftError::InvalidLaw {
+        law: DESCRIPTOR.name,
+        reason: e.to_string(),
+    };
+    match p.internal_friction {
+        Some(mu) => Agarwal2023::from_medium(
+            Rft3dMedium {
+                rho_c_kg_per_m3: p.density_kg_per_m3,
+                mu_int: mu,
+                gravity_m_per_s2: p.gravity_m_per_s2,
+            },
+            p.surface_friction,
+        )
+        .map_err(bad),
+        None => {
+            let unit = Agarwal2023::with_xi_n(1.0, p.surface_friction).map_err(bad)?;
+            let down = [0.0, 0.0, -1.0];
+            let alpha_z = unit
+                .stress_per_depth_up(down, down, [0.0, 0.0, 1.0])
+                .map_or(0.0, |s| s[2]);
+            if alpha_z.is_nan() || alpha_z <= 0.0 {
+                return Err(crate::RftError::InvalidLaw {
+                    law: DESCRIPTOR.name,
+                    reason: format!(
+                        "the fit gives no push on a horizontal plate pushed down ({alpha_z})"
+                    ),
+                });
+            }
+            Agarwal2023::with_xi_n(p.zeta * crate::N_PER_CM3_TO_N_PER_M3 / alpha_z, p.surface_friction)
+                .map_err(bad)
+        }
+    }
+}

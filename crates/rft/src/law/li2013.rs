@@ -242,10 +242,10 @@ impl ElementLaw for Li2013 {
     }
 }
 
-super::stress_law_via_kernel!(Li2013, DESCRIPTOR.name);
+super::descriptor::stress_law_via_kernel!(Li2013, DESCRIPTOR.name);
 
 /// The registry's entry ([`super::registry`]).
-pub const DESCRIPTOR: super::registry::LawDescriptor = super::registry::LawDescriptor {
+pub const DESCRIPTOR: super::descriptor::LawDescriptor = super::descriptor::LawDescriptor {
     name: "rft",
     description: "per-facet quasi-static RFT (Li et al. 2013) in the local vertical plane of motion; resists motion",
     resistive: true,

@@ -15,56 +15,10 @@
 //! A new law is a new file here (the law and its `pub const DESCRIPTOR`) and one line: its
 //! file's name in the `laws!` list below (the scene, the README, the command line, the
 //! simulation, the sweep and the Python binding all take the list from [`LAWS`]; see
-//! [`registry`]).
+//! [`registry`]). What every law implements and gives the registry (the trait, the descriptor,
+//! the inputs) is in [`descriptor`], which names no law; the registry names the laws.
 
-use crate::body::{BodyMotion, FacetLoad, Wrench};
 pub use crate::element::{BATCH, ElementLaw, ElementStress, LawBatch};
-use crate::kernel::{FacetMesh, KernelScratch};
-use crate::terrain::Terrain;
-
-/// A law that gives the whole wrench of the sand on a body.
-pub trait StressLaw: Send + Sync + std::fmt::Debug {
-    /// Short name used in scenes and outputs.
-    fn name(&self) -> &'static str;
-    /// Whether the law only resists motion (never does positive work on the body).
-    fn is_resistive(&self) -> bool;
-    /// Wrench of the sand on the body (force, and torque about `motion.reference_point_m`)
-    /// under the free surface `terrain` (depth measured vertically below it).
-    /// With `per_facet`, also the load of every loaded facet, in facet order.
-    fn wrench(
-        &self,
-        facets: &FacetMesh,
-        motion: &BodyMotion,
-        terrain: &Terrain,
-        scratch: &mut KernelScratch,
-        per_facet: Option<&mut Vec<FacetLoad>>,
-    ) -> Wrench;
-}
-
-/// Implement [`StressLaw`] for a per-element law through the shared facet kernel.
-macro_rules! stress_law_via_kernel {
-    ($law:ty, $name:expr) => {
-        impl $crate::law::StressLaw for $law {
-            fn name(&self) -> &'static str {
-                $name
-            }
-            fn is_resistive(&self) -> bool {
-                true
-            }
-            fn wrench(
-                &self,
-                facets: &$crate::kernel::FacetMesh,
-                motion: &$crate::kernel::BodyMotion,
-                terrain: &$crate::terrain::Terrain,
-                scratch: &mut $crate::kernel::KernelScratch,
-                per_facet: Option<&mut Vec<$crate::kernel::FacetLoad>>,
-            ) -> $crate::kernel::Wrench {
-                $crate::kernel::integrate(self, facets, motion, terrain, scratch, per_facet)
-            }
-        }
-    };
-}
-pub(crate) use stress_law_via_kernel;
 
 /// The registration of the laws: each name is a law's file (module), which defines the law and
 /// its `DESCRIPTOR` ([`LawDescriptor`]). Declares the modules and lists the
@@ -80,5 +34,7 @@ macro_rules! laws {
 
 laws!(li2013, paper_lumped, agarwal2021, agarwal2023);
 
+pub mod descriptor;
 pub mod registry;
-pub use registry::{LawDescriptor, LawInputs, LawKind, PlateInputs};
+pub use descriptor::{LawDescriptor, LawInputs, PlateInputs, StressLaw};
+pub use registry::LawKind;

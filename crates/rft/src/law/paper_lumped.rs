@@ -53,7 +53,7 @@ impl PaperLumped {
     }
 }
 
-impl super::StressLaw for PaperLumped {
+impl super::descriptor::StressLaw for PaperLumped {
     fn name(&self) -> &'static str {
         DESCRIPTOR.name
     }
@@ -131,7 +131,7 @@ impl super::StressLaw for PaperLumped {
 }
 
 /// The registry's entry ([`super::registry`]).
-pub const DESCRIPTOR: super::registry::LawDescriptor = super::registry::LawDescriptor {
+pub const DESCRIPTOR: super::descriptor::LawDescriptor = super::descriptor::LawDescriptor {
     name: "paper",
     description: "the seed paper's lumped Eq. 5 on the stepper's lowest point (elastic, vertical; plate steppers only)",
     resistive: false,

@@ -14,18 +14,8 @@
 //! needs one, sand joints for resistive laws, the recoverable fraction only for resistive
 //! laws), the sweep's reduced model (elastic or resistive), the command line and the Python
 //! binding's list of per-facet laws (`sandhopper.laws()`). The tests of this module and
-//! `crates/scene/src/scene/tests.rs::readme_lists_every_registered_law` check that.
-//!
-//! | input | unit | used by |
-//! |---|---|---|
-//! | `coefficients` | N/cm^3 | `rft`, `dynamic-rft`, `paper` (Li et al. 2013, Eq. 3) |
-//! | `zeta` | - | `rft`, `dynamic-rft`, `paper`; `rft3d` when `internal_friction` is `None` (see below); already scaled to the world's gravity by the caller (`zeta g / g_ref`) |
-//! | `density_kg_per_m3` | kg/m^3 | `dynamic-rft` (Agarwal et al. 2021); `rft3d`'s `rho_c` |
-//! | `lambda` | - | `dynamic-rft` |
-//! | `gravity_m_per_s2` | m/s^2 | `rft3d`'s `xi_n = rho_c g f(mu)` (Agarwal et al. 2023, SI S4): the world's gravity (the simulation passes its reference gravity when the medium does not scale with gravity) |
-//! | `internal_friction` | - | `rft3d`: `mu_int`; `None` calibrates `xi_n` to `zeta` instead |
-//! | `surface_friction` | - | `rft3d`: the intruder-surface friction cap `mu_surf` |
-//! | `plate` | rad, m^2 | `paper`: the plate's slope `phi` and area (the seed paper's Eq. 5) |
+//! `crates/scene/src/scene/tests.rs::readme_lists_every_registered_law` check that. What a law
+//! gives the registry, and is built from, is in [`super::descriptor`].
 //!
 //! **`rft3d` calibrated to `zeta`.** `zeta` is, for every law of this crate, the stress per
 //! depth (N/cm^3) on a horizontal plate pushed straight down. When the medium's internal
@@ -36,29 +26,10 @@
 //! recipe. With `internal_friction = Some(mu)`, `xi_n = rho_c g (894 mu^3 - 386 mu^2 + 89 mu)`
 //! and `zeta` is not used.
 
-use super::agarwal2023::{Agarwal2023, Rft3dMedium};
-use super::{LAWS, StressLaw};
-use crate::{Coefficients, N_PER_CM3_TO_N_PER_M3, RftError};
+use super::LAWS;
+use super::descriptor::{LawDescriptor, LawInputs, StressLaw};
+use crate::RftError;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-/// What the registry knows of a law: each law's file defines one as `DESCRIPTOR`.
-#[derive(Debug, Clone, Copy)]
-pub struct LawDescriptor {
-    /// The name a scene uses (`kebab-case`), unique.
-    pub name: &'static str,
-    /// One line on what the law is, with its source (the scene documentation's text).
-    pub description: &'static str,
-    /// Whether the law only resists motion (the simulation makes such laws implicit, through a
-    /// resistance joint per body); `false`: elastic, an ordinary external force.
-    pub resistive: bool,
-    /// Whether the law is defined for a plate stepper only ([`LawInputs::plate`]).
-    pub needs_plate: bool,
-    /// The law's limit as the speed goes to 0, which holds a body at rest, when it is another
-    /// law (`dynamic-rft`: `rft`); `None`: the law itself (rate-independent).
-    pub at_rest: Option<&'static LawDescriptor>,
-    /// Build the law once (for a run) from the medium's inputs (`zeta` checked before).
-    pub build: fn(&LawInputs) -> Result<Box<dyn StressLaw>, RftError>,
-}
 
 /// A registered law, by its descriptor (compared by name).
 #[derive(Clone, Copy)]
@@ -88,31 +59,6 @@ impl<'de> Deserialize<'de> for LawKind {
         let s = String::deserialize(d)?;
         LawKind::parse(&s).ok_or_else(|| serde::de::Error::unknown_variant(&s, &LawKind::NAMES))
     }
-}
-
-/// The plate of a plate stepper (the lumped law needs it).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PlateInputs {
-    /// The seed paper's slope angle `phi`, rad (`pi/2`: horizontal plate).
-    pub slope_rad: f64,
-    /// Plate area `h0 w`, m^2.
-    pub area_m2: f64,
-}
-
-/// What a law of the registry may be built from (SI units; see the module table).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LawInputs {
-    pub coefficients: Coefficients,
-    pub zeta: f64,
-    pub density_kg_per_m3: f64,
-    pub lambda: f64,
-    pub gravity_m_per_s2: f64,
-    /// `rft3d`'s internal friction `mu_int`; `None`: `xi_n` calibrated to `zeta`.
-    pub internal_friction: Option<f64>,
-    /// `rft3d`'s intruder-surface friction `mu_surf`.
-    pub surface_friction: f64,
-    /// `None` for a stepper that is not a plate.
-    pub plate: Option<PlateInputs>,
 }
 
 const fn names() -> [&'static str; LAWS.len()] {
@@ -202,42 +148,6 @@ impl LawKind {
     }
 }
 
-/// `rft3d` from the inputs: `xi_n` from the medium's properties, or calibrated to `zeta`.
-pub fn rft3d(p: &LawInputs) -> Result<Agarwal2023, RftError> {
-    let bad = |e: super::agarwal2023::Rft3dError| RftError::InvalidLaw {
-        law: super::agarwal2023::DESCRIPTOR.name,
-        reason: e.to_string(),
-    };
-    match p.internal_friction {
-        Some(mu) => Agarwal2023::from_medium(
-            Rft3dMedium {
-                rho_c_kg_per_m3: p.density_kg_per_m3,
-                mu_int: mu,
-                gravity_m_per_s2: p.gravity_m_per_s2,
-            },
-            p.surface_friction,
-        )
-        .map_err(bad),
-        None => {
-            let unit = Agarwal2023::with_xi_n(1.0, p.surface_friction).map_err(bad)?;
-            let down = [0.0, 0.0, -1.0];
-            let alpha_z = unit
-                .stress_per_depth_up(down, down, [0.0, 0.0, 1.0])
-                .map_or(0.0, |s| s[2]);
-            if alpha_z.is_nan() || alpha_z <= 0.0 {
-                return Err(RftError::InvalidLaw {
-                    law: super::agarwal2023::DESCRIPTOR.name,
-                    reason: format!(
-                        "the fit gives no push on a horizontal plate pushed down ({alpha_z})"
-                    ),
-                });
-            }
-            Agarwal2023::with_xi_n(p.zeta * N_PER_CM3_TO_N_PER_M3 / alpha_z, p.surface_friction)
-                .map_err(bad)
-        }
-    }
-}
-
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -245,6 +155,8 @@ mod tests {
     use crate::CoefficientSet;
     use crate::body::BodyMotion;
     use crate::kernel::{FacetMesh, KernelScratch, Terrain};
+    use crate::law::PlateInputs;
+    use crate::law::agarwal2023::rft3d;
     use crate::mesh::TriMesh;
 
     fn inputs() -> LawInputs {
