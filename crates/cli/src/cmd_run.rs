@@ -6,7 +6,7 @@ use clap::Args;
 use sandhopper_scene::scene::Scene;
 use sandhopper_sim::run::{RunOptions, RunResult, Summary};
 use sandhopper_sim::{SimError, cost, output, run};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// The files `run --out DIR` writes; an earlier run's are replaced only with `--force`.
 pub const RUN_FILES: [&str; 5] = [
@@ -16,30 +16,6 @@ pub const RUN_FILES: [&str; 5] = [
     "foot_loads.csv",
     "mount.csv",
 ];
-
-/// `--out DIR` before the run: a directory or nothing, and without an earlier run's outputs
-/// unless `force`.
-fn check_out_dir(dir: &Path, force: bool) -> Result<()> {
-    if dir.exists() && !dir.is_dir() {
-        return Err(crate::exit::input(format!(
-            "--out {}: exists and is not a directory; allowed: a directory (created if missing)",
-            dir.display()
-        )));
-    }
-    let earlier: Vec<&str> = RUN_FILES
-        .iter()
-        .copied()
-        .filter(|f| dir.join(f).exists())
-        .collect();
-    if !earlier.is_empty() && !force {
-        return Err(crate::exit::input(format!(
-            "--out {}: holds the outputs of an earlier run ({}); pass --force to replace them, or choose another --out",
-            dir.display(),
-            earlier.join(", ")
-        )));
-    }
-    Ok(())
-}
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
@@ -94,7 +70,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
         )));
     }
     if let Some(dir) = &a.out {
-        check_out_dir(dir, a.force)?;
+        crate::exit::check_out_dir(dir, a.force, &RUN_FILES, "the outputs of an earlier run")?;
     }
     if beyond.is_some() || estimate.wall_s > cost::TELL_WALL_S {
         eprintln!("note: estimate: {}", estimate.describe());

@@ -62,28 +62,6 @@ fn find_root(given: Option<&Path>) -> Result<PathBuf> {
     })
 }
 
-fn check_out_dir(dir: &Path, force: bool) -> Result<()> {
-    if dir.exists() && !dir.is_dir() {
-        return Err(crate::exit::input(format!(
-            "--out {}: exists and is not a directory; allowed: a directory (created if missing)",
-            dir.display()
-        )));
-    }
-    let earlier: Vec<&str> = REPORT_FILES
-        .iter()
-        .copied()
-        .filter(|f| dir.join(f).exists())
-        .collect();
-    if !earlier.is_empty() && !force {
-        return Err(crate::exit::input(format!(
-            "--out {}: holds an earlier report ({}); pass --force to replace it, or choose another --out",
-            dir.display(),
-            earlier.join(", ")
-        )));
-    }
-    Ok(())
-}
-
 fn lift(e: ValidateError) -> anyhow::Error {
     match e {
         ValidateError::UnknownCase { .. } | ValidateError::CaseFile { .. } => {
@@ -119,7 +97,7 @@ pub fn run(a: &ValidateArgs) -> Result<()> {
             .collect()
     };
     if let Some(dir) = &a.out {
-        check_out_dir(dir, a.force)?;
+        crate::exit::check_out_dir(dir, a.force, &REPORT_FILES, "an earlier report")?;
     }
     let ctx = Ctx {
         root,

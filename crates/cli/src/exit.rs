@@ -40,6 +40,37 @@ pub fn input(msg: impl Into<String>) -> anyhow::Error {
     anyhow::Error::new(InputError(msg.into()))
 }
 
+/// `--out DIR` before a command writes into it: a directory or nothing, and holding none of
+/// `files` (an earlier output, described as `earlier`) unless `force`. Exit code 2 otherwise,
+/// naming the flag, the folder and what is allowed.
+pub fn check_out_dir(
+    dir: &std::path::Path,
+    force: bool,
+    files: &[&str],
+    earlier: &str,
+) -> anyhow::Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(input(format!(
+            "--out {}: exists and is not a directory; allowed: a directory (created if missing)",
+            dir.display()
+        )));
+    }
+    let found: Vec<&str> = files
+        .iter()
+        .copied()
+        .filter(|f| dir.join(f).exists())
+        .collect();
+    if !found.is_empty() && !force {
+        return Err(input(format!(
+            "--out {}: holds {earlier} ({}); pass --force to replace {}, or choose another --out",
+            dir.display(),
+            found.join(", "),
+            if found.len() == 1 { "it" } else { "them" }
+        )));
+    }
+    Ok(())
+}
+
 /// A library error that says whether it is the user's input (exit 2) or a run that went
 /// numerically wrong (exit 3); everything else exits 1.
 pub trait Classified: std::error::Error + Send + Sync + 'static {

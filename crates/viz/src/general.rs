@@ -25,13 +25,12 @@ use crate::VizOptions;
 use crate::error::VizError;
 use crate::geometry::{bounding_radius, f32x3, grid_spacing, vertex_normals};
 use crate::stream::{RrdStream, Sink};
-use crate::style::{SAND, SAND_GRID, ramp};
+use crate::style::{ArrowLoad, SAND, SAND_GRID, stress_arrows};
 use rerun::{
     Arrows3D, EntityPath, EntityPathPart, LineStrips3D, Mesh3D, Quaternion, RecordingStream,
     Rotation3D, Scalars, SeriesLines, Transform3D, ViewCoordinates,
 };
 use sandhopper_rft::kernel::KernelScratch;
-use sandhopper_rft::vec3::{norm, sub};
 use sandhopper_sim::assembly::GeneralRun;
 use sandhopper_sim::terrain_mesh::terrain_mesh;
 
@@ -353,31 +352,22 @@ impl GeneralRecorder {
             self.bodies[k].loaded_last_frame = false;
             return;
         }
-        let stress = |l: &sandhopper_rft::kernel::FacetLoad| {
-            if l.area_m2 > 0.0 {
-                norm(l.force_n) / l.area_m2
-            } else {
-                0.0
-            }
-        };
+        let view: Vec<ArrowLoad> = loads
+            .iter()
+            .map(|l| ArrowLoad {
+                point_m: l.point_m,
+                force_n: l.force_n,
+                area_m2: l.area_m2,
+            })
+            .collect();
         let b = &mut self.bodies[k];
         b.loaded_last_frame = true;
-        b.max_stress_pa = loads.iter().map(stress).fold(b.max_stress_pa, f64::max);
-        let hot = self.opts.stress_colour_max_pa.unwrap_or(b.max_stress_pa);
-        let scale = self.opts.arrow_scale_m_per_n;
-        let vectors: Vec<[f64; 3]> = loads.iter().map(|l| l.force_n.map(|f| f * scale)).collect();
-        let origins: Vec<[f32; 3]> = loads
-            .iter()
-            .zip(&vectors)
-            .map(|(l, v)| f32x3(sub(l.point_m, *v)))
-            .collect();
-        let colours: Vec<[u8; 4]> = loads
-            .iter()
-            .map(|l| ramp(if hot > 0.0 { stress(l) / hot } else { 0.0 }))
-            .collect();
-        let arrows = Arrows3D::from_vectors(vectors.into_iter().map(f32x3))
-            .with_origins(origins)
-            .with_colors(colours);
+        let arrows = stress_arrows(
+            &view,
+            self.opts.arrow_scale_m_per_n,
+            self.opts.stress_colour_max_pa,
+            &mut b.max_stress_pa,
+        );
         self.log(&stress_path, &arrows);
     }
 }

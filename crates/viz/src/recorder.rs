@@ -4,7 +4,7 @@ use crate::entities::{PLOT_ENERGY, PLOT_FORCE, PLOT_HEIGHT, PLOT_STEPPER, entity
 use crate::error::VizError;
 use crate::geometry::{bounding_radius, f32x3, grid_spacing, rotate, vertex_normals};
 use crate::stream::{RrdStream, Sink};
-use crate::style::{SAND, SAND_GRID, WET_SAND, body_colour, ramp};
+use crate::style::{ArrowLoad, SAND, SAND_GRID, WET_SAND, body_colour, stress_arrows};
 use rerun::{
     Arrows3D, Clear, EntityPath, EntityPathPart, LineStrips3D, Mesh3D, Points3D, Quaternion,
     RecordingStream, Rotation3D, Scalars, SeriesLines, Transform3D, ViewCoordinates,
@@ -381,27 +381,21 @@ impl RerunRecorder {
             }
             self.bodies[k].loaded_last_frame = false;
         } else {
-            let scale = self.opts.arrow_scale_m_per_n;
-            let frame_max = loads.iter().map(|l| l.stress_pa()).fold(0.0f64, f64::max);
+            let view: Vec<ArrowLoad> = loads
+                .iter()
+                .map(|l| ArrowLoad {
+                    point_m: l.point_m,
+                    force_n: l.force_n,
+                    area_m2: l.area_m2,
+                })
+                .collect();
             let b = &mut self.bodies[k];
-            b.max_stress_pa = b.max_stress_pa.max(frame_max);
-            let hot = self.opts.stress_colour_max_pa.unwrap_or(b.max_stress_pa);
-            // Each arrow ends at its centre of pressure, pushing on the facet from outside.
-            let vectors: Vec<[f64; 3]> =
-                loads.iter().map(|l| l.force_n.map(|f| f * scale)).collect();
-            let origins: Vec<[f32; 3]> = loads
-                .iter()
-                .zip(&vectors)
-                .map(|(l, v)| f32x3(sub(l.point_m, *v)))
-                .collect();
-            let vectors: Vec<[f32; 3]> = vectors.into_iter().map(f32x3).collect();
-            let colours: Vec<[u8; 4]> = loads
-                .iter()
-                .map(|l| ramp(if hot > 0.0 { l.stress_pa() / hot } else { 0.0 }))
-                .collect();
-            let arrows = Arrows3D::from_vectors(vectors)
-                .with_origins(origins)
-                .with_colors(colours);
+            let arrows = stress_arrows(
+                &view,
+                self.opts.arrow_scale_m_per_n,
+                self.opts.stress_colour_max_pa,
+                &mut b.max_stress_pa,
+            );
             let overlay = submerged_triangles(&b.info, pose, loads, b.overlay_offset_m);
             b.loaded_last_frame = true;
             self.log(&stress_path, &arrows);
@@ -600,16 +594,6 @@ struct LoadView {
     point_m: [f64; 3],
     force_n: [f64; 3],
     area_m2: f64,
-}
-
-impl LoadView {
-    fn stress_pa(&self) -> f64 {
-        if self.area_m2 > 0.0 {
-            norm(self.force_n) / self.area_m2
-        } else {
-            0.0
-        }
-    }
 }
 
 /// The loaded facets of a body as world-frame triangles (three vertices each), shifted

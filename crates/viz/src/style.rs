@@ -48,3 +48,55 @@ mod tests {
         assert_eq!(ramp(f64::NAN), ramp(0.0));
     }
 }
+
+/// One loaded facet as the stress arrows draw it: centre of pressure, force, area (SI).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ArrowLoad {
+    pub point_m: [f64; 3],
+    pub force_n: [f64; 3],
+    pub area_m2: f64,
+}
+
+impl ArrowLoad {
+    /// `|F| / area`, Pa (0 for a facet of no area).
+    pub(crate) fn stress_pa(&self) -> f64 {
+        if self.area_m2 > 0.0 {
+            sandhopper_rft::vec3::norm(self.force_n) / self.area_m2
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The stress arrows of one body's loaded facets: each vector is `force * scale_m_per_n`, its
+/// head at the facet's centre of pressure (the sand pushes on the facet from outside), coloured
+/// by `|F| / area` on [`ramp`] up to `colour_max_pa`, or else up to the largest stress seen on
+/// the body so far, `max_seen_pa`, which this raises to this frame's largest.
+pub(crate) fn stress_arrows(
+    loads: &[ArrowLoad],
+    scale_m_per_n: f64,
+    colour_max_pa: Option<f64>,
+    max_seen_pa: &mut f64,
+) -> rerun::Arrows3D {
+    *max_seen_pa = loads
+        .iter()
+        .map(ArrowLoad::stress_pa)
+        .fold(*max_seen_pa, f64::max);
+    let hot = colour_max_pa.unwrap_or(*max_seen_pa);
+    let vectors: Vec<[f64; 3]> = loads
+        .iter()
+        .map(|l| l.force_n.map(|f| f * scale_m_per_n))
+        .collect();
+    let origins: Vec<[f32; 3]> = loads
+        .iter()
+        .zip(&vectors)
+        .map(|(l, v)| crate::geometry::f32x3(sandhopper_rft::vec3::sub(l.point_m, *v)))
+        .collect();
+    let colours: Vec<[u8; 4]> = loads
+        .iter()
+        .map(|l| ramp(if hot > 0.0 { l.stress_pa() / hot } else { 0.0 }))
+        .collect();
+    rerun::Arrows3D::from_vectors(vectors.into_iter().map(crate::geometry::f32x3))
+        .with_origins(origins)
+        .with_colors(colours)
+}
