@@ -193,7 +193,9 @@ t_max_s = 0.1
     assert!(b.max_sinkage_m > 0.0, "{b:?}");
 }
 
-/// A spring lock where the hopper mechanism is not (a third body) is refused, naming the key.
+/// A spring lock where the hopper mechanism is not (a third body) with `stop.at = "apex"`
+/// (the hop tracker's: the lock on any other prismatic joint runs to `time` or `settle`,
+/// `crates/sim/tests/joint_lock.rs`) is refused, naming the key.
 #[test]
 fn a_spring_lock_outside_the_hopper_mechanism_is_refused() {
     let extra = r#"

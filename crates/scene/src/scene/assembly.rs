@@ -19,9 +19,10 @@
 //! | `assembly_load.rs` | reading a general scene, `--set` by entry name |
 //! | `assembly_check.rs` | the checks across entries: names, joints' bodies, cycles, axes, drives |
 //! | `assembly_hopper.rs` | the hopper mechanism (a `prismatic` joint with `lock_at_rest`) as the hopper's sections |
-//! | `robot.rs` | `[robot]`: a URDF lowered into bodies and joints (`robot_model.rs`: its keys and what it keeps; `robot_mesh.rs`: its frames and meshes; `urdf_text.rs`: its elements and lines) |
+//! | `robot.rs` | `[robot]`: a URDF lowered into bodies and joints (`robot_model.rs`: its keys and what it keeps; `robot_mesh.rs`: its frames and meshes; `urdf_text.rs`: its elements and lines; `robot_attach.rs`: `[robot_link.LINK]` and `[robot_joint.JOINT]`, the scene's keys for them) |
 
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::declare::section;
@@ -396,7 +397,7 @@ section! {
         pub lock_at_rest: bool = false {
             unit: "-",
             allowed: Allowed::Bool,
-            meaning: "`prismatic` with a spring: the spring lock (the seed paper's mechanism) — when the joint reaches `rest` the two bodies exchange a momentum-conserving impulse that stops their relative motion along the axis and the joint is locked there; `rest` is then the precompression at the start. Between two sand bodies guided alike (`locked_axes`), the parent a library shape placed by `sinkage_m` and the child a box straight above it along `z`, the pair is the hopper mechanism and runs through the hopper's stages (step choice, flight, lock, hop tracker: README \"The hopper in the general syntax\")",
+            meaning: "`prismatic` with a spring: the spring lock (the seed paper's mechanism) — when the joint reaches `rest` the two bodies exchange a momentum-conserving impulse that stops their relative motion along the axis and the joint is locked there; `rest` is then the precompression at the start. Between two sand bodies guided alike (`locked_axes`), the parent a library shape placed by `sinkage_m` and the child a box straight above it along `z`, the pair is the hopper mechanism and runs through the hopper's stages (step choice, flight, lock, hop tracker: README \"The hopper in the general syntax\"); on any other prismatic joint (`stop.at` = `time` or `settle`) each side of the exchange is the joint's body with the bodies welded to it by `fixed` joints (the world, or a `fixed` or `kinematic` body among them, does not move)",
         }
     }
 }
@@ -490,6 +491,12 @@ pub struct GeneralScene {
     /// [`LoadedGeneral::scene`] once loaded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robot: Option<super::robot_model::Robot>,
+    /// `[robot_link.LINK]`, `[robot_joint.JOINT]`: `[[body]]` and `[[joint]]` keys for the
+    /// robot's links and joints by URDF name (`robot_attach.rs`), laid over them when loaded.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub robot_link: BTreeMap<String, toml::Table>,
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub robot_joint: BTreeMap<String, toml::Table>,
     #[serde(default)]
     pub solver: Solver,
     #[serde(default)]

@@ -1,7 +1,9 @@
 //! The hopper mechanism written in the general syntax, as the hopper's sections: a
 //! `prismatic` joint with `lock_at_rest` (the spring lock) between two sand bodies is the seed
 //! paper's hopper, lowered here to `[stepper]`, `[body]` and `[hopper]` so that it builds and
-//! runs as the hopper scenes do (`sandhopper_sim::assembly::hopper`).
+//! runs as the hopper scenes do (`sandhopper_sim::assembly::hopper`). A lock on any other
+//! prismatic joint is a component of the general world (`sandhopper_sim::assembly::lock`), run
+//! to `stop.at` = `"time"` or `"settle"` (apex and landing are the hop tracker's).
 //!
 //! | general key | hopper key |
 //! |---|---|
@@ -12,11 +14,14 @@
 //! | child's `position_m` above the parent's, plus `rest` | `hopper.natural_length_m` |
 //! | both bodies' `locked_axes`: `translation-xy-rotation` / `none` | `hopper.guide`: `vertical` / `free` |
 //! | both bodies' `velocity_m_per_s` | `stepper.initial_velocity_m_per_s` |
+//! | parent's `center_of_mass_m`, `inertia_kg_m2` (body frame) | the stepper's (its own frame, before `slope_deg`) |
+//! | child's `center_of_mass_m`, `inertia_kg_m2` | only the box's own (uniform density) |
+//! | `joint.limits` | none, or around the stroke `[0, rest]` (they never act) |
 
 use serde::Deserialize;
 
 use super::assembly::{JointKind, LoadedGeneral, LockedAxes, PartKind, PartShape};
-use super::{Body, Hopper, LoadedScene};
+use super::{Body, Hopper, LoadedScene, StopAt};
 use crate::SceneError;
 
 fn refuse(lg: &LoadedGeneral, key: String, value: String, allowed: &str) -> SceneError {
@@ -25,7 +30,7 @@ fn refuse(lg: &LoadedGeneral, key: String, value: String, allowed: &str) -> Scen
         key,
         value,
         allowed: format!(
-            "{allowed} (a joint with `lock_at_rest` is the hopper mechanism: two dynamic sand bodies, the parent a library shape placed by `sinkage_m`, the child a box straight above it, one prismatic joint along +z, no drive)"
+            "{allowed} (a joint with `lock_at_rest` is the hopper mechanism: two dynamic sand bodies, the parent a library shape placed by `sinkage_m`, the child a box straight above it, one prismatic joint along +z, no drive; a lock on any other prismatic joint is the general world's, with `stop.at` = \"time\" or \"settle\")"
         ),
     }
 }
@@ -39,14 +44,87 @@ fn table_of(entries: &[(&str, toml::Value)]) -> toml::Value {
     )
 }
 
+type M3 = [[f64; 3]; 3];
+
+fn ry(a: f64) -> M3 {
+    let (s, c) = a.sin_cos();
+    [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]
+}
+
+fn mul(a: &M3, b: &M3) -> M3 {
+    let mut m = [[0.0; 3]; 3];
+    for (i, row) in m.iter_mut().enumerate() {
+        for (j, x) in row.iter_mut().enumerate() {
+            *x = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    m
+}
+
+fn transpose(a: &M3) -> M3 {
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| a[j][i]))
+}
+
+fn apply(a: &M3, v: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|i| (0..3).map(|k| a[i][k] * v[k]).sum())
+}
+
+/// Why the hopper's body (a box of uniform density in the `[body]` section) is not the child
+/// `c`, if given mass properties differ from that box's: the centre at its origin and
+/// `m (b^2 + c^2) / 12` about its axes, to 1e-9 relative.
+fn box_mass_differs(c: &super::assembly::Part) -> Option<String> {
+    let (Some(com), Some(inertia)) = (c.center_of_mass_m, &c.inertia_kg_m2) else {
+        return None;
+    };
+    let m = c.mass_kg.unwrap_or_default();
+    let [a, b, h] = c.size_m;
+    let want = [b * b + h * h, a * a + h * h, a * a + b * b].map(|s| m * s / 12.0);
+    let got = match super::inertia_tensor(inertia) {
+        Ok(t) => t,
+        Err(why) => return Some(why),
+    };
+    let scale = want.iter().cloned().fold(0.0, f64::max);
+    let off = (0..3).any(|i| {
+        (0..3).any(|k| {
+            let w = if i == k { want[i] } else { 0.0 };
+            (got[i][k] - w).abs() > 1e-9 * scale
+        })
+    });
+    (com != [0.0; 3] || off).then(|| {
+        format!(
+            "the box's own: centre [0, 0, 0], inertia diagonal {want:?} (uniform density; the hopper's body is a `[body]` box)"
+        )
+    })
+}
+
 impl LoadedGeneral {
-    /// The hopper scene a general scene with a spring lock stands for (`None`: it has none).
-    /// Anything the hopper's sections cannot express is refused, naming the key.
+    /// The hopper scene a general scene with a spring lock stands for (`None`: it has none, or
+    /// its lock is not the hopper mechanism and the stop rule needs no hop, `stop.at` =
+    /// `"time"` or `"settle"`: the general world's lock, `sandhopper_sim::assembly::lock`).
+    /// With `stop.at` = `"apex"` or `"landing"` (the hop tracker's), anything the hopper's
+    /// sections cannot express is refused, naming the key.
     pub fn hopper_scene(&self) -> Result<Option<LoadedScene>, SceneError> {
+        if !self.scene.joint.iter().any(|j| j.lock_at_rest) {
+            return Ok(None);
+        }
+        match self.hopper_pattern() {
+            Ok(ls) => Ok(Some(ls)),
+            Err(_) if matches!(self.scene.stop.at, StopAt::Time | StopAt::Settle) => Ok(None),
+            Err(why) => Err(why),
+        }
+    }
+
+    /// The hopper scene of the first joint with `lock_at_rest`, or why it is not one.
+    fn hopper_pattern(&self) -> Result<LoadedScene, SceneError> {
         let lg = self;
         let sc = &lg.scene;
         let Some(j) = sc.joint.iter().find(|j| j.lock_at_rest) else {
-            return Ok(None);
+            return Err(refuse(
+                lg,
+                "joint".into(),
+                "(none)".into(),
+                "a joint with `lock_at_rest`",
+            ));
         };
         let jkey = |k: &str| format!("joint.{}.{k}", j.name);
         let fmt = |v: &dyn std::fmt::Debug| format!("{v:?}");
@@ -83,8 +161,15 @@ impl LoadedGeneral {
                 "a prismatic joint along +z ([0, 0, a], a > 0)",
             ));
         }
-        if let Some(l) = j.limits {
-            return Err(refuse(lg, jkey("limits"), fmt(&l), "no limits"));
+        // The spring drives the joint out from 0 and the lock holds it at `rest`: limits around
+        // that stroke never act (a URDF's prismatic joint has them).
+        if let Some(l) = j.limits.filter(|l| !(l[0] <= 0.0 && l[1] >= j.rest)) {
+            return Err(refuse(
+                lg,
+                jkey("limits"),
+                fmt(&l),
+                "none, or limits around the stroke [0, rest] (lo <= 0, hi >= rest)",
+            ));
         }
         for b in [p, c] {
             let bkey = |k: &str| format!("body.{}.{k}", b.name);
@@ -104,12 +189,12 @@ impl LoadedGeneral {
                     "[0, 0, 0] and no angular velocity (the parent's `slope_deg` tilts its shape)",
                 ));
             }
-            if b.mass_kg.is_none() || b.center_of_mass_m.is_some() {
+            if b.mass_kg.is_none() {
                 return Err(refuse(
                     lg,
                     bkey("mass_kg"),
                     fmt(&b.mass_kg),
-                    "a mass (not a density) and the volume's centre of mass and inertia",
+                    "a mass (not a density)",
                 ));
             }
             if b.velocity_m_per_s != p.velocity_m_per_s || b.locked_axes != p.locked_axes {
@@ -159,6 +244,14 @@ impl LoadedGeneral {
                 "a box above the parent, the joint's rest >= 0",
             ));
         }
+        if let Some(why) = box_mass_differs(c) {
+            return Err(refuse(
+                lg,
+                format!("body.{}.inertia_kg_m2", c.name),
+                fmt(&c.inertia_kg_m2),
+                &why,
+            ));
+        }
         let mut stepper = match p.library_stepper() {
             Some(Ok(s)) => s,
             Some(Err(why)) => {
@@ -177,6 +270,22 @@ impl LoadedGeneral {
         stepper.slope_deg = p.slope_deg;
         stepper.initial_sinkage_m = sinkage;
         stepper.initial_velocity_m_per_s = p.velocity_m_per_s;
+        // The stepper's mass properties are in its own frame, before `slope_deg` turns it
+        // (`Ry(90 - slope)`); a body's are in the body frame, after: `I_s = R^T I R`.
+        if let (Some(com), Some(inertia)) = (p.center_of_mass_m, &p.inertia_kg_m2) {
+            let r = ry((90.0 - p.slope_deg).to_radians());
+            let i = super::inertia_tensor(inertia).map_err(|why| {
+                refuse(
+                    lg,
+                    format!("body.{}.inertia_kg_m2", p.name),
+                    fmt(inertia),
+                    &why,
+                )
+            })?;
+            let (rt, ir) = (transpose(&r), mul(&i, &r));
+            stepper.center_of_mass_m = Some(apply(&rt, com));
+            stepper.inertia_kg_m2 = Some(mul(&rt, &ir).iter().flatten().copied().collect());
+        }
         let f = toml::Value::Float;
         let de = |e: toml::de::Error| refuse(lg, jkey("stiffness"), e.to_string(), "valid values");
         let hopper = Hopper::deserialize(table_of(&[
@@ -197,9 +306,9 @@ impl LoadedGeneral {
         scene.stepper = stepper;
         scene.body = Some(body);
         scene.hopper = Some(hopper);
-        Ok(Some(LoadedScene {
+        Ok(LoadedScene {
             scene,
             path: lg.path.clone(),
-        }))
+        })
     }
 }

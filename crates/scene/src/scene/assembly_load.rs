@@ -66,6 +66,23 @@ pub fn parse_general(
                 &format!("an array of tables, each written `[[{k}]]`, in a general scene"),
             ));
         }
+        let attached = super::robot_attach::is_table(k);
+        if attached && !matches!(v, toml::Value::Table(_)) {
+            return Err(value_error(
+                path,
+                k,
+                "(not a table)",
+                &format!("tables `[{k}.NAME]`, one for each URDF name"),
+            ));
+        }
+        if attached && !table.contains_key("robot") {
+            return Err(value_error(
+                path,
+                k,
+                "(present)",
+                "with a `[robot]` only: it gives keys to the robot's links and joints",
+            ));
+        }
         if k == "robot" && !matches!(v, toml::Value::Table(_)) {
             return Err(value_error(
                 path,
@@ -74,13 +91,13 @@ pub fn parse_general(
                 "one `[robot]` table (one robot per scene)",
             ));
         }
-        if !entries && k != "robot" && !COMMON_SECTIONS.contains(&k.as_str()) {
+        if !entries && !attached && k != "robot" && !COMMON_SECTIONS.contains(&k.as_str()) {
             return Err(value_error(
                 path,
                 k,
                 "(present)",
                 &format!(
-                    "a general scene's sections: {}, [robot], and [[body]], [[joint]], [[drive]] ([stepper], [hopper], [motion] and [traverse] are the hopper scenes')",
+                    "a general scene's sections: {}, [robot] (with [robot_link.LINK], [robot_joint.JOINT]), and [[body]], [[joint]], [[drive]] ([stepper], [hopper], [motion] and [traverse] are the hopper scenes')",
                     COMMON_SECTIONS.join(", ")
                 ),
             ));
@@ -108,7 +125,11 @@ pub fn parse_general(
     let mut robot = None;
     if let Some(r) = &scene.robot {
         r.check_keys(path)?;
-        let lowered = super::robot::lower(r, path)?;
+        let attached = super::robot::Attached {
+            links: &scene.robot_link,
+            joints: &scene.robot_joint,
+        };
+        let lowered = super::robot::lower(r, path, attached)?;
         scene.body.extend(lowered.parts);
         scene.joint.extend(lowered.joints);
         let mut model = lowered.model;
@@ -172,6 +193,61 @@ fn robot_override(
     }
 }
 
+/// `--set robot_link.LINK.key=value`, `--set robot_joint.JOINT.key=value` (the name is checked
+/// against the URDF when the robot is lowered).
+fn attached_override(
+    table: &mut toml::Table,
+    spec: &str,
+    section: &str,
+    name: &str,
+    field: &str,
+    raw: &str,
+) -> Result<(), SceneError> {
+    let bad = |reason: String| SceneError::Override {
+        spec: spec.to_string(),
+        reason,
+    };
+    let kspec = super::robot_attach::key_spec(section, field).map_err(|why| {
+        bad(format!(
+            "unknown key `{field}`; allowed in [{section}.NAME]: {why}"
+        ))
+    })?;
+    if !table.contains_key("robot") {
+        return Err(bad("the scene has no [robot]".into()));
+    }
+    let raw = raw.trim();
+    let parsed =
+        match toml::from_str::<toml::Table>(&format!("v = {raw}")).map(|mut t| t.remove("v")) {
+            Ok(Some(toml::Value::String(s))) => toml::Value::String(s),
+            Ok(Some(_)) | Err(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
+            Ok(Some(v)) => v,
+            Ok(None) => toml::Value::String(raw.to_string()),
+            Err(e) => {
+                return Err(bad(format!(
+                    "`{raw}` is not a TOML value ({}); `{section}.{name}.{field}` allows {}",
+                    e.message().trim(),
+                    kspec.allowed_text()
+                )));
+            }
+        };
+    let entries = table
+        .entry(section.to_string())
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    let toml::Value::Table(entries) = entries else {
+        return Err(bad(format!("[{section}] is not a table of tables")));
+    };
+    match entries
+        .entry(name.to_string())
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+    {
+        toml::Value::Table(t) => {
+            t.insert(field.to_string(), parsed);
+            Ok(())
+        }
+        _ => Err(bad(format!("[{section}.{name}] is not a table"))),
+    }
+}
+
 /// Apply one `--set` to a general scene's table.
 fn general_override(table: &mut toml::Table, spec: &str) -> Result<(), SceneError> {
     let bad = |reason: String| SceneError::Override {
@@ -186,6 +262,9 @@ fn general_override(table: &mut toml::Table, spec: &str) -> Result<(), SceneErro
     let parts: Vec<&str> = key.trim().split('.').collect();
     match parts.as_slice() {
         ["robot", field] => robot_override(table, spec, field, raw),
+        [section, name, field] if super::robot_attach::is_table(section) => {
+            attached_override(table, spec, section, name, field, raw)
+        }
         [section, _] if COMMON_SECTIONS.contains(section) => {
             super::overrides::apply_override(table, spec).map(|_| ())
         }
@@ -243,7 +322,7 @@ fn general_override(table: &mut toml::Table, spec: &str) -> Result<(), SceneErro
             }
         }
         _ => Err(bad(format!(
-            "the key must be section.key (sections: {}, robot) or body.NAME.key, joint.NAME.key, drive.JOINT.key; got `{}`",
+            "the key must be section.key (sections: {}, robot) or body.NAME.key, joint.NAME.key, drive.JOINT.key, robot_link.LINK.key, robot_joint.JOINT.key; got `{}`",
             COMMON_SECTIONS.join(", "),
             key.trim()
         ))),

@@ -34,6 +34,7 @@ mod mass_keys;
 mod message;
 mod overrides;
 pub mod robot;
+mod robot_attach;
 mod robot_mesh;
 mod robot_model;
 pub mod schema;

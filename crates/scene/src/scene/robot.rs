@@ -25,7 +25,7 @@ use super::assembly::{Drive, DriveMode, Joint, Part};
 use super::robot_mesh::{
     Frame, apply, geometry_mesh, matrix_rpy, merge, mul, rpy_matrix, transpose,
 };
-use super::urdf_text;
+use super::{robot_attach, urdf_text};
 use crate::SceneError;
 
 pub use super::robot_model::{JointInfo, LinkInfo, Robot, RobotModel};
@@ -38,8 +38,16 @@ pub struct Lowered {
     pub model: RobotModel,
 }
 
-/// Read `robot.urdf` (relative to `scene`) and lower it.
-pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
+/// The scene's keys for the robot's links and joints, by URDF name ([`super::robot_attach`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Attached<'a> {
+    pub links: &'a BTreeMap<String, toml::Table>,
+    pub joints: &'a BTreeMap<String, toml::Table>,
+}
+
+/// Read `robot.urdf` (relative to `scene`) and lower it, the scene's `attached` keys laid over
+/// its links and joints.
+pub fn lower(robot: &Robot, scene: &Path, attached: Attached) -> Result<Lowered, SceneError> {
     let base = scene.parent().map(Path::to_path_buf).unwrap_or_default();
     let urdf = base.join(&robot.urdf);
     let err = |line: Option<usize>, element: &str, reason: String| SceneError::Urdf {
@@ -63,6 +71,10 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
     let idx = urdf_text::index(&els).map_err(|(l, el, why)| err(Some(l), &el, why))?;
     let model = urdf_rs::read_from_string(&text)
         .map_err(|e| err(None, "robot", format!("does not parse: {e}")))?;
+    let link_names: Vec<&str> = model.links.iter().map(|l| l.name.as_str()).collect();
+    let joint_names: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
+    robot_attach::check(scene, "robot_link", attached.links, &link_names)?;
+    robot_attach::check(scene, "robot_joint", attached.joints, &joint_names)?;
     let link_line = |n: &str| idx.links.get(n).map(|l| l.line);
     let joint_line = |n: &str| idx.joints.get(n).map(|j| j.0);
 
@@ -294,7 +306,21 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
                 ),
             ));
         }
+        let own_shape = robot_attach::own_shape(attached.links, &l.name);
+        if own_shape {
+            // The library shape the scene gives is the sand's: on the sand if the link is.
+            t.insert("sand".into(), toml::Value::Boolean(sand.contains(&l.name)));
+        }
+        robot_attach::lay_over(&mut t, attached.links, &l.name);
         let part = Part::deserialize(toml::Value::Table(t)).map_err(|e| {
+            if attached.links.contains_key(&l.name) {
+                return SceneError::SceneValue {
+                    path: scene.to_path_buf(),
+                    key: format!("robot_link.{}", l.name),
+                    value: format!("{:?}", attached.links[&l.name]),
+                    allowed: format!("keys of [[body]]: {}", e.message()),
+                };
+            }
             err(
                 Some(lines.line),
                 &el,
@@ -302,7 +328,9 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
             )
         })?;
         parts.push(part);
-        meshes.insert(body, mesh);
+        if !own_shape {
+            meshes.insert(body, mesh);
+        }
         link_infos.push(LinkInfo {
             name: l.name.clone(),
             line: lines.line,
@@ -425,7 +453,16 @@ pub fn lower(robot: &Robot, scene: &Path) -> Result<Lowered, SceneError> {
         if damping > 0.0 {
             t.insert("damping".into(), toml::Value::Float(damping));
         }
+        robot_attach::lay_over(&mut t, attached.joints, &j.name);
         joints.push(Joint::deserialize(toml::Value::Table(t)).map_err(|e| {
+            if attached.joints.contains_key(&j.name) {
+                return SceneError::SceneValue {
+                    path: scene.to_path_buf(),
+                    key: format!("robot_joint.{}", j.name),
+                    value: format!("{:?}", attached.joints[&j.name]),
+                    allowed: format!("keys of [[joint]]: {}", e.message()),
+                };
+            }
             err(
                 Some(line),
                 &el,

@@ -101,6 +101,8 @@ pub struct PartJoint {
     /// Its spring: stiffness, damping, rest.
     pub spring: Option<[f64; 3]>,
     pub drive: Option<PartDrive>,
+    /// The spring lock at `rest` (`lock_at_rest`, [`super::lock`]).
+    pub lock: bool,
 }
 
 /// The general world: the rapier world and the coupling's bodies ([`SimWorld`]), and the
@@ -501,6 +503,7 @@ pub fn build_parts(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
             frame2,
             spring,
             drive,
+            lock: j.lock_at_rest,
         });
     }
     // A heightfield must hold every sand body at its start.

@@ -22,7 +22,11 @@ use sandhopper_scene::scene::assembly::{JointKind, LoadedGeneral, Part, PartKind
 pub fn build_general(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
     match lg.hopper_scene()? {
         Some(ls) => hopper_world(lg, &ls),
-        None => super::build::build_parts(lg),
+        None => {
+            let gw = super::build::build_parts(lg)?;
+            super::lock::check_sides(lg, &gw)?;
+            Ok(gw)
+        }
     }
 }
 
@@ -81,6 +85,8 @@ pub fn hopper_world(lg: &LoadedGeneral, ls: &LoadedScene) -> Result<GeneralWorld
         frame2: Pose::from_parts(DVec3::ZERO, rot),
         spring: Some([j.stiffness, j.damping, j.rest]),
         drive: None,
+        // The hopper's own lock ([`crate::run::lock`]).
+        lock: false,
     }];
     Ok(GeneralWorld {
         world,

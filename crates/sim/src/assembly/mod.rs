@@ -8,6 +8,7 @@
 //! | `build.rs` | the rapier world: bodies (meshes, mass properties, poses), joints (locked axes, spring-damper motors, limits), drives (motor joints; torque drives applied by the run), sand joints |
 //! | `files.rs` | a drive's `target_file` and a kinematic body's `trajectory_file`: read, checked, interpolated |
 //! | `state.rs` | joint positions and velocities, kinetic and gravitational energy, angular momentum, depths |
+//! | `lock.rs` | the spring lock on any prismatic joint (`lock_at_rest`): the inelastic exchange between its two sides, each the bodies welded to the joint's body |
 //! | `place.rs` | placing a body (and the bodies jointed to it) by its `sinkage_m` |
 //! | `hopper.rs` | the hopper mechanism (a `prismatic` joint with `lock_at_rest`): the hopper's world, named by the general scene |
 //! | `hop_run.rs` | the hopper mechanism run through the hopper's stages ([`crate::run::Run`]), reported as a general run plus `hop` |
@@ -22,6 +23,7 @@ pub mod build;
 pub mod files;
 pub mod hop_run;
 pub mod hopper;
+pub mod lock;
 pub mod place;
 pub mod report;
 pub mod run;

@@ -8,7 +8,7 @@
 //! | prescribe | kinematic trajectories' next pose; the drives' targets at the step's end |
 //! | forces | every user force reset; the sand coupling on the sand bodies ([`crate::coupling`], each with its own resistance joint); torque drives, equal and opposite on the joint's two bodies at the child's anchor |
 //! | rapier | one rapier step |
-//! | lock | a hopper mechanism's spring lock ([`crate::run::lock`]; its exchange's loss booked as the spring's work). [`run_general_built`] runs a hopper mechanism through the hopper's own stages instead ([`super::hop_run`]); [`GeneralRun::step`] is for stepping from outside |
+//! | lock | a hopper mechanism's spring lock ([`crate::run::lock`]; its exchange's loss booked as the spring's work); any other prismatic joint's ([`super::lock`], after the joints' books of the step). [`run_general_built`] runs a hopper mechanism through the hopper's own stages instead ([`super::hop_run`]); [`GeneralRun::step`] is for stepping from outside |
 //! | books | the sand's work, each motor's work `J (u_start + u_end) / 2` (drives, joint springs), torque drives' `tau dt (u_start + u_end) / 2`, kinetic and gravitational energy |
 //! | track | each body's rise and sinkage, its sand force and torque summed over time, each joint's peak force |
 //! | sample | a history row every `output.history_dt_s` near the sand, `history_flight_dt_s` away |
@@ -69,6 +69,8 @@ pub struct GeneralRun {
     bodies: Vec<BodyTrack>,
     /// The spring lock of a hopper mechanism ([`super::hopper`]).
     lock: Option<crate::run::lock::LockWatch>,
+    /// The spring locks of any other prismatic joints ([`super::lock`]).
+    locks: Vec<super::lock::JointLock>,
 }
 
 impl std::fmt::Debug for GeneralRun {
@@ -115,6 +117,7 @@ impl GeneralRun {
             .map(|_| crate::run::lock::LockWatch::new(&world.world));
         GeneralRun {
             lock,
+            locks: super::lock::locks_of(&world),
             coupling,
             t_s: 0.0,
             steps: 0,
@@ -285,6 +288,13 @@ impl GeneralRun {
                 tr.peak_force = tr.peak_force.max(f);
             }
         }
+        // The locks of prismatic joints, after the springs' work of the step is booked on the
+        // rates rapier left: the exchange's loss is the spring's (negative) work.
+        for l in &mut self.locks {
+            if let Some(ev) = l.decide(gw, t1, dt_s) {
+                b.spring_work_j -= ev.loss_j;
+            }
+        }
         for (k, p) in gw.parts.iter().enumerate() {
             let tr = &mut self.bodies[k];
             let rise = state::com(gw, p).z - tr.z0;
@@ -325,6 +335,12 @@ impl GeneralRun {
             - b.sand_work_j
             - b.drive_work_j
             - b.spring_work_j;
+    }
+
+    /// The spring locks of the prismatic joints ([`super::lock`]), each with its record once
+    /// locked.
+    pub fn locks(&self) -> &[super::lock::JointLock] {
+        &self.locks
     }
 
     /// The books so far.

@@ -1,0 +1,107 @@
+//! The seed paper's hopper written as a URDF (`scenes/paper_hopper_urdf.toml`: the links
+//! `stepper` and `body` and the prismatic joint `spring` of
+//! `scenes/robots/paper_hopper/paper_hopper.urdf`, the spring, its precompression and the lock
+//! given to the joint by `[robot_joint.spring]`) is the built-in hopper
+//! (`scenes/paper_vertical.toml`): the same hop at every Table 2 angle.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+
+use common::shipped_path;
+use sandhopper_scene::scene::{self, load_general};
+use sandhopper_sim::assembly::{GeneralOptions, run_general};
+use sandhopper_sim::run::{RunOptions, run};
+
+/// The stepper angles of the seed paper's Table 2, deg.
+fn table2_angles() -> Vec<f64> {
+    let text =
+        std::fs::read_to_string(shipped_path("data/sakamoto_table2_hop_height.csv")).unwrap();
+    let angles: Vec<f64> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("stepper"))
+        .filter_map(|l| l.split(',').next()?.trim().parse().ok())
+        .collect();
+    assert!(angles.len() >= 7, "{angles:?}");
+    angles
+}
+
+/// The built-in hop's rise and the URDF hopper's, at a slope and a law.
+fn rises(angle_deg: f64, law: &str) -> (f64, f64) {
+    let sets = vec![
+        format!("stepper.slope_deg={angle_deg}"),
+        format!("medium.law=\"{law}\""),
+    ];
+    let ls = scene::load(&shipped_path("paper_vertical.toml"), &sets).unwrap();
+    let built_in = run(&ls, RunOptions::default()).unwrap();
+    assert!(built_in.error.is_none(), "{:?}", built_in.error);
+    let sets = vec![
+        format!("robot_link.stepper.slope_deg={angle_deg}"),
+        format!("medium.law=\"{law}\""),
+    ];
+    let lg = load_general(&shipped_path("paper_hopper_urdf.toml"), &sets).unwrap();
+    assert!(lg.robot.is_some());
+    let urdf = run_general(&lg, GeneralOptions::default()).unwrap();
+    let hop = urdf.summary.hop.as_ref().expect("the hop's summary");
+    assert_eq!(hop.stop_reason, built_in.summary.stop_reason);
+    (built_in.summary.max_body_rise_m, hop.max_body_rise_m)
+}
+
+/// At every Table 2 angle and for each of `rft`, `rft3d` and `paper`, the URDF hopper rises
+/// as high as the built-in one, to 1e-6 relative: the same masses, plate, spring and lock,
+/// the natural length `0.043 + 0.037` m (the URDF's joint origin plus the precompression) a
+/// round-off from the built-in's 0.08 m, and the stepper's inertia the URDF's (a uniform box,
+/// which the vertical guide keeps from acting).
+#[test]
+fn the_urdf_hopper_rises_as_the_built_in_at_every_table2_angle() {
+    for law in ["rft", "rft3d", "paper"] {
+        let mut worst = 0.0f64;
+        for a in table2_angles() {
+            let (want, got) = rises(a, law);
+            assert!(want > 0.01, "{law} {a}: rise {want}");
+            let rel = ((got - want) / want).abs();
+            worst = worst.max(rel);
+            assert!(
+                rel < 1e-6,
+                "{law} at {a} deg: URDF {got} vs built-in {want} ({rel:e})"
+            );
+        }
+        eprintln!("{law}: worst relative difference of the rise {worst:e}");
+    }
+}
+
+/// A spring given to a joint the URDF does not have exits with a message naming the table
+/// and the URDF's joints; so does a key the URDF decides (the joint's axis).
+#[test]
+fn a_spring_on_a_joint_the_urdf_lacks_is_refused_naming_it() {
+    let text = std::fs::read_to_string(shipped_path("paper_hopper_urdf.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let robots = shipped_path("robots");
+    let path = dir.path().join("scene.toml");
+    let text = text.replace(
+        "urdf = \"robots/",
+        &format!("urdf = \"{}/", robots.display()),
+    );
+    std::fs::write(
+        &path,
+        text.replace("[robot_joint.spring]", "[robot_joint.sprung]"),
+    )
+    .unwrap();
+    let e = load_general(&path, &[]).unwrap_err().to_string();
+    assert!(e.contains("robot_joint.sprung"), "{e}");
+    assert!(e.contains("spring"), "{e}");
+    let e = load_general(
+        &shipped_path("paper_hopper_urdf.toml"),
+        &["robot_joint.spring.axis=[1, 0, 0]".into()],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("axis") && e.contains("URDF"), "{e}");
+    let e = load_general(
+        &shipped_path("paper_hopper_urdf.toml"),
+        &["robot_link.foot.sinkage_m=0.002".into()],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("robot_link.foot"), "{e}");
+}
