@@ -3,7 +3,7 @@
 
 use crate::foot_loads::FootLoadsResult;
 use crate::history::HistoryRow;
-pub use crate::run::traverse::HopRecord;
+pub use crate::run::hop::HopRecord;
 use sandhopper_rft::kernel::FacetLoad;
 
 /// A body as drawn: its mesh once.

@@ -18,6 +18,7 @@ use common::{go, shipped_path};
 use sandhopper_scene::scene::{self, LoadedScene};
 use sandhopper_sim::coupling::lowest_z;
 use sandhopper_sim::run::crater::Footprints;
+use sandhopper_sim::run::traverse::Traverse;
 use sandhopper_sim::run::{Run, RunOptions, RunResult, StopReason, coupling_of, run};
 use sandhopper_sim::world;
 use std::ops::ControlFlow;
@@ -157,7 +158,7 @@ fn a_vertical_hop_digs_its_crater_and_the_next_starts_in_it() {
             continue;
         }
         checked = fp.dug;
-        let hop = *r.traverse.as_ref().unwrap().hops.last().unwrap();
+        let hop = *r.plugin::<Traverse>().unwrap().hops.last().unwrap();
         let field = fp.field();
         let [nx, ny] = field.nodes();
         let o = field.origin_m();

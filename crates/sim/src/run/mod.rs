@@ -20,21 +20,25 @@
 //!
 //! Plug-ins ([`plugin`]: mechanisms, controllers, trackers; one type implementing
 //! [`plugin::Plugin`] each, in a registration list built once, [`plugin::Plugins::of_scene`],
-//! extended with [`Run::register`]) are called in their order at named points: after the
-//! world's choice at 1 (`choose_step`), at 3 (a stop a plug-in asked for at the last 10), before
-//! the sand at 4 (`before_sand`), after the drive at 4b (`actuate`; a plug-in that `drives`
-//! turns off the flight-lag correction at 5), after the read at 6 (`after_rapier`), after the
-//! world's flows at 7 (`book`), after the tracker at 10 (`track`), and in the summary and the
-//! result (`summarize`, `finish`). The drive ([`drive`], first), the hold ([`hold`]), the lock
-//! watch ([`lock`]: `decide_lock` at 8, `restart` when the run starts over at 10), the
-//! footprints ([`crater`]) and the loads on the foot (`output.foot_loads`) are five.
+//! extended with [`Run::register`]) are called in their order at named points: at 1 a step of
+//! their own (`override_step`, in place of the held step) and after the world's choice
+//! (`choose_step`), at 3 a stop rule in place of `stop.at` (`stop_rule`) and a stop a plug-in
+//! asked for at the last 10, before the sand at 4 (`before_sand`), after the drive at 4b
+//! (`actuate`; a plug-in that `drives` turns off the flight-lag correction at 5), after the
+//! read at 6 (`after_rapier`), after the world's flows at 7 (`book`), at 8 (`gates_lock`: no
+//! lock watch this step), after the tracker at 10 (a hop cycle, `cycle.rs`: `track_cycle`, then
+//! the others' `track_hops`; then `track`), and in the summary and the result (`summarize`,
+//! `finish`). The drive ([`drive`], first), the hold ([`hold`]), the lock watch ([`lock`]:
+//! `decide_lock` at 8, `restart` when the run starts over at 10), the footprints ([`crater`]),
+//! the loads on the foot (`output.foot_loads`) and the traverse are six.
 //!
-//! With `[traverse]` ([`traverse`]) the hop cycle runs beside them: the rest step at 1 while
-//! the hopper is at rest, its own end at 3, the attitude torque and the re-arm drive's target
-//! after 4, their work booked at 7, no lock watch while re-arming at 8, the cycle after 10.
-//! With `terrain.footprints` ([`crater`], a plug-in: `track_hops`, after the cycle at 10) the
-//! bodies in the sand are pressed onto the carried grid, and when the cycle has recorded a hop
-//! its crater is dug there (the world's terrain replaced before the next step).
+//! With `[traverse]` ([`traverse`], a plug-in registered once the books open) the hop cycle
+//! runs beside them: the rest step at 1 while the hopper is at rest, its own end at 3, the
+//! attitude torque and the re-arm drive's target at 4b, their work booked at 7, no lock watch
+//! while re-arming at 8, the cycle at 10. With `terrain.footprints` ([`crater`], a plug-in:
+//! `track_hops`, after the cycle at 10) the bodies in the sand are pressed onto the carried
+//! grid, and when the cycle has recorded a hop its crater is dug there (the world's terrain
+//! replaced before the next step).
 //!
 //! With `hopper.settle_before_fire` ([`hold`], a plug-in) the spring is held at its
 //! precompression until the hopper rests in the sand: while a plug-in `holds`, the lock watch
@@ -49,6 +53,7 @@ pub mod attitude;
 pub mod books;
 pub mod clock;
 pub mod crater;
+mod cycle;
 pub mod drive;
 pub mod hold;
 pub mod hop;
@@ -80,7 +85,7 @@ use sandhopper_scene::scene::LoadedScene;
 use std::ops::ControlFlow;
 pub use summary::RunLabel;
 use track::Tracker;
-use traverse::{Phase, Traverse};
+use traverse::Traverse;
 
 /// Options of a run.
 pub struct RunOptions<'a> {
@@ -167,7 +172,7 @@ pub fn run_built(
             }
         }
     };
-    if let (Some(p), Some(tr)) = (opts.progress.as_deref_mut(), &run.traverse) {
+    if let (Some(p), Some(tr)) = (opts.progress.as_deref_mut(), run.plugin::<Traverse>()) {
         p.phase(tr.hops.len(), tr.cfg.hops, "done", tr.hops.last());
     }
     let result = run.finish(&label, reason);
@@ -206,8 +211,6 @@ pub struct Run {
     plugins: Plugins,
     /// A plug-in's verdict at the last track (stops the run at the next check).
     plugin_stop: Option<StopReason>,
-    /// Hop after hop (`[traverse]`).
-    pub traverse: Option<Traverse>,
     /// The last step, when it left every body held at rest by the sand (the next may double).
     held_dt_s: Option<f64>,
 }
@@ -231,7 +234,7 @@ impl Run {
         opts: &mut RunOptions<'_>,
         foot_loads: bool,
     ) -> Option<Run> {
-        let plugins = Plugins::of_scene(&mut w, foot_loads);
+        let mut plugins = Plugins::of_scene(&mut w, foot_loads);
         let n = w.bodies.len();
         let mut loads = vec![SandLoad::default(); n];
         // Depth at t = 0 for the first row.
@@ -245,10 +248,9 @@ impl Run {
         }
         let tracker = Tracker::start(&w, depth0)?;
         let books = Books::open(&w);
-        let traverse = match w.inputs.traverse {
-            Some(_) => Some(Traverse::start(&w, &books)?),
-            None => None,
-        };
+        if w.inputs.traverse.is_some() {
+            plugins.0.push(Box::new(Traverse::start(&w, &books)?));
+        }
         if let Some(r) = opts.recorder.as_deref_mut() {
             let infos: Vec<BodyInfo> = w
                 .bodies
@@ -294,7 +296,6 @@ impl Run {
             error: None,
             plugins,
             plugin_stop: None,
-            traverse,
             held_dt_s: None,
         })
     }
@@ -314,18 +315,11 @@ impl Run {
         mut recorder: Option<&mut (dyn Recorder + '_)>,
         progress: Option<&mut (dyn Progress + '_)>,
     ) -> ControlFlow<StopReason> {
-        // 1. Choose the step (the rest step while a traverse's hopper rests in the sand).
+        // 1. Choose the step (a plug-in's own, e.g. a traverse's rest step, else the held step).
         let mut choice = step_size::choose(&self.w);
-        if let Some(tr) = self.traverse.as_ref().filter(|t| t.resting()) {
-            choice.dt_s = tr.cfg.dt_rest_s;
-        } else if let Some(tr) = self
-            .traverse
-            .as_ref()
-            .filter(|t| t.landing() && choice.near)
-        {
-            let (travel, rest) = (tr.cfg.settle_travel_m, tr.cfg.dt_rest_s);
-            let settle = step_size::settle_step_s(&self.w, travel, choice.dt_s, rest);
-            choice.dt_s = choice.dt_s.max(settle);
+        let own = (self.plugins.0.iter()).find_map(|p| p.override_step(&self.w, choice));
+        if let Some(dt) = own {
+            choice.dt_s = dt;
         } else if let Some(prev) = self.held_dt_s {
             choice.dt_s = step_size::held_step_s(&self.w, choice, prev, self.clock.t_s);
         }
@@ -348,22 +342,11 @@ impl Run {
         if let Some(reason) = self.plugin_stop {
             return ControlFlow::Break(reason);
         }
-        match &self.traverse {
-            Some(tr) => {
-                if let Some(reason) = tr.end {
-                    return ControlFlow::Break(reason);
-                }
-                if self.clock.t_s >= self.w.inputs.stop.t_max_s - 1e-12 {
-                    return ControlFlow::Break(StopReason::TimeLimit);
-                }
-            }
-            None => {
-                if let Some(reason) =
-                    stop::check(&self.w.inputs.stop, self.clock.t_s, &self.tracker)
-                {
-                    return ControlFlow::Break(reason);
-                }
-            }
+        let rule = (self.plugins.0.iter()).find_map(|p| p.stop_rule(&self.w, self.clock));
+        let verdict =
+            rule.unwrap_or_else(|| stop::check(&self.w.inputs.stop, self.clock.t_s, &self.tracker));
+        if let Some(reason) = verdict {
+            return ControlFlow::Break(reason);
         }
         // 4.-6. Apply the sand, step rapier, read the sand.
         let dt = choice.dt_s;
@@ -376,13 +359,10 @@ impl Run {
             dt,
             drawn.then_some(&mut self.sampler.facet_loads),
         );
-        // 4b. Apply the actuators (the drive's wrenches, then the traverse's).
+        // 4b. Apply the actuators (the drive's wrenches, then the others', e.g. a traverse's).
         let forced = self.plugins.drives();
         for p in &mut self.plugins.0 {
             p.actuate(&mut self.w, self.clock, dt);
-        }
-        if let Some(tr) = &mut self.traverse {
-            tr.before_step(&mut self.w, &self.loads, self.clock.t_s, dt);
         }
         sand::step_rapier(&mut self.w, dt);
         if !choice.near && !forced {
@@ -401,16 +381,10 @@ impl Run {
         for p in &mut self.plugins.0 {
             p.book(&self.w, &mut self.books, dt);
         }
-        if let Some(tr) = &self.traverse {
-            tr.book(&self.w, &mut self.books, dt);
-        }
-        // 8. Decide the lock (not while a re-arm compresses the spring).
-        let rearming = self
-            .traverse
-            .as_ref()
-            .is_some_and(|t| matches!(t.phase, Phase::Rearm(_)));
+        // 8. Decide the lock (not while a plug-in gates it, e.g. a re-arm compresses the spring).
+        let gated = self.plugins.0.iter().any(|p| p.gates_lock());
         let holding = self.plugins.holds();
-        if !rearming && !holding {
+        if !gated && !holding {
             for p in &mut self.plugins.0 {
                 if let Some(ev) = p.decide_lock(&mut self.w, self.clock, dt) {
                     self.books.book_lock_loss(ev.loss_j);
@@ -444,37 +418,8 @@ impl Run {
         {
             return ControlFlow::Break(StopReason::BodiesMissing);
         }
-        if let Some(tr) = self.traverse.as_mut().filter(|_| !holding) {
-            let Some(entered) = tr.observe(&mut self.w, &mut self.books, t, &self.loads, settle)
-            else {
-                return ControlFlow::Break(StopReason::BodiesMissing);
-            };
-            if self.tracker.left_terrain {
-                tr.left_terrain(&self.books);
-            }
-            for p in &mut self.plugins.0 {
-                let (w, loads, clock) = (&mut self.w, &self.loads, self.clock);
-                if let Err(e) = p.track_hops(w, loads, &mut tr.hops, clock, recorder.as_deref_mut())
-                {
-                    self.error = Some(e);
-                }
-            }
-            if let Some(phase) = entered {
-                if matches!(phase, Phase::Hop) {
-                    for p in &mut self.plugins.0 {
-                        p.restart(&self.w);
-                    }
-                }
-                let recorded = matches!(phase, Phase::Rearm(_))
-                    .then(|| tr.hops.last())
-                    .flatten();
-                if let (Some(r), Some(h)) = (recorder, recorded) {
-                    r.hop(h);
-                }
-                if let Some(p) = progress {
-                    p.phase(tr.hops.len() + 1, tr.cfg.hops, phase.name(), recorded);
-                }
-            }
+        if !holding && let ControlFlow::Break(r) = self.follow_cycle(recorder, progress) {
+            return ControlFlow::Break(r);
         }
         for p in &mut self.plugins.0 {
             if let ControlFlow::Break(reason) = p.track(&self.w, &self.loads, self.clock) {
@@ -535,18 +480,7 @@ impl Run {
             (self.clock.t_s, self.clock.step),
         );
         for p in &self.plugins.0 {
-            p.summarize(&mut summary);
-        }
-        if let Some(tr) = &self.traverse {
-            let d = tr.travelled_m(&self.w);
-            let m: f64 = self.w.bodies.iter().map(|b| b.mass_kg).sum();
-            let mgd = m * self.w.inputs.gravity_m_per_s2 * d;
-            summary.traverse = Some(TraverseSummary {
-                hops: tr.hops.clone(),
-                total_distance_m: d,
-                cost_of_transport: (mgd > 0.0).then(|| self.books.now.energy_in_j() / mgd),
-                stuck: tr.stuck,
-            });
+            p.summarize(&self.w, &self.books, &mut summary);
         }
         summary
     }

@@ -11,18 +11,26 @@
 //!
 //! | hook | stage | may |
 //! |---|---|---|
+//! | [`Plugin::override_step`] | 1, choose the step | set the step in place of the world's held-step doubling |
 //! | [`Plugin::choose_step`] | 1, choose the step | shorten the step |
+//! | [`Plugin::stop_rule`] | 3, check stop | stand for `stop.at` (the run's stop rule) |
 //! | [`Plugin::before_sand`] | 4, before the sand | read the state at `t` |
 //! | [`Plugin::actuate`] | 4b, the actuators | add forces and torques for the step |
 //! | [`Plugin::after_rapier`] | 6, after rapier and the sand's read | read the loads of the step |
 //! | [`Plugin::book`] | 7, book the flows | book its work |
+//! | [`Plugin::gates_lock`] | 8, decide the lock | keep the lock watch waiting |
 //! | [`Plugin::decide_lock`] | 8, decide the lock | lock the spring (its loss booked) |
 //! | [`Plugin::restart`] | 10, track, when the run starts over | restart its watch |
 //! | [`Plugin::holds`] | 8, decide the lock; 10, track | hold the lock watch, the tracker and a traverse back |
 //! | [`Plugin::track_held`] | 10, track, while it holds | release: the tracker and the lock watch restart |
-//! | [`Plugin::track_hops`] | 10, track, after a traverse's cycle | amend the last hop; change the terrain; stop as numerical |
+//! | [`Plugin::track_cycle`], [`Plugin::hops_mut`] | 10, track, after the tracker (not while a plug-in holds) | follow a hop cycle, record hops, enter its phases ([`super::cycle`]) |
+//! | [`Plugin::track_hops`] | 10, track, after a hop cycle | amend the last hop; change the terrain; stop as numerical |
 //! | [`Plugin::track`] | 10, track | observe; stop the run |
 //! | [`Plugin::summarize`], [`Plugin::finish`] | the summary, the result | add to them |
+//!
+//! The traverse ([`super::traverse`], `[traverse]`) is the one hop cycle: its rest step at 1, its
+//! stop rule at 3, its attitude torque and re-arm drive at 4b (after the drive's), their work at
+//! 7, no lock watch while re-arming at 8, its cycle at 10, its summary.
 
 use super::books::Books;
 use super::clock::{Clock, RunResult};
@@ -47,8 +55,18 @@ pub trait Plugin: std::fmt::Debug + std::any::Any + Send + Sync {
     fn drives(&self) -> bool {
         false
     }
+    /// Stage 1: a step of its own for the world's `choice` (`None`: the world's, doubled while
+    /// the sand held every body at rest); the first plug-in that sets one wins.
+    fn override_step(&self, _w: &SimWorld, _choice: StepChoice) -> Option<f64> {
+        None
+    }
     /// Stage 1: the step chosen so far; shorten it if needed.
     fn choose_step(&self, _w: &SimWorld, _clock: Clock, _choice: &mut StepChoice) {}
+    /// Stage 3: `Some(verdict)` when it stands for the scene's `stop.at` (then the tracker's
+    /// rule is not asked): the first plug-in that does wins.
+    fn stop_rule(&self, _w: &SimWorld, _clock: Clock) -> Option<Option<StopReason>> {
+        None
+    }
     /// Stage 4: the state at `t`, before the sand's forces of the step.
     fn before_sand(&mut self, _w: &SimWorld) {}
     /// Stage 4b: forces and torques for the step from `t` to `t + dt_s` (rapier's user forces,
@@ -58,7 +76,11 @@ pub trait Plugin: std::fmt::Debug + std::any::Any + Send + Sync {
     fn after_rapier(&mut self, _w: &SimWorld, _loads: &[SandLoad], _clock: Clock, _dt_s: f64) {}
     /// Stage 7: book the work it did in the step.
     fn book(&mut self, _w: &SimWorld, _books: &mut Books, _dt_s: f64) {}
-    /// Stage 8: decide the lock after the step (not while a re-arm or a hold runs); an event's
+    /// Stage 8: whether the lock watch waits this step (a re-arm compresses the spring).
+    fn gates_lock(&self) -> bool {
+        false
+    }
+    /// Stage 8: decide the lock after the step (not while a plug-in gates it or holds); an event's
     /// loss is booked and its time is the release time.
     fn decide_lock(&mut self, _w: &mut SimWorld, _clock: Clock, _dt_s: f64) -> Option<LockEvent> {
         None
@@ -75,7 +97,24 @@ pub trait Plugin: std::fmt::Debug + std::any::Any + Send + Sync {
     fn track_held(&mut self, _w: &mut SimWorld, _clock: Clock) -> Option<f64> {
         None
     }
-    /// Stage 10, after a traverse's cycle: the hops it recorded so far (the last one may be
+    /// Stage 10, after the tracker and not while a plug-in holds: follow a hop cycle (`None`:
+    /// the bodies are gone; `Some(Some(_))`: it entered a phase). `left_terrain`: the tracker
+    /// saw a body leave the heightfield.
+    fn track_cycle(
+        &mut self,
+        _w: &mut SimWorld,
+        _books: &mut Books,
+        _clock: Clock,
+        _loads: &[SandLoad],
+        _left_terrain: bool,
+    ) -> Option<Option<Entered>> {
+        Some(None)
+    }
+    /// The hops a hop cycle recorded so far (`None`: it is none).
+    fn hops_mut(&mut self) -> Option<&mut Vec<HopRecord>> {
+        None
+    }
+    /// Stage 10, after a hop cycle: the hops it recorded so far (the last one may be
     /// amended) and the recorder. An error (a bug) ends the run as numerical.
     fn track_hops(
         &mut self,
@@ -96,10 +135,23 @@ pub trait Plugin: std::fmt::Debug + std::any::Any + Send + Sync {
     ) -> ControlFlow<StopReason> {
         ControlFlow::Continue(())
     }
-    /// Add to the summary.
-    fn summarize(&self, _summary: &mut Summary) {}
+    /// Add to the summary (of the world and its books now).
+    fn summarize(&self, _w: &SimWorld, _books: &Books, _summary: &mut Summary) {}
     /// Add to the result when the run ends.
     fn finish(self: Box<Self>, _result: &mut RunResult) {}
+}
+
+/// The phase a hop cycle entered at stage 10 ([`Plugin::track_cycle`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Entered {
+    /// Its name, for the progress.
+    pub name: &'static str,
+    /// A hop starts: the other plug-ins restart.
+    pub hop_starts: bool,
+    /// The last hop was recorded: it is told to the recorder.
+    pub recorded: bool,
+    /// The hops planned.
+    pub planned: usize,
 }
 
 /// The registration list of a run, called in order at each stage.
@@ -108,7 +160,9 @@ pub struct Plugins(pub Vec<Box<dyn Plugin>>);
 
 impl Plugins {
     /// The plug-ins a scene asks for (one line each).
-    /// Called once, before the run's books and tracker open (a hold changes the spring).
+    /// Called once, before the run's books and tracker open (a hold changes the spring); the
+    /// traverse, whose first hop's energy is the books' spring at t = 0, is registered once they
+    /// open ([`super::Run::start`]).
     pub fn of_scene(w: &mut SimWorld, foot_loads: bool) -> Plugins {
         let mut p = Plugins::default();
         p.0.push(Box::new(Drive::new(w.bodies.len())));
@@ -186,7 +240,7 @@ impl Plugin for Hold {
         let settle = w.inputs.stop.settle_speed_m_per_s;
         self.observe(w, clock.t_s, settle).then_some(self.depth_m)
     }
-    fn summarize(&self, summary: &mut Summary) {
+    fn summarize(&self, _w: &SimWorld, _books: &Books, summary: &mut Summary) {
         if let Some(released_s) = self.released_s {
             summary.settle_hold = Some(SettleHold {
                 released_s,
@@ -241,7 +295,7 @@ impl Plugin for FootLoads {
             self.after(w, l, clock.t_s, dt_s);
         }
     }
-    fn summarize(&self, summary: &mut Summary) {
+    fn summarize(&self, _w: &SimWorld, _books: &Books, summary: &mut Summary) {
         let (pressure, force, moment) = self.peaks();
         summary.peak_pressure_pa = Some(pressure);
         summary.peak_mount_force_n = Some(force);

@@ -46,9 +46,12 @@
 
 use super::attitude::{Attitude, leaning_axis, pursuit_azimuth};
 use super::books::Books;
+use super::clock::Clock;
+use super::plugin::{Entered, Plugin};
 use super::rearm::Rearm;
+use super::step_size::{self, StepChoice};
 use super::stop::SETTLE_TIME_S;
-use super::summary::StopReason;
+use super::summary::{StopReason, Summary, TraverseSummary};
 use crate::coupling::SandLoad;
 use crate::inputs::TraverseInputs;
 use crate::world::{SimWorld, a3};
@@ -112,6 +115,8 @@ pub struct Traverse {
     still: bool,
     pub end: Option<StopReason>,
     pub stuck: bool,
+    /// A body was in the sand at the end of the last step.
+    in_sand: bool,
 }
 
 fn body_com(w: &SimWorld) -> Option<DVec3> {
@@ -163,6 +168,7 @@ impl Traverse {
             still: false,
             end: None,
             stuck: false,
+            in_sand: false,
         })
     }
 
@@ -182,11 +188,12 @@ impl Traverse {
         matches!(self.phase, Phase::Settling { .. }) && !self.still
     }
 
-    /// Before rapier's step from `t_s` (after the sand hook set its forces, `loads` those of
-    /// the last step): the attitude torque in flight and the drive's target.
-    pub fn before_step(&mut self, w: &mut SimWorld, loads: &[SandLoad], t_s: f64, dt_s: f64) {
+    /// Before rapier's step from `t_s` (after the sand hook set its forces; a body in the sand
+    /// at the end of the last step: `in_sand`): the attitude torque in flight and the drive's
+    /// target.
+    pub fn before_step(&mut self, w: &mut SimWorld, in_sand: bool, t_s: f64, dt_s: f64) {
         let locked = w.spring.as_ref().is_some_and(|s| s.locked);
-        let flying = matches!(self.phase, Phase::Hop) && locked && !loads.iter().any(|l| l.in_sand);
+        let flying = matches!(self.phase, Phase::Hop) && locked && !in_sand;
         if flying {
             self.attitude.apply(w);
         } else {
@@ -198,7 +205,7 @@ impl Traverse {
     }
 
     /// Book the actuators' work over the step that just ended.
-    pub fn book(&self, w: &SimWorld, books: &mut Books, dt_s: f64) {
+    pub fn book_actuators(&self, w: &SimWorld, books: &mut Books, dt_s: f64) {
         books.book_actuator(self.attitude.work_j(w, dt_s));
         if let Phase::Rearm(r) = &self.phase {
             books.book_actuator(r.work_j(w));
@@ -387,5 +394,81 @@ impl Traverse {
                 (d.x * d.x + d.y * d.y).sqrt()
             })
             .unwrap_or(0.0)
+    }
+}
+
+/// The traverse as a plug-in ([`super::plugin`]): the hop cycle's step, stop rule, actuators,
+/// lock gate, cycle and summary. Its attitude torque turns the hopper in flight and leaves its
+/// centre of mass ballistic, and the re-arm drive acts in the sand, on contact steps: it does
+/// not [`Plugin::drives`], and the flight-lag correction stays.
+impl Plugin for Traverse {
+    fn name(&self) -> &'static str {
+        "traverse"
+    }
+    /// The rest step while the hopper rests in the sand; on landing, near the sand, the contact
+    /// step doubled as long as no point travels more than `settle_travel_m`.
+    fn override_step(&self, w: &SimWorld, choice: StepChoice) -> Option<f64> {
+        if self.resting() {
+            Some(self.cfg.dt_rest_s)
+        } else if self.landing() && choice.near {
+            let (travel, rest) = (self.cfg.settle_travel_m, self.cfg.dt_rest_s);
+            let settle = step_size::settle_step_s(w, travel, choice.dt_s, rest);
+            Some(choice.dt_s.max(settle))
+        } else {
+            None
+        }
+    }
+    /// Its own end, else `stop.t_max_s`.
+    fn stop_rule(&self, w: &SimWorld, clock: Clock) -> Option<Option<StopReason>> {
+        let timed = clock.t_s >= w.inputs.stop.t_max_s - 1e-12;
+        Some(self.end.or(timed.then_some(StopReason::TimeLimit)))
+    }
+    fn actuate(&mut self, w: &mut SimWorld, clock: Clock, dt_s: f64) {
+        let in_sand = self.in_sand;
+        self.before_step(w, in_sand, clock.t_s, dt_s);
+    }
+    fn after_rapier(&mut self, _w: &SimWorld, loads: &[SandLoad], _clock: Clock, _dt_s: f64) {
+        self.in_sand = loads.iter().any(|l| l.in_sand);
+    }
+    fn book(&mut self, w: &SimWorld, books: &mut Books, dt_s: f64) {
+        self.book_actuators(w, books, dt_s);
+    }
+    /// No lock watch while a re-arm compresses the spring.
+    fn gates_lock(&self) -> bool {
+        matches!(self.phase, Phase::Rearm(_))
+    }
+    fn track_cycle(
+        &mut self,
+        w: &mut SimWorld,
+        books: &mut Books,
+        clock: Clock,
+        loads: &[SandLoad],
+        left_terrain: bool,
+    ) -> Option<Option<Entered>> {
+        let settle = w.inputs.stop.settle_speed_m_per_s;
+        let entered = self.observe(w, books, clock.t_s, loads, settle)?;
+        if left_terrain {
+            self.left_terrain(books);
+        }
+        Some(entered.map(|phase| Entered {
+            name: phase.name(),
+            hop_starts: matches!(phase, Phase::Hop),
+            recorded: matches!(phase, Phase::Rearm(_)),
+            planned: self.cfg.hops,
+        }))
+    }
+    fn hops_mut(&mut self) -> Option<&mut Vec<HopRecord>> {
+        Some(&mut self.hops)
+    }
+    fn summarize(&self, w: &SimWorld, books: &Books, summary: &mut Summary) {
+        let d = self.travelled_m(w);
+        let m: f64 = w.bodies.iter().map(|b| b.mass_kg).sum();
+        let mgd = m * w.inputs.gravity_m_per_s2 * d;
+        summary.traverse = Some(TraverseSummary {
+            hops: self.hops.clone(),
+            total_distance_m: d,
+            cost_of_transport: (mgd > 0.0).then(|| books.now.energy_in_j() / mgd),
+            stuck: self.stuck,
+        });
     }
 }
