@@ -184,3 +184,21 @@ fn the_lock_runs_to_the_stop_rule_and_apex_is_refused_outside_the_hopper() {
         .to_string();
     assert!(e.contains("joint.spring.lock_at_rest"), "{e}");
 }
+
+/// A side of several welded bodies moves as one rigid body: one of them on a guide
+/// (`locked_axes`) is refused, naming its key.
+#[test]
+fn a_guided_body_in_a_welded_side_is_refused_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, scene()).unwrap();
+    let sets = ["body.c.locked_axes=\"translation-xy-rotation\"".to_string()];
+    let lg = load_general(&path, &sets).unwrap();
+    let e = sandhopper_sim::assembly::build_general(&lg)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("body.c.locked_axes") && e.contains("spring"),
+        "{e}"
+    );
+}
