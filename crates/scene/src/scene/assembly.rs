@@ -407,6 +407,7 @@ pub const GENERAL_SECTIONS: &[SectionSpec] = &[
     Joint::SPEC,
     Drive::SPEC,
     super::robot_model::Robot::SPEC,
+    super::locomotion::Locomotion::SPEC,
 ];
 
 /// The declaration of a general section (`body`, `joint`, `drive`).
@@ -446,6 +447,9 @@ pub struct GeneralScene {
     /// [`LoadedGeneral::scene`] once loaded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robot: Option<super::robot_model::Robot>,
+    /// A walker's base and feet, for the walking summary.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub locomotion: Option<super::locomotion::Locomotion>,
     #[serde(default)]
     pub solver: Solver,
     #[serde(default)]

@@ -5,6 +5,7 @@ use std::path::Path;
 
 use super::StopAt;
 use super::assembly::*;
+use super::schema::SectionSpec;
 use crate::SceneError;
 use serde::Deserialize;
 
@@ -74,13 +75,22 @@ pub fn parse_general(
                 "one `[robot]` table (one robot per scene)",
             ));
         }
-        if !entries && k != "robot" && !COMMON_SECTIONS.contains(&k.as_str()) {
+        if k == "locomotion" && !matches!(v, toml::Value::Table(_)) {
+            return Err(value_error(
+                path,
+                k,
+                "(not a single table)",
+                "one `[locomotion]` table",
+            ));
+        }
+        let single = k == "robot" || k == "locomotion";
+        if !entries && !single && !COMMON_SECTIONS.contains(&k.as_str()) {
             return Err(value_error(
                 path,
                 k,
                 "(present)",
                 &format!(
-                    "a general scene's sections: {}, [robot], and [[body]], [[joint]], [[drive]] ([stepper], [hopper], [motion] and [traverse] are the hopper scenes')",
+                    "a general scene's sections: {}, [robot], [locomotion], and [[body]], [[joint]], [[drive]] ([stepper], [hopper], [motion] and [traverse] are the hopper scenes')",
                     COMMON_SECTIONS.join(", ")
                 ),
             ));
@@ -118,6 +128,11 @@ pub fn parse_general(
     }
     let given = |name: &str| robot.as_ref().is_some_and(|m| m.meshes.contains_key(name));
     scene.check_with(path, &given)?;
+    if let Some(l) = &scene.locomotion {
+        l.check_keys(path)?;
+        let names: Vec<String> = scene.body.iter().map(|b| b.name.clone()).collect();
+        l.check_names(path, &names)?;
+    }
     Ok(LoadedGeneral {
         scene,
         path: path.to_path_buf(),
@@ -131,21 +146,23 @@ fn entry_name(section: &str, entry: &toml::Value) -> Option<String> {
     entry.get(key).and_then(|v| v.as_str()).map(str::to_string)
 }
 
-/// `--set robot.key=value`.
-fn robot_override(
+/// `--set robot.key=value`, `--set locomotion.key=value`: a key of a single-table section.
+fn single_override(
     table: &mut toml::Table,
     spec: &str,
+    sec: &SectionSpec,
     field: &str,
     raw: &str,
 ) -> Result<(), SceneError> {
+    let name = sec.name;
     let bad = |reason: String| SceneError::Override {
         spec: spec.to_string(),
         reason,
     };
-    let Some(kspec) = super::robot::Robot::SPEC.key(field) else {
+    let Some(kspec) = sec.key(field) else {
         return Err(bad(format!(
-            "unknown key `{field}`; allowed in [robot]: {}",
-            super::robot::Robot::SPEC.key_names.join(", ")
+            "unknown key `{field}`; allowed in [{name}]: {}",
+            sec.key_names.join(", ")
         )));
     };
     let raw = raw.trim();
@@ -157,18 +174,18 @@ fn robot_override(
             Ok(None) => toml::Value::String(raw.to_string()),
             Err(e) => {
                 return Err(bad(format!(
-                    "`{raw}` is not a TOML value ({}); `robot.{field}` allows {}",
+                    "`{raw}` is not a TOML value ({}); `{name}.{field}` allows {}",
                     e.message().trim(),
                     kspec.allowed_text()
                 )));
             }
         };
-    match table.get_mut("robot") {
+    match table.get_mut(name) {
         Some(toml::Value::Table(t)) => {
             t.insert(field.to_string(), parsed);
             Ok(())
         }
-        _ => Err(bad("the scene has no [robot]".into())),
+        _ => Err(bad(format!("the scene has no [{name}]"))),
     }
 }
 
@@ -185,7 +202,14 @@ fn general_override(table: &mut toml::Table, spec: &str) -> Result<(), SceneErro
     };
     let parts: Vec<&str> = key.trim().split('.').collect();
     match parts.as_slice() {
-        ["robot", field] => robot_override(table, spec, field, raw),
+        ["robot", field] => single_override(table, spec, &super::robot::Robot::SPEC, field, raw),
+        ["locomotion", field] => single_override(
+            table,
+            spec,
+            &super::locomotion::Locomotion::SPEC,
+            field,
+            raw,
+        ),
         [section, _] if COMMON_SECTIONS.contains(section) => {
             super::overrides::apply_override(table, spec).map(|_| ())
         }

@@ -22,6 +22,7 @@
 //! | `terrain.rs` | the `[terrain]` section (the free surface: hillside, heightfield) |
 //! | [`limits`] | the run's limits (speed, depth, distance), which bound the keys that set a start |
 //! | `assembly.rs`, `assembly_check.rs` | the general world: `[[body]]`, `[[joint]]`, `[[drive]]` ([`GeneralScene`]) |
+//! | `locomotion.rs` | the general world's `[locomotion]` section (a walker's base and feet) |
 
 pub mod assembly;
 mod assembly_check;
@@ -29,6 +30,7 @@ mod assembly_load;
 mod declare;
 pub mod limits;
 mod load;
+pub mod locomotion;
 mod mass_keys;
 mod message;
 mod overrides;

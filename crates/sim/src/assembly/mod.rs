@@ -9,10 +9,12 @@
 //! | `files.rs` | a drive's `target_file` and a kinematic body's `trajectory_file`: read, checked, interpolated |
 //! | `state.rs` | joint positions and velocities, kinetic and gravitational energy, angular momentum, depths |
 //! | `run.rs` | the run's stages: step, prescribe, forces, rapier, books, track, sample |
+//! | `locomotion.rs` | the walking summary of `[locomotion]`: distance, mean speed, cost of transport, foot sinkage |
 //! | `report.rs` | the summary (`bodies`, `joints`, the energy books), the history rows, `history.csv` and `summary.json` |
 
 pub mod build;
 pub mod files;
+pub mod locomotion;
 pub mod report;
 pub mod run;
 pub mod state;

@@ -73,6 +73,9 @@ pub struct GeneralSummary {
     pub bodies: BTreeMap<String, BodyReport>,
     pub joints: BTreeMap<String, JointReport>,
     pub energy: GeneralBooks,
+    /// The walking summary's keys, with `[locomotion]`.
+    #[serde(flatten)]
+    pub locomotion: Option<super::locomotion::LocomotionReport>,
 }
 
 /// One row of the history: the column names are [`GeneralRun::columns`].

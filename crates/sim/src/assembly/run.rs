@@ -18,6 +18,7 @@
 //! positive work and the springs' energy at t = 0.
 
 use super::build::{GeneralWorld, build_general};
+use super::locomotion::{Walk, WalkView};
 use super::report::{
     BodyReport, GeneralBooks, GeneralResult, GeneralRow, GeneralSummary, JointReport,
 };
@@ -330,6 +331,15 @@ impl GeneralRun {
         self.bodies[k].load
     }
 
+    /// What a `[locomotion]` walk reads of the run.
+    pub fn walk_view(&self) -> WalkView<'_> {
+        WalkView {
+            world: &self.world,
+            t_s: self.t_s,
+            drive_in_j: self.books.drive_in_j,
+        }
+    }
+
     /// Names of the history's columns.
     pub fn columns(&self) -> Vec<String> {
         let mut c = vec!["t_s".to_string()];
@@ -458,6 +468,7 @@ impl GeneralRun {
             bodies,
             joints,
             energy: self.books,
+            locomotion: None,
         }
     }
 
@@ -506,6 +517,7 @@ pub fn run_general_built(
     let mut next_sample = 0.0;
     let mut slow_since: Option<f64> = None;
     let mut reason = "time";
+    let mut walk = (lg.scene.locomotion.as_ref()).and_then(|l| Walk::new(&run.walk_view(), l));
     while run.t_s < stop.t_max_s {
         let rest = stop.t_max_s - run.t_s;
         let dt = run.step_size();
@@ -514,6 +526,9 @@ pub fn run_general_built(
         run.step(if last { rest } else { dt });
         if last {
             run.t_s = stop.t_max_s;
+        }
+        if let Some(w) = &mut walk {
+            w.observe(&run.walk_view(), |k| run.sand_load(k), if last { rest } else { dt });
         }
         if let Some(name) = run.blown() {
             return Err(SimError::Numerical {
@@ -569,8 +584,10 @@ pub fn run_general_built(
     } else {
         lg.scene.scene.name.clone()
     };
+    let mut summary = run.summary(&name, reason);
+    summary.locomotion = walk.map(|w| w.report(&run.walk_view()));
     Ok(GeneralResult {
-        summary: run.summary(&name, reason),
+        summary,
         columns,
         rows,
     })

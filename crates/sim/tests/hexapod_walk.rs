@@ -1,0 +1,92 @@
+//! The shipped hexapod (`scenes/hexapod_walk.toml`) walking its alternating-tripod gait on
+//! sand: it goes forward by a good part of its feet's sweep, its energy books close, and its
+//! mean speed holds when the step is cut to a quarter.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use sandhopper_scene::scene::load_general;
+use sandhopper_sim::assembly::{GeneralOptions, GeneralResult, run_general};
+use std::path::PathBuf;
+
+fn scene() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/hexapod_walk.toml")
+}
+
+fn walk(overrides: &[String]) -> GeneralResult {
+    let lg = load_general(&scene(), overrides).expect("scene");
+    run_general(&lg, GeneralOptions::default()).expect("run")
+}
+
+/// The gait of `tools/make_robots.py`: each foot swept 0.35 rad each way about its hip's
+/// vertical axis at `COXA + LEG_OUT` = 0.08 m from it, once a cycle of 1 s; the walk counts
+/// from 0.5 s to the end of the scene's 3.5 s, three cycles.
+const SWEEP_RAD: f64 = 0.35;
+const REACH_M: f64 = 0.08;
+const CYCLES: f64 = 3.0;
+
+/// How far the body goes in three cycles when no foot slips: each stance carries it by the
+/// chord of the foot's arc, `2 r sin(a)`.
+fn no_slip_m() -> f64 {
+    CYCLES * 2.0 * REACH_M * SWEEP_RAD.sin()
+}
+
+#[test]
+fn walks_forward_within_its_stride_and_its_books_close() {
+    let r = walk(&[]);
+    let s = &r.summary;
+    let l = s.locomotion.expect("the walking summary");
+    let stride = no_slip_m();
+    // Forward by more than a quarter of the no-slip stride (a gait that does not walk drifts
+    // by millimetres, an order below), and not beyond the stride itself (the feet cannot carry
+    // the body farther than they sweep; 10 % for the body's sway).
+    assert!(
+        l.distance_m > 0.25 * stride && l.distance_m < 1.1 * stride,
+        "distance {} m, no-slip stride {stride} m",
+        l.distance_m
+    );
+    assert!((l.mean_speed_m_per_s - l.distance_m / 3.0).abs() < 1e-12);
+    // Energy books: the residual within 1 % of the energy put in.
+    let e = s.energy;
+    assert!(
+        e.residual_j.abs() < 0.01 * e.energy_in_j,
+        "residual {} J of {} J put in",
+        e.residual_j,
+        e.energy_in_j
+    );
+    // The cost of transport: the drives' positive work over m g d, positive; the feet's
+    // sinkage positive and below the foot's lift in swing (else the swing would plough).
+    let cot = l.cost_of_transport.expect("it went forward");
+    let m = l.walker_mass_kg;
+    assert!((m - (1.2 + 6.0 * 0.09)).abs() < 1e-9, "mass {m}");
+    assert!(
+        (cot - l.drive_in_after_start_j / (m * 9.81 * l.distance_m)).abs() < 1e-9 * cot,
+        "cost of transport {cot}"
+    );
+    assert!(cot > 0.0);
+    assert!(
+        l.mean_foot_sinkage_m > 0.0 && l.mean_foot_sinkage_m < 0.02,
+        "sinkage {}",
+        l.mean_foot_sinkage_m
+    );
+}
+
+#[test]
+fn mean_speed_converges_in_the_step() {
+    let coarse = walk(&[]).summary.locomotion.expect("walk");
+    let dt = 5e-4 / 4.0;
+    let fine = walk(&[
+        format!("solver.dt_contact_s={dt}"),
+        format!("solver.dt_flight_s={dt}"),
+    ])
+    .summary
+    .locomotion
+    .expect("walk");
+    let rel = (coarse.mean_speed_m_per_s - fine.mean_speed_m_per_s).abs()
+        / fine.mean_speed_m_per_s.abs();
+    assert!(
+        rel < 0.05,
+        "mean speed {} at the scene's step, {} at a quarter of it",
+        coarse.mean_speed_m_per_s,
+        fine.mean_speed_m_per_s
+    );
+}
