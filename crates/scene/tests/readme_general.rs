@@ -37,8 +37,8 @@ fn readme_tables_are_the_declared_general_keys() {
     let write = std::env::var_os("SANDHOPPER_WRITE_README").is_some();
     let mut stale = Vec::new();
     for s in GENERAL_SECTIONS {
-        let h = if s.name == "robot" {
-            "## General world: `[robot]`".to_string()
+        let h = if s.name == "robot" || s.name == "locomotion" {
+            format!("## General world: `[{}]`", s.name)
         } else {
             format!("## General world: `[[{}]]`", s.name)
         };

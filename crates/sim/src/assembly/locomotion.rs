@@ -39,6 +39,15 @@ pub struct WalkView<'a> {
     pub drive_in_j: f64,
 }
 
+impl std::fmt::Debug for WalkView<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WalkView")
+            .field("t_s", &self.t_s)
+            .field("drive_in_j", &self.drive_in_j)
+            .finish_non_exhaustive()
+    }
+}
+
 /// What the walking summary follows during a run.
 #[derive(Debug, Clone)]
 pub struct Walk {
@@ -110,9 +119,9 @@ impl Walk {
             .filter(|p| p.kind == PartKind::Dynamic)
             .map(|p| p.mass.mass_kg)
             .sum();
-        let (c0, w0, t0) = self
-            .start
-            .unwrap_or((state::com(gw, &gw.parts[self.base]), 0.0, run.t_s));
+        let (c0, w0, t0) =
+            self.start
+                .unwrap_or((state::com(gw, &gw.parts[self.base]), 0.0, run.t_s));
         let c = state::com(gw, &gw.parts[self.base]);
         let distance_m = (c - c0).dot(self.forward);
         let span = run.t_s - t0;

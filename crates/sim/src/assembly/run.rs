@@ -528,7 +528,11 @@ pub fn run_general_built(
             run.t_s = stop.t_max_s;
         }
         if let Some(w) = &mut walk {
-            w.observe(&run.walk_view(), |k| run.sand_load(k), if last { rest } else { dt });
+            w.observe(
+                &run.walk_view(),
+                |k| run.sand_load(k),
+                if last { rest } else { dt },
+            );
         }
         if let Some(name) = run.blown() {
             return Err(SimError::Numerical {
