@@ -117,3 +117,25 @@ fn measure_walk() {
     );
     eprintln!("{:?}", r.summary.locomotion);
 }
+
+#[test]
+fn locomotion_names_must_be_bodies_and_are_reachable_with_set() {
+    let err = load_general(&scene(), &["locomotion.base=nope".to_string()])
+        .expect_err("an unknown base")
+        .to_string();
+    assert!(
+        err.contains("locomotion.base") && err.contains("nope") && err.contains("lf_leg"),
+        "{err}"
+    );
+    let err = load_general(&scene(), &["locomotion.forward=[0, 0, 1]".to_string()])
+        .expect_err("a vertical forward")
+        .to_string();
+    assert!(err.contains("locomotion.forward"), "{err}");
+    let err = load_general(&scene(), &["locomotion.pace=1".to_string()])
+        .expect_err("an unknown key")
+        .to_string();
+    assert!(err.contains("from_s"), "{err}");
+    // Every key of [locomotion] is reachable with --set.
+    let lg = load_general(&scene(), &["locomotion.from_s=100".to_string()]).expect("scene");
+    assert_eq!(lg.scene.locomotion.as_ref().map(|l| l.from_s), Some(100.0));
+}
