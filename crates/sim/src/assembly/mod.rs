@@ -15,6 +15,7 @@
 //! | `runs.rs` | a run to the stop rule: `run_general`, `run_general_built` (a hopper mechanism through `hop_run.rs`) |
 //! | `access.rs` | a run read and steered between steps: body poses and velocities, per-facet sand loads, joint frames and reactions, drive targets |
 //! | `watch.rs` | the run to its stop rule with a watcher called at the history's instants (a viewer) |
+//! | `locomotion.rs` | the walking summary of `[locomotion]`: distance, mean speed, cost of transport, foot sinkage |
 //! | `report.rs` | the summary (`bodies`, `joints`, the energy books), the history rows, `history.csv` and `summary.json` |
 
 pub mod access;
@@ -22,6 +23,7 @@ pub mod build;
 pub mod files;
 pub mod hop_run;
 pub mod hopper;
+pub mod locomotion;
 pub mod place;
 pub mod report;
 pub mod run;

@@ -20,6 +20,7 @@
 
 use super::build::GeneralWorld;
 use super::hopper::build_general;
+use super::locomotion::WalkView;
 use super::report::{BodyReport, GeneralBooks, GeneralRow, GeneralSummary, JointReport};
 use super::state::{self, axis_of, motor_impulse, spring_energy, unwrap_delta};
 use crate::coupling::{Coupling, SandLoad, clearance_m};
@@ -346,6 +347,15 @@ impl GeneralRun {
         self.bodies[k].load
     }
 
+    /// What a `[locomotion]` walk reads of the run.
+    pub fn walk_view(&self) -> WalkView<'_> {
+        WalkView {
+            world: &self.world,
+            t_s: self.t_s,
+            drive_in_j: self.books.drive_in_j,
+        }
+    }
+
     /// Names of the history's columns.
     pub fn columns(&self) -> Vec<String> {
         let mut c = vec!["t_s".to_string()];
@@ -475,6 +485,7 @@ impl GeneralRun {
             joints,
             energy: self.books,
             hop: None,
+            locomotion: None,
         }
     }
 
