@@ -181,6 +181,7 @@ impl View {
                 joints,
                 energy,
                 hop: Some(Box::new(hop_summary)),
+                locomotion: None,
             }
         })
     }
