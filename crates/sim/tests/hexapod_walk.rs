@@ -1,8 +1,7 @@
 //! The shipped hexapod (`scenes/hexapod_walk.toml`) walking its alternating-tripod gait on
-//! sand: it goes forward by a good part of its feet's sweep (run in CI). Two checks are
-//! `#[ignore]`d because they do not hold at any step CI can afford (BENCHMARKS.md, the
-//! hexapod): the energy books within 1 % of the energy put in, and the mean speed within 5 %
-//! of the same gait at a quarter of the step.
+//! sand: it goes forward by a good part of its feet's sweep, its energy books close within 1 %
+//! of the energy put in, and its mean speed at the scene's step is within 5 % of the same gait
+//! at a quarter of the step (run in CI).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -65,7 +64,6 @@ fn walks_forward_within_its_stride() {
 }
 
 #[test]
-#[ignore = "the books close to 19 % at the scene's step, 3 % at 3.1e-5 s (BENCHMARKS.md)"]
 fn books_close_within_one_percent() {
     let e = walk(&[]).summary.energy;
     assert!(
@@ -77,10 +75,12 @@ fn books_close_within_one_percent() {
 }
 
 #[test]
-#[ignore = "the mean speed still moves by tens of per cent a halving of the step (BENCHMARKS.md)"]
 fn mean_speed_converges_in_the_step() {
+    let lg = load_general(&scene(), &[]).expect("scene");
+    let solver = &lg.scene.solver;
+    assert_eq!(solver.dt_contact_s, solver.dt_flight_s, "one step");
     let coarse = walk(&[]).summary.locomotion.expect("walk");
-    let dt = 2.5e-4 / 4.0;
+    let dt = solver.dt_contact_s / 4.0;
     let fine = walk(&[
         format!("solver.dt_contact_s={dt}"),
         format!("solver.dt_flight_s={dt}"),
@@ -98,6 +98,13 @@ fn mean_speed_converges_in_the_step() {
     );
 }
 
+/// The measurements' further overrides: `SETS="key=value key=value"`.
+fn extra_sets() -> Vec<String> {
+    std::env::var("SETS")
+        .map(|s| s.split_whitespace().map(String::from).collect())
+        .unwrap_or_default()
+}
+
 /// A measurement, not a check: the walk at the step `DT` (s; default the scene's), with its
 /// wall time, books and walking summary (`DT=1e-4 cargo test --release -p sandhopper-sim
 /// --test hexapod_walk measure_walk -- --ignored --nocapture`).
@@ -106,10 +113,12 @@ fn mean_speed_converges_in_the_step() {
 fn measure_walk() {
     let dt: f64 = std::env::var("DT").map_or(2.5e-4, |s| s.parse().unwrap());
     let t0 = std::time::Instant::now();
-    let r = walk(&[
+    let mut sets = vec![
         format!("solver.dt_contact_s={dt}"),
         format!("solver.dt_flight_s={dt}"),
-    ]);
+    ];
+    sets.extend(extra_sets());
+    let r = walk(&sets);
     eprintln!("wall {:?}", t0.elapsed());
     eprintln!(
         "{}",
@@ -138,4 +147,105 @@ fn locomotion_names_must_be_bodies_and_are_reachable_with_set() {
     // Every key of [locomotion] is reachable with --set.
     let lg = load_general(&scene(), &["locomotion.from_s=100".to_string()]).expect("scene");
     assert_eq!(lg.scene.locomotion.as_ref().map(|l| l.from_s), Some(100.0));
+}
+
+/// A measurement, not a check: the books' residual at the step `DT` split by where it comes
+/// from, step by step (`DT=1e-4 cargo test --release -p sandhopper-sim --test hexapod_walk
+/// books_by_term -- --ignored --nocapture`). With `T0`, `I0` the start of a step's twists and
+/// world inertias: `rotation` is the kinetic energy the turn of the inertia adds at fixed
+/// angular velocity, `gravity` the gravitational energy change against gravity's impulse
+/// times the mean velocity, and `constraints` the kinetic energy change at fixed inertia less
+/// gravity's, the sand's and the motors' books (what the joints' constraints did).
+#[test]
+#[ignore = "a measurement"]
+fn books_by_term() {
+    use rapier3d_f64::glamx::{DMat3, DVec3};
+    use sandhopper_scene::scene::assembly::PartKind;
+    use sandhopper_sim::assembly::GeneralRun;
+    let dt: f64 = std::env::var("DT").map_or(2.5e-4, |s| s.parse().unwrap());
+    let mut sets = vec![
+        format!("solver.dt_contact_s={dt}"),
+        format!("solver.dt_flight_s={dt}"),
+    ];
+    sets.extend(extra_sets());
+    let lg = load_general(&scene(), &sets).expect("scene");
+    let mut run = GeneralRun::new(&lg).unwrap();
+    let g = 9.81;
+    type Snap = Vec<(f64, DVec3, DVec3, DMat3, f64)>;
+    let snap = |run: &GeneralRun| -> Snap {
+        let w = &run.world;
+        w.parts
+            .iter()
+            .filter(|p| p.kind == PartKind::Dynamic)
+            .map(|p| {
+                let rb = w.world.phys.bodies.get(p.handle).unwrap();
+                let r = DMat3::from_quat(*rb.rotation());
+                let i = p.mass.inertia_about_com_kg_m2;
+                let ib = DMat3::from_cols(DVec3::from(i[0]), DVec3::from(i[1]), DVec3::from(i[2]));
+                let c = rb.position() * DVec3::from(p.mass.center_of_mass_m);
+                (
+                    p.mass.mass_kg,
+                    rb.linvel(),
+                    rb.angvel(),
+                    r * ib * r.transpose(),
+                    c.z,
+                )
+            })
+            .collect()
+    };
+    {
+        let w = &run.world;
+        for p in w.parts.iter().filter(|p| p.kind == PartKind::Dynamic) {
+            let rb = w.world.phys.bodies.get(p.handle).unwrap();
+            eprintln!(
+                "{}: mass {} (rapier {}), gyroscopic {}",
+                p.name,
+                p.mass.mass_kg,
+                rb.mass(),
+                rb.gyroscopic_forces_enabled()
+            );
+        }
+    }
+    let (mut rot, mut grav, mut cons) = (0.0, 0.0, 0.0);
+    let mut next_print = 0.5;
+    while run.t_s < 3.5 - 1e-12 {
+        let h = run.step_size().min(3.5 - run.t_s);
+        let s0 = snap(&run);
+        let b0 = run.books();
+        run.step(h);
+        let s1 = snap(&run);
+        let b1 = run.books();
+        let mut t_vel = 0.0;
+        let mut w_grav = 0.0;
+        for (a, b) in s0.iter().zip(&s1) {
+            let (m, v0, w0, i0, _) = *a;
+            let (_, v1, w1, _, _) = *b;
+            t_vel += 0.5 * m * (v1.length_squared() - v0.length_squared())
+                + 0.5 * (w1.dot(i0 * w1) - w0.dot(i0 * w0));
+            w_grav -= m * g * h * 0.5 * (v0.z + v1.z);
+        }
+        let dk = b1.kinetic_j - b0.kinetic_j;
+        let dv = b1.potential_j - b0.potential_j;
+        let other = (b1.sand_work_j - b0.sand_work_j)
+            + (b1.drive_work_j - b0.drive_work_j)
+            + (b1.spring_work_j - b0.spring_work_j);
+        rot += dk - t_vel;
+        grav += dv + w_grav;
+        cons += t_vel - w_grav - other;
+        if run.t_s + 1e-12 >= next_print {
+            next_print += 0.5;
+            eprintln!(
+                "t {:.2}: residual {:+.5} J (rotation {:+.5}, gravity {:+.5}, constraints {:+.5}); in {:.4} J, sand {:+.4}, drives {:+.4}, springs {:+.4}",
+                run.t_s,
+                b1.residual_j,
+                rot,
+                grav,
+                cons,
+                b1.energy_in_j,
+                b1.sand_work_j,
+                b1.drive_work_j,
+                b1.spring_work_j
+            );
+        }
+    }
 }
