@@ -63,3 +63,19 @@ def test_hop_slope_top_view_is_on_the_scale_of_the_path():
     lo, hi = top.get_ylim()
     # Round-off across a 2 m path is drawn on a scale of the path (a tenth of it), not 1e-18.
     assert hi - lo >= 0.2 * 1.8
+
+
+def test_hexapod_gait_from_python_walks_forward_on_the_sand():
+    gait = load("hexapod_gait")
+    t = gait.START_S + 0.5  # one stance of each tripod
+    stride = gait.no_slip_m(t)
+    r = gait.walk(t)
+    # Forward by more than a quarter of the no-slip stride and not beyond it (10 % for the
+    # body's sway), as the scene's own tables walk it (crates/sim/tests/hexapod_walk.rs).
+    assert 0.25 * stride < r["distance_m"] < 1.1 * stride, (r, stride)
+    # The feet stand in the sand: on average the sand carries the robot's weight (the body's
+    # vertical momentum over half a cycle is a few per cent of m g t).
+    assert 0.9 < r["weight_carried"] < 1.1, r
+    # The same world with the hips' swing at zero marks time: it drifts by an order less.
+    still = gait.walk(t, yaw_amp=0.0)
+    assert abs(still["distance_m"]) < 0.1 * stride, still

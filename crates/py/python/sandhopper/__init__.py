@@ -416,6 +416,11 @@ class GeneralWorld:
         flight step away from it) or of ``dt`` seconds."""
         self._native.step(n, dt)
 
+    def step_size(self) -> float:
+        """The size of the next step, s: the run's choice (the contact step near the sand,
+        the flight step away from it, shorter when a body spins fast)."""
+        return self._native.step_size()
+
     def run(self, t: Optional[float] = None) -> int:
         """Step to the time ``t`` (s; default ``stop.t_max_s``) as ``sandhopper run`` does;
         returns the steps taken. Ctrl-C raises ``KeyboardInterrupt``."""
