@@ -98,6 +98,18 @@ fn mean_speed_converges_in_the_step() {
     );
 }
 
+/// The measurements' step: `DT` (s) as both steps, or the scene's.
+fn step_sets() -> Vec<String> {
+    std::env::var("DT")
+        .map(|dt| {
+            vec![
+                format!("solver.dt_contact_s={dt}"),
+                format!("solver.dt_flight_s={dt}"),
+            ]
+        })
+        .unwrap_or_default()
+}
+
 /// The measurements' further overrides: `SETS="key=value key=value"`.
 fn extra_sets() -> Vec<String> {
     std::env::var("SETS")
@@ -111,12 +123,8 @@ fn extra_sets() -> Vec<String> {
 #[test]
 #[ignore = "a measurement"]
 fn measure_walk() {
-    let dt: f64 = std::env::var("DT").map_or(2.5e-4, |s| s.parse().unwrap());
     let t0 = std::time::Instant::now();
-    let mut sets = vec![
-        format!("solver.dt_contact_s={dt}"),
-        format!("solver.dt_flight_s={dt}"),
-    ];
+    let mut sets = step_sets();
     sets.extend(extra_sets());
     let r = walk(&sets);
     eprintln!("wall {:?}", t0.elapsed());
@@ -149,8 +157,8 @@ fn locomotion_names_must_be_bodies_and_are_reachable_with_set() {
     assert_eq!(lg.scene.locomotion.as_ref().map(|l| l.from_s), Some(100.0));
 }
 
-/// A measurement, not a check: the books' residual at the step `DT` split by where it comes
-/// from, step by step (`DT=1e-4 cargo test --release -p sandhopper-sim --test hexapod_walk
+/// A measurement, not a check: the books' residual at the step `DT` (default the scene's) split by
+/// where it comes from, step by step (`DT=1e-4 cargo test --release -p sandhopper-sim --test hexapod_walk
 /// books_by_term -- --ignored --nocapture`). With `T0`, `I0` the start of a step's twists and
 /// world inertias: `rotation` is the kinetic energy the turn of the inertia adds at fixed
 /// angular velocity, `gravity` the gravitational energy change against gravity's impulse
@@ -162,11 +170,7 @@ fn books_by_term() {
     use rapier3d_f64::glamx::{DMat3, DVec3};
     use sandhopper_scene::scene::assembly::PartKind;
     use sandhopper_sim::assembly::GeneralRun;
-    let dt: f64 = std::env::var("DT").map_or(2.5e-4, |s| s.parse().unwrap());
-    let mut sets = vec![
-        format!("solver.dt_contact_s={dt}"),
-        format!("solver.dt_flight_s={dt}"),
-    ];
+    let mut sets = step_sets();
     sets.extend(extra_sets());
     let lg = load_general(&scene(), &sets).expect("scene");
     let mut run = GeneralRun::new(&lg).unwrap();
