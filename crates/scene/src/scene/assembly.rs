@@ -452,6 +452,7 @@ pub const GENERAL_SECTIONS: &[SectionSpec] = &[
     Joint::SPEC,
     Drive::SPEC,
     super::robot_model::Robot::SPEC,
+    super::locomotion::Locomotion::SPEC,
 ];
 
 /// The declaration of a general section (`body`, `joint`, `drive`).
@@ -497,6 +498,9 @@ pub struct GeneralScene {
     pub robot_link: BTreeMap<String, toml::Table>,
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub robot_joint: BTreeMap<String, toml::Table>,
+    /// A walker's base and feet, for the walking summary.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub locomotion: Option<super::locomotion::Locomotion>,
     #[serde(default)]
     pub solver: Solver,
     #[serde(default)]

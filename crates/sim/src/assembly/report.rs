@@ -76,6 +76,9 @@ pub struct GeneralSummary {
     /// A hopper mechanism's hop (a joint with `lock_at_rest`): the hopper scenes' summary.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hop: Option<Box<crate::run::Summary>>,
+    /// The walking summary's keys, with `[locomotion]`.
+    #[serde(flatten)]
+    pub locomotion: Option<super::locomotion::LocomotionReport>,
 }
 
 /// One row of the history: the column names are [`GeneralRun::columns`].

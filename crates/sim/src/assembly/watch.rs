@@ -4,6 +4,7 @@
 //! every history instant (`output.history_dt_s` near the sand, `history_flight_dt_s` away)
 //! and at the end.
 
+use super::locomotion::Walk;
 use super::report::GeneralResult;
 use super::run::{GeneralOptions, GeneralRun};
 use crate::SimError;
@@ -40,6 +41,7 @@ pub fn run_general_watched(
     let mut next_sample = 0.0;
     let mut slow_since: Option<f64> = None;
     let mut reason = "time";
+    let mut walk = (lg.scene.locomotion.as_ref()).and_then(|l| Walk::new(&run.walk_view(), l));
     while run.t_s < stop.t_max_s {
         let rest = stop.t_max_s - run.t_s;
         let dt = run.step_size();
@@ -47,6 +49,13 @@ pub fn run_general_watched(
         run.step(if last { rest } else { dt });
         if last {
             run.t_s = stop.t_max_s;
+        }
+        if let Some(w) = &mut walk {
+            w.observe(
+                &run.walk_view(),
+                |k| run.sand_load(k),
+                if last { rest } else { dt },
+            );
         }
         if let Some(name) = run.blown() {
             return Err(SimError::Numerical {
@@ -100,8 +109,10 @@ pub fn run_general_watched(
         watch(&run);
     }
     let name = super::run::scene_name(lg);
+    let mut summary = run.summary(&name, reason);
+    summary.locomotion = walk.map(|w| w.report(&run.walk_view()));
     Ok(GeneralResult {
-        summary: run.summary(&name, reason),
+        summary,
         columns,
         rows,
     })
