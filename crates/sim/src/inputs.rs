@@ -112,6 +112,9 @@ pub struct StepSizes {
     pub flight_margin_m: f64,
     /// Longest step while every body rests held by the sand, s ([`crate::run::step_size`]).
     pub held_s: f64,
+    /// `solver.spring_at_start_pose`: the free spring's force from the start pose
+    /// ([`crate::run::sand::spring_at_start_pose`]).
+    pub spring_at_start_pose: bool,
 }
 
 /// Intervals between history rows.
@@ -275,6 +278,7 @@ impl PhysicsInputs {
                 flight_s: flight_step_s(sc.solver.dt_flight_s, sc.world.gravity_m_per_s2),
                 flight_margin_m: sc.solver.flight_margin_m,
                 held_s: sc.solver.dt_held_s,
+                spring_at_start_pose: sc.solver.spring_at_start_pose,
             },
             sampling: Sampling {
                 contact_s: sc.output.history_dt_s,

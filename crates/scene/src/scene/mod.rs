@@ -454,6 +454,12 @@ section! {
             allowed: Allowed::Number(Bounds::within(1e-8, 1e-1)),
             meaning: "while a lone body (no hopper) is at rest (below 1e-5 m/s) and the sand's implicit resistance holds it with no motor at its cap (no drive), the step doubles each step up to this; it drops back to the contact step at once when anything moves (`crates/sim/src/run/step_size.rs`)",
         }
+        /// The free spring's force from the pose at the start of each step (its damper implicit).
+        pub spring_at_start_pose: bool = false {
+            unit: "-",
+            allowed: Allowed::Bool,
+            meaning: "`true`: each step the free spring's motor damping is `cs - ks dt` (at least 0), so rapier's implicit motor applies `-ks x0 - cs v1`, the spring at the start pose (symplectic Euler, `crates/sim/src/run/sand.rs`); the hop's rise is then within 0.5 % of its dt -> 0 limit at `dt_contact_s` 1.6e-4 for `rft3d` and `paper` (BENCHMARKS.md, the convergence table); `false`: the whole motor implicit (backward Euler: a first-order loss of about `ks dt / cs` of the damper's dissipation)",
+        }
         /// Rapier solver iterations per step (1: the sand force is recomputed every step).
         pub iterations: usize = 1 {
             unit: "-",

@@ -10,7 +10,7 @@
 //! | 3 | check stop and guard | [`stop`] | tracker, last guard verdict | stop reason |
 //! | 4 | apply the sand | [`sand`] | poses, velocities | user forces, sand-joint caps |
 //! | 4b | apply the drive | [`drive`] (a plug-in) | the controller's wrenches | user forces (a plain run: none) |
-//! | 5 | step rapier | [`sand::step_rapier`] (a flight step: [`sand::correct_flight_lag`]) | everything | poses, velocities, `t += dt` |
+//! | 5 | step rapier | [`sand::step_rapier`] (a flight step: [`sand::correct_flight_lag`]; `solver.spring_at_start_pose`: [`sand::spring_at_start_pose`] first) | everything | poses, velocities, `t += dt` |
 //! | 6 | read the sand | [`sand`] | motor impulses | loads of the step |
 //! | 7 | book the flows | [`books`] | loads, spring, drive | sand work, damper, drive work |
 //! | 8 | decide the lock | [`lock`] (a plug-in, `decide_lock`) | spring | the inelastic exchange, lock joint, lock loss, release time |
@@ -383,6 +383,9 @@ impl Run {
         }
         if let Some(tr) = &mut self.traverse {
             tr.before_step(&mut self.w, &self.loads, self.clock.t_s, dt);
+        }
+        if self.w.inputs.steps.spring_at_start_pose {
+            sand::spring_at_start_pose(&mut self.w, dt);
         }
         sand::step_rapier(&mut self.w, dt);
         if !choice.near && !forced {

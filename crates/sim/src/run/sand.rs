@@ -27,6 +27,34 @@ pub fn apply(
     coupling.before_step(w, dt_s, per_facet);
 }
 
+/// Before a step of `dt_s` (`solver.spring_at_start_pose`): the free spring's motor damping set
+/// to `c' = max(cs - ks dt, 0)`.
+///
+/// Rapier's `MotorModel::ForceBased` position motor is implicit (backward Euler): over the step
+/// it applies `-ks (x0 + v1 dt) - c' v1`, with `x0` the deflection from the target at the start
+/// and `v1` the relative velocity at the end. With `c' = cs` that is the spring at the end pose,
+/// which loses `ks v1^2 dt^2 / 2 + mu (v1 - v0)^2 / 2` per step on top of the damper's
+/// `cs v1^2 dt` ([`super::books`]): about `ks dt / cs` of the damper's dissipation (1.2 % of
+/// it at 1e-5 s, 0.14-0.26 % of the spring's energy, for every sand law; BENCHMARKS.md, the
+/// convergence table). With
+/// `c' = cs - ks dt` it applies `-ks x0 - cs v1`: the spring at the start pose, the damper
+/// implicit, i.e. symplectic Euler for the pair, whose energy error does not accumulate
+/// (Hairer, Lubich & Wanner, *Geometric Numerical Integration*, 2006, Sec. IX.1: it keeps a
+/// modified energy `H - (dt / 2) ks x v`, equal to `H` at natural length, where the lock
+/// happens). Rapier's denominators `ks dt + c'` stay `cs > 0`. For `cs < ks dt` (a stiff,
+/// lightly damped spring at a long step) `c'` is 0 and part of the spring stays implicit.
+pub fn spring_at_start_pose(w: &mut SimWorld, dt_s: f64) {
+    let Some(s) = w.spring.as_ref().filter(|s| !s.locked) else {
+        return;
+    };
+    let k = s.stiffness_n_per_m;
+    let c = (s.damping_n_s_per_m - k * dt_s).max(0.0);
+    if let Some(j) = w.phys.impulse_joints.get_mut(s.handle, false) {
+        j.data
+            .set_motor_position(rapier3d_f64::prelude::JointAxis::LinX, s.target_m, k, c);
+    }
+}
+
 /// Step rapier by `dt_s`.
 pub fn step_rapier(w: &mut SimWorld, dt_s: f64) {
     w.phys.integration_parameters.dt = dt_s;
@@ -101,6 +129,56 @@ mod tests {
             panic!("stepper missing")
         };
         assert!((z1 - z0).abs() < 1e-12, "moved {} m", z1 - z0);
+    }
+
+    /// The hop's rise and books with the spring as rapier's implicit motor or at the start
+    /// pose, for the Table 1 hopper with `sets`.
+    fn hop(sets: &[String]) -> (f64, f64) {
+        use crate::run::test_support::PAPER_VERTICAL;
+        use crate::run::{RunOptions, run};
+        let ls =
+            sandhopper_scene::scene::parse(PAPER_VERTICAL, std::path::Path::new("test.toml"), sets)
+                .expect("scene");
+        let r = run(&ls, RunOptions::default()).expect("run");
+        assert!(r.error.is_none(), "{:?}", r.error);
+        let e = &r.summary.energy;
+        (r.summary.max_body_rise_m, e.residual_j / e.spring_j)
+    }
+
+    /// The `rft3d` hop at 20 deg, the slowest of its Table 2 angles to converge: with the spring
+    /// at the start pose a step of 1.6e-4 s holds the rise within 0.5 % of its dt -> 0 limit
+    /// (the first-order Richardson extrapolation `2 R(h / 2) - R(h)` of the implicit spring at
+    /// 2.5e-6 and 1.25e-6 s) and the books within 0.5 % of the spring's energy. The implicit
+    /// spring at the same step loses `ks dt / cs` = 19 % of the damper's dissipation (about 0.02
+    /// J of the 0.70 J) on top of it, a few % of the rise: more than 1 % off. Both treatments
+    /// tend to the same limit (their difference at 2.5e-6 s is within 0.05 %, the implicit
+    /// spring's own error there being ~0.07 %).
+    #[test]
+    fn the_spring_at_the_start_pose_removes_the_implicit_loss() {
+        let set = |dt: f64, start: bool| {
+            vec![
+                "medium.law=\"rft3d\"".to_string(),
+                "stepper.slope_deg=20".to_string(),
+                format!("solver.dt_contact_s={dt:e}"),
+                format!("solver.spring_at_start_pose={start}"),
+            ]
+        };
+        let (fine, _) = hop(&set(2.5e-6, false));
+        let (finer, _) = hop(&set(1.25e-6, false));
+        let limit = 2.0 * finer - fine;
+        let (start, books) = hop(&set(1.6e-4, true));
+        assert!((start / limit - 1.0).abs() < 5e-3, "{start} vs {limit}");
+        assert!(books.abs() < 5e-3, "books {books}");
+        let (implicit, _) = hop(&set(1.6e-4, false));
+        assert!(
+            (implicit / limit - 1.0).abs() > 1e-2,
+            "{implicit} vs {limit}"
+        );
+        let (start_fine, _) = hop(&set(2.5e-6, true));
+        assert!(
+            (start_fine / limit - 1.0).abs() < 5e-4,
+            "{start_fine} vs {limit}"
+        );
     }
 
     /// A locked hopper thrown up at 2 m/s from 1 m above the sand, 200 flight steps of 1e-3 s:
