@@ -53,7 +53,6 @@ pub use geometry::{
 };
 use rapier3d_f64::glamx::DVec3;
 use rapier3d_f64::prelude::*;
-use rayon::prelude::*;
 use sandhopper_rft::kernel::{BodyMotion, FacetLoad, KernelScratch, Wrench};
 use sandhopper_rft::law::StressLaw;
 use sandhopper_rft::terrain::Terrain;
@@ -84,11 +83,6 @@ pub const PROBE_TOLERANCE_M: f64 = 1e-6;
 /// uncertainty. With the absolute 1e-6 m alone, a landed hopper rocking in the sand
 /// (0.1-0.5 m/s) re-probed every axis at rest almost every step, 47 % of a traverse's time.
 pub const PROBE_TOLERANCE_OF_DEPTH: f64 = 1e-3;
-
-/// Bodies' plans run side by side ([`Coupling::before_step`]) when at least two bodies with at
-/// least this many facets between them were in the sand the step before (below it the
-/// hand-over to the thread pool costs more than it saves).
-pub const PARALLEL_MIN_FACETS: usize = 2048;
 
 const LOCK_BITS: [LockedAxes; 6] = [
     LockedAxes::TRANSLATION_LOCKED_X,
@@ -145,8 +139,7 @@ pub struct Coupling {
     /// (`dynamic-rft`: its quasi-static part; see [`Coupling::with_holding_law`]).
     holding: Option<Arc<dyn StressLaw>>,
     resistive: bool,
-    /// One per body (their plans may run side by side).
-    scratch: Vec<KernelScratch>,
+    scratch: KernelScratch,
     state: Vec<BodyState>,
     /// Elasto-plastic RFT (resistive laws with `r > 0` only).
     ep: Option<Elastoplastic>,
@@ -167,7 +160,7 @@ impl Coupling {
             law,
             holding: None,
             resistive,
-            scratch: (0..n_bodies).map(|_| KernelScratch::default()).collect(),
+            scratch: KernelScratch::default(),
             state: vec![BodyState::default(); n_bodies],
             ep: None,
         }
@@ -220,58 +213,20 @@ impl Coupling {
             state,
             ep,
         } = self;
-        let (law, holding, resistive) = (
-            law.as_ref(),
-            holding.as_deref().unwrap_or(law.as_ref()),
-            *resistive,
-        );
-        scratch.resize_with(state.len(), KernelScratch::default);
-        // The bodies' plans are independent of one another (each reads its own body and
-        // writes its own state): with several bodies in the sand (as they were last step)
-        // they run side by side, each on its own scratch, with the same results.
-        let (sand_bodies, sand_facets) = state
-            .iter()
-            .zip(&w.bodies)
-            .filter(|(st, _)| st.in_sand)
-            .fold((0, 0), |(n, f), (_, b)| (n + 1, f + b.facets.len()));
-        let parallel = per_facet.is_none()
-            && sand_bodies >= 2
-            && sand_facets >= PARALLEL_MIN_FACETS
-            && rayon::current_num_threads() > 1;
-        let (bodies, phys) = (&w.bodies, &w.phys);
-        let plan = |k: usize,
-                    st: &mut BodyState,
-                    sc: &mut KernelScratch,
-                    loads: Option<&mut Vec<FacetLoad>>| {
-            let Some(rb) = bodies.get(k).and_then(|b| phys.bodies.get(b.handle)) else {
-                return;
-            };
-            let sense = Sense {
-                law,
-                holding,
-                scratch: sc,
-                terrain,
-                dt_s,
-            };
-            sense.plan(st, rb, &bodies[k], resistive, loads);
-        };
-        if parallel {
-            state
-                .par_iter_mut()
-                .zip(scratch.par_iter_mut())
-                .enumerate()
-                .for_each(|(k, (st, sc))| plan(k, st, sc, None));
-        } else {
-            for (k, (st, sc)) in state.iter_mut().zip(scratch.iter_mut()).enumerate() {
-                let loads = per_facet.as_deref_mut().and_then(|v| v.get_mut(k));
-                plan(k, st, sc, loads);
-            }
-        }
         for (k, b) in w.bodies.iter().enumerate() {
             let st = &mut state[k];
             let Some(rb) = w.phys.bodies.get(b.handle) else {
                 continue;
             };
+            let loads = per_facet.as_deref_mut().and_then(|v| v.get_mut(k));
+            let sense = Sense {
+                law: law.as_ref(),
+                holding: holding.as_deref().unwrap_or(law.as_ref()),
+                scratch,
+                terrain,
+                dt_s,
+            };
+            sense.plan(st, rb, b, *resistive, loads);
             if let Some(ep) = ep.as_mut()
                 && !b.kinematic
             {
