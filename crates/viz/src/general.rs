@@ -24,11 +24,11 @@
 use crate::VizOptions;
 use crate::error::VizError;
 use crate::geometry::{bounding_radius, f32x3, grid_spacing, vertex_normals};
-use crate::stream::{RrdStream, Sink};
+use crate::stream::{Logged, RrdStream, Sink};
 use crate::style::{ArrowLoad, SAND, SAND_GRID, stress_arrows};
 use rerun::{
-    Arrows3D, EntityPath, EntityPathPart, LineStrips3D, Mesh3D, Quaternion, RecordingStream,
-    Rotation3D, Scalars, SeriesLines, Transform3D, ViewCoordinates,
+    Arrows3D, EntityPath, EntityPathPart, LineStrips3D, Mesh3D, Quaternion, Rotation3D, Scalars,
+    SeriesLines, Transform3D, ViewCoordinates,
 };
 use sandhopper_rft::kernel::KernelScratch;
 use sandhopper_sim::assembly::GeneralRun;
@@ -94,14 +94,12 @@ struct Body {
 /// [`close`](GeneralRecorder::close).
 #[derive(Debug)]
 pub struct GeneralRecorder {
-    rec: RecordingStream,
-    owned: Option<RrdStream>,
+    out: Logged,
     opts: VizOptions,
     bodies: Vec<Body>,
     joints: Vec<String>,
     scratch: KernelScratch,
     started: bool,
-    error: Option<VizError>,
 }
 
 impl GeneralRecorder {
@@ -117,55 +115,27 @@ impl GeneralRecorder {
         opts.check()?;
         let stream = RrdStream::open(recording_name, sink, opts.recording_id.as_deref())?;
         Ok(GeneralRecorder {
-            rec: stream.stream().clone(),
-            owned: Some(stream),
+            out: Logged::new(stream.stream().clone(), Some(stream)),
             opts,
             bodies: Vec::new(),
             joints: Vec::new(),
             scratch: KernelScratch::default(),
             started: false,
-            error: None,
         })
     }
 
     /// Flushes and closes the recording (for a file: the footer, then `<path>.part` renamed to
     /// `<path>`); returns the first logging error of the run, if any.
     pub fn close(self) -> Result<(), VizError> {
-        let GeneralRecorder {
-            rec, owned, error, ..
-        } = self;
-        let closed = match owned {
-            Some(stream) => {
-                drop(rec);
-                stream.close()
-            }
-            None => rec.flush_blocking().map_err(VizError::Flush),
-        };
-        match error {
-            Some(e) => Err(e),
-            None => closed,
-        }
-    }
-
-    fn keep(&mut self, entity: &EntityPath, r: Result<(), rerun::RecordingStreamError>) {
-        if let Err(source) = r
-            && self.error.is_none()
-        {
-            self.error = Some(VizError::Log {
-                entity: entity.to_string(),
-                source,
-            });
-        }
+        self.out.close()
     }
 
     fn log(&mut self, path: &EntityPath, what: &dyn rerun::AsComponents) {
-        let r = self.rec.log(path.clone(), what);
-        self.keep(path, r);
+        self.out.log(path, what);
     }
 
     fn log_static(&mut self, path: &EntityPath, what: &dyn rerun::AsComponents) {
-        let r = self.rec.log_static(path.clone(), what);
-        self.keep(path, r);
+        self.out.log_static(path, what);
     }
 
     fn series_name(&mut self, p: &EntityPath, name: &str) {
@@ -282,15 +252,16 @@ impl GeneralRecorder {
 
     /// Log the run's state now (the first call also logs the static part).
     pub fn frame(&mut self, run: &GeneralRun) {
-        if self.error.is_some() {
+        if self.out.error.is_some() {
             return;
         }
         if !self.started {
             self.started = true;
             self.begin(run);
         }
-        self.rec.set_duration_secs("sim_time", run.t_s);
-        self.rec
+        self.out.rec.set_duration_secs("sim_time", run.t_s);
+        self.out
+            .rec
             .set_time_sequence("step", i64::try_from(run.steps).unwrap_or(i64::MAX));
         for k in 0..self.bodies.len() {
             self.log_body(run, k);

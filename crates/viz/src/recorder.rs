@@ -3,7 +3,7 @@
 use crate::entities::{PLOT_ENERGY, PLOT_FORCE, PLOT_HEIGHT, PLOT_STEPPER, entity_name};
 use crate::error::VizError;
 use crate::geometry::{bounding_radius, f32x3, grid_spacing, rotate, vertex_normals};
-use crate::stream::{RrdStream, Sink};
+use crate::stream::{Logged, RrdStream, Sink};
 use crate::style::{ArrowLoad, SAND, SAND_GRID, WET_SAND, body_colour, stress_arrows};
 use rerun::{
     Arrows3D, Clear, EntityPath, EntityPathPart, LineStrips3D, Mesh3D, Points3D, Quaternion,
@@ -109,9 +109,7 @@ struct BodyState {
 /// [`close`](RerunRecorder::close).
 #[derive(Debug)]
 pub struct RerunRecorder {
-    rec: RecordingStream,
-    /// The stream this recorder opened itself (closed with it).
-    owned: Option<RrdStream>,
+    out: Logged,
     opts: VizOptions,
     /// `world` or `world/<prefix>`.
     world: EntityPath,
@@ -127,7 +125,6 @@ pub struct RerunRecorder {
     series_logged: bool,
     /// A traverse's landing spots so far (the stepper at touchdown, on the surface).
     landings: Vec<[f32; 3]>,
-    error: Option<VizError>,
 }
 
 impl RerunRecorder {
@@ -142,7 +139,7 @@ impl RerunRecorder {
         opts.check()?;
         let stream = RrdStream::open(recording_name, sink, opts.recording_id.as_deref())?;
         let mut r = RerunRecorder::new_with_stream(stream.stream().clone(), Some(opts));
-        r.owned = Some(stream);
+        r.out.owned = Some(stream);
         Ok(r)
     }
 
@@ -166,8 +163,11 @@ impl RerunRecorder {
         let mut world = vec![EntityPathPart::from("world")];
         world.extend(prefix.iter().cloned());
         RerunRecorder {
-            rec,
-            owned: None,
+            out: Logged {
+                rec,
+                owned: None,
+                error,
+            },
             opts,
             world: EntityPath::new(world),
             prefix,
@@ -178,58 +178,31 @@ impl RerunRecorder {
             sand_logged: false,
             series_logged: false,
             landings: Vec::new(),
-            error,
         }
     }
 
     /// The stream this recorder logs to.
     pub fn stream(&self) -> &RecordingStream {
-        &self.rec
+        &self.out.rec
     }
 
     /// Flushes the recording and, if this recorder opened it ([`RerunRecorder::new`]), closes it:
     /// for a file, the footer is written and `<path>.part` renamed to `<path>`. Returns the first
     /// logging error of the run, if any.
     pub fn close(self) -> Result<(), VizError> {
-        let RerunRecorder {
-            rec, owned, error, ..
-        } = self;
-        let closed = match owned {
-            Some(stream) => {
-                drop(rec);
-                stream.close()
-            }
-            None => rec.flush_blocking().map_err(VizError::Flush),
-        };
-        match error {
-            Some(e) => Err(e),
-            None => closed,
-        }
+        self.out.close()
     }
 
     fn ok(&self) -> bool {
-        self.error.is_none()
-    }
-
-    fn keep(&mut self, entity: &EntityPath, r: Result<(), rerun::RecordingStreamError>) {
-        if let Err(source) = r
-            && self.error.is_none()
-        {
-            self.error = Some(VizError::Log {
-                entity: entity.to_string(),
-                source,
-            });
-        }
+        self.out.error.is_none()
     }
 
     fn log(&mut self, path: &EntityPath, what: &dyn rerun::AsComponents) {
-        let r = self.rec.log(path.clone(), what);
-        self.keep(path, r);
+        self.out.log(path, what);
     }
 
     fn log_static(&mut self, path: &EntityPath, what: &dyn rerun::AsComponents) {
-        let r = self.rec.log_static(path.clone(), what);
-        self.keep(path, r);
+        self.out.log_static(path, what);
     }
 
     /// Add this recorder's case (its prefix) to the recording's layout, with its mount panels
@@ -241,8 +214,8 @@ impl RerunRecorder {
             .map(|p| p.escaped_string())
             .collect::<Vec<_>>()
             .join("/");
-        let r = crate::layout::show(&self.rec, &prefix, foot_loads);
-        self.keep(&EntityPath::from("blueprint"), r);
+        let r = crate::layout::show(&self.out.rec, &prefix, foot_loads);
+        self.out.keep(&EntityPath::from("blueprint"), r);
     }
 
     fn world_path(&self, parts: &[&str]) -> EntityPath {
@@ -517,8 +490,9 @@ impl Recorder for RerunRecorder {
             let centre = frame.poses.first().map_or([0.0; 3], |p| p.com_m);
             self.log_sand(centre);
         }
-        self.rec.set_duration_secs("sim_time", frame.t_s);
-        self.rec
+        self.out.rec.set_duration_secs("sim_time", frame.t_s);
+        self.out
+            .rec
             .set_time_sequence("step", i64::try_from(frame.step).unwrap_or(i64::MAX));
         let n = self.bodies.len().min(frame.poses.len());
         for k in 0..n {
@@ -579,10 +553,10 @@ impl Recorder for RerunRecorder {
                 self.log(&path, &strip);
             }
         }
-        if let Err(e) = self.rec.flush_async()
-            && self.error.is_none()
+        if let Err(e) = self.out.rec.flush_async()
+            && self.out.error.is_none()
         {
-            self.error = Some(VizError::Flush(e));
+            self.out.error = Some(VizError::Flush(e));
         }
     }
 }

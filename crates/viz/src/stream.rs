@@ -181,3 +181,69 @@ mod tests {
         assert!(part_path(std::path::Path::new("/")).is_err());
     }
 }
+
+/// A recorder's end of a stream: logs into it and keeps the first error, so that a logging
+/// failure does not stop the run; [`Logged::close`] returns it. Both recorders (the hopper's and
+/// the general world's) log through one.
+#[derive(Debug)]
+pub(crate) struct Logged {
+    pub(crate) rec: RecordingStream,
+    /// The stream the recorder opened itself (closed with it); `None`: a shared stream, only
+    /// flushed.
+    pub(crate) owned: Option<RrdStream>,
+    pub(crate) error: Option<VizError>,
+}
+
+impl Logged {
+    /// Logging into `rec`; `owned`: the stream the recorder opened, if it did.
+    pub(crate) fn new(rec: RecordingStream, owned: Option<RrdStream>) -> Logged {
+        Logged {
+            rec,
+            owned,
+            error: None,
+        }
+    }
+
+    /// Keep `r`'s error if it is the first.
+    pub(crate) fn keep(
+        &mut self,
+        entity: &rerun::EntityPath,
+        r: Result<(), rerun::RecordingStreamError>,
+    ) {
+        if let Err(source) = r
+            && self.error.is_none()
+        {
+            self.error = Some(VizError::Log {
+                entity: entity.to_string(),
+                source,
+            });
+        }
+    }
+
+    pub(crate) fn log(&mut self, path: &rerun::EntityPath, what: &dyn rerun::AsComponents) {
+        let r = self.rec.log(path.clone(), what);
+        self.keep(path, r);
+    }
+
+    pub(crate) fn log_static(&mut self, path: &rerun::EntityPath, what: &dyn rerun::AsComponents) {
+        let r = self.rec.log_static(path.clone(), what);
+        self.keep(path, r);
+    }
+
+    /// Flushes the stream and, if the recorder opened it, closes it (for a file: the footer,
+    /// then `<path>.part` renamed to `<path>`). Returns the first logging error, if any.
+    pub(crate) fn close(self) -> Result<(), VizError> {
+        let Logged { rec, owned, error } = self;
+        let closed = match owned {
+            Some(stream) => {
+                drop(rec);
+                stream.close()
+            }
+            None => rec.flush_blocking().map_err(VizError::Flush),
+        };
+        match error {
+            Some(e) => Err(e),
+            None => closed,
+        }
+    }
+}

@@ -70,7 +70,7 @@ impl RerunRecorder {
         let force_paths = leaves.map(|l| self.plot_path(PLOT_MOUNT_FORCE, l));
         let moment_paths = leaves.map(|l| self.plot_path(PLOT_MOUNT_MOMENT, l));
         for s in &r.mount {
-            self.rec.set_duration_secs("sim_time", s.t_s);
+            self.out.rec.set_duration_secs("sim_time", s.t_s);
             let f = s.force_n;
             let m = s.moment_n_m;
             let fv = [f[0], f[1], f[2], norm(f)];
