@@ -7,43 +7,20 @@
 
 mod common;
 
-use common::shipped_path;
-use sandhopper_scene::scene::{self, load_general};
+use common::{hop_pair, shipped_path, table2_angles};
+use sandhopper_scene::scene::load_general;
 use sandhopper_sim::assembly::{GeneralOptions, build_general, run_general};
-use sandhopper_sim::run::{RunOptions, run};
-
-/// The stepper angles of the seed paper's Table 2, deg.
-fn table2_angles() -> Vec<f64> {
-    let text =
-        std::fs::read_to_string(shipped_path("data/sakamoto_table2_hop_height.csv")).unwrap();
-    let angles: Vec<f64> = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with("stepper"))
-        .filter_map(|l| l.split(',').next()?.trim().parse().ok())
-        .collect();
-    assert!(angles.len() >= 7, "{angles:?}");
-    angles
-}
 
 /// The built-in hop's rise and the general-syntax hop's, at a slope and a law.
 fn rises(angle_deg: f64, law: &str) -> (f64, f64) {
-    let sets = vec![
-        format!("stepper.slope_deg={angle_deg}"),
-        format!("medium.law=\"{law}\""),
-    ];
-    let ls = scene::load(&shipped_path("paper_vertical.toml"), &sets).unwrap();
-    let built_in = run(&ls, RunOptions::default()).unwrap();
-    assert!(built_in.error.is_none(), "{:?}", built_in.error);
-    let sets = vec![
-        format!("body.stepper.slope_deg={angle_deg}"),
-        format!("medium.law=\"{law}\""),
-    ];
-    let lg = load_general(&shipped_path("paper_hopper_general.toml"), &sets).unwrap();
-    let general = run_general(&lg, GeneralOptions::default()).unwrap();
-    let hop = general.summary.hop.as_ref().expect("the hop's summary");
-    assert_eq!(hop.stop_reason, built_in.summary.stop_reason);
-    assert_eq!(general.summary.steps, built_in.summary.steps);
-    (built_in.summary.max_body_rise_m, hop.max_body_rise_m)
+    let p = hop_pair(
+        "paper_hopper_general.toml",
+        "body.stepper.slope_deg",
+        angle_deg,
+        law,
+    );
+    assert!(p.same_steps);
+    (p.built_in_rise_m, p.rise_m)
 }
 
 /// At every Table 2 angle and for each of `rft`, `rft3d` and `paper`, the general-syntax
