@@ -16,10 +16,10 @@ ALL_SCENES = sorted((ROOT / "scenes").glob("*.toml"))
 
 
 def _is_general(path: pathlib.Path) -> bool:
-    """A scene of ``[[body]]``/``[[joint]]``/``[[drive]]`` entries: ``sandhopper.GeneralWorld``
-    loads it, ``Scene.load`` points there (``test_general.py``)."""
+    """A scene of ``[[body]]``/``[[joint]]``/``[[drive]]`` entries or a URDF ``[robot]``:
+    ``sandhopper.GeneralWorld`` loads it, ``Scene.load`` points there (``test_general.py``)."""
     return any(
-        line.strip() in ("[[body]]", "[[joint]]", "[[drive]]")
+        line.strip() in ("[[body]]", "[[joint]]", "[[drive]]", "[robot]")
         for line in path.read_text().splitlines()
     )
 
