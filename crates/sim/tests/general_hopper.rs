@@ -7,21 +7,9 @@
 
 mod common;
 
-use common::{hop_pair, shipped_path, table2_angles};
+use common::{assert_rises_match, shipped_path};
 use sandhopper_scene::scene::load_general;
 use sandhopper_sim::assembly::{GeneralOptions, build_general, run_general};
-
-/// The built-in hop's rise and the general-syntax hop's, at a slope and a law.
-fn rises(angle_deg: f64, law: &str) -> (f64, f64) {
-    let p = hop_pair(
-        "paper_hopper_general.toml",
-        "body.stepper.slope_deg",
-        angle_deg,
-        law,
-    );
-    assert!(p.same_steps);
-    (p.built_in_rise_m, p.rise_m)
-}
 
 /// At every Table 2 angle and for each of `rft`, `rft3d` and `paper`, the general-syntax
 /// hopper rises as high as the built-in one, to 1e-9 relative (the same arithmetic up to the
@@ -29,20 +17,12 @@ fn rises(angle_deg: f64, law: &str) -> (f64, f64) {
 /// built-in's 0.08 m).
 #[test]
 fn the_general_syntax_hopper_rises_as_the_built_in_at_every_table2_angle() {
-    for law in ["rft", "rft3d", "paper"] {
-        let mut worst = 0.0f64;
-        for a in table2_angles() {
-            let (want, got) = rises(a, law);
-            assert!(want > 0.01, "{law} {a}: rise {want}");
-            let rel = ((got - want) / want).abs();
-            worst = worst.max(rel);
-            assert!(
-                rel < 1e-9,
-                "{law} at {a} deg: general {got} vs built-in {want} ({rel:e})"
-            );
-        }
-        eprintln!("{law}: worst relative difference of the rise {worst:e}");
-    }
+    assert_rises_match(
+        "paper_hopper_general.toml",
+        "body.stepper.slope_deg",
+        1e-9,
+        |p| assert!(p.same_steps),
+    );
 }
 
 /// The general-syntax hopper's report names its parts: the body's centre of mass rose (to its

@@ -8,20 +8,8 @@
 
 mod common;
 
-use common::{hop_pair, shipped_path, table2_angles};
+use common::{assert_rises_match, shipped_path};
 use sandhopper_scene::scene::load_general;
-
-/// The built-in hop's rise and the URDF hopper's, at a slope and a law.
-fn rises(angle_deg: f64, law: &str) -> (f64, f64) {
-    let p = hop_pair(
-        "paper_hopper_urdf.toml",
-        "robot_link.stepper.slope_deg",
-        angle_deg,
-        law,
-    );
-    assert!(p.robot);
-    (p.built_in_rise_m, p.rise_m)
-}
 
 /// At every Table 2 angle and for each of `rft`, `rft3d` and `paper`, the URDF hopper rises
 /// as high as the built-in one, to 1e-6 relative: the same masses, plate, spring and lock,
@@ -30,20 +18,12 @@ fn rises(angle_deg: f64, law: &str) -> (f64, f64) {
 /// which the vertical guide keeps from acting).
 #[test]
 fn the_urdf_hopper_rises_as_the_built_in_at_every_table2_angle() {
-    for law in ["rft", "rft3d", "paper"] {
-        let mut worst = 0.0f64;
-        for a in table2_angles() {
-            let (want, got) = rises(a, law);
-            assert!(want > 0.01, "{law} {a}: rise {want}");
-            let rel = ((got - want) / want).abs();
-            worst = worst.max(rel);
-            assert!(
-                rel < 1e-6,
-                "{law} at {a} deg: URDF {got} vs built-in {want} ({rel:e})"
-            );
-        }
-        eprintln!("{law}: worst relative difference of the rise {worst:e}");
-    }
+    assert_rises_match(
+        "paper_hopper_urdf.toml",
+        "robot_link.stepper.slope_deg",
+        1e-6,
+        |p| assert!(p.robot),
+    );
 }
 
 /// A spring given to a joint the URDF does not have exits with a message naming the table

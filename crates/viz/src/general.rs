@@ -23,12 +23,12 @@
 
 use crate::VizOptions;
 use crate::error::VizError;
-use crate::geometry::{bounding_radius, f32x3, grid_spacing, vertex_normals};
+use crate::geometry::{bounding_radius, f32x3, vertex_normals};
 use crate::stream::{Logged, RrdStream, Sink};
-use crate::style::{ArrowLoad, SAND, SAND_GRID, stress_arrows};
+use crate::style::{ArrowLoad, SAND, flat_sand, stress_arrows};
 use rerun::{
-    Arrows3D, EntityPath, EntityPathPart, LineStrips3D, Mesh3D, Quaternion, Rotation3D, Scalars,
-    SeriesLines, Transform3D, ViewCoordinates,
+    Arrows3D, EntityPath, EntityPathPart, Mesh3D, Quaternion, Rotation3D, Scalars, SeriesLines,
+    Transform3D, ViewCoordinates,
 };
 use sandhopper_rft::kernel::KernelScratch;
 use sandhopper_sim::assembly::GeneralRun;
@@ -217,36 +217,8 @@ impl GeneralRecorder {
             self.log_static(&surface, &mesh);
             return;
         }
-        let spacing = grid_spacing(half);
-        let cx = (centre[0] / spacing).round() * spacing;
-        let cy = (centre[1] / spacing).round() * spacing;
-        let z = inputs.surface_z_m;
-        let quad = Mesh3D::new([
-            f32x3([cx - half, cy - half, z]),
-            f32x3([cx + half, cy - half, z]),
-            f32x3([cx + half, cy + half, z]),
-            f32x3([cx - half, cy + half, z]),
-        ])
-        .with_triangle_indices([[0u32, 1, 2], [0, 2, 3]])
-        .with_vertex_normals([[0.0f32, 0.0, 1.0]; 4])
-        .with_albedo_factor(SAND);
+        let (quad, grid) = flat_sand(centre, inputs.surface_z_m, half);
         self.log_static(&surface, &quad);
-        let n = (half / spacing).round() as i64;
-        let mut strips: Vec<Vec<[f32; 3]>> = Vec::new();
-        for i in -n..=n {
-            let o = i as f64 * spacing;
-            strips.push(vec![
-                f32x3([cx + o, cy - half, z]),
-                f32x3([cx + o, cy + half, z]),
-            ]);
-            strips.push(vec![
-                f32x3([cx - half, cy + o, z]),
-                f32x3([cx + half, cy + o, z]),
-            ]);
-        }
-        let grid = LineStrips3D::new(strips)
-            .with_colors([SAND_GRID])
-            .with_radii([rerun::Radius::new_ui_points(0.5)]);
         self.log_static(&path(&["world", "sand", "grid"]), &grid);
     }
 

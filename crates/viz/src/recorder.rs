@@ -2,9 +2,9 @@
 
 use crate::entities::{PLOT_ENERGY, PLOT_FORCE, PLOT_HEIGHT, PLOT_STEPPER, entity_name};
 use crate::error::VizError;
-use crate::geometry::{bounding_radius, f32x3, grid_spacing, rotate, vertex_normals};
+use crate::geometry::{bounding_radius, f32x3, rotate, vertex_normals};
 use crate::stream::{Logged, RrdStream, Sink};
-use crate::style::{ArrowLoad, SAND, SAND_GRID, WET_SAND, body_colour, stress_arrows};
+use crate::style::{ArrowLoad, SAND, WET_SAND, body_colour, flat_sand, stress_arrows};
 use rerun::{
     Arrows3D, Clear, EntityPath, EntityPathPart, LineStrips3D, Mesh3D, Points3D, Quaternion,
     RecordingStream, Rotation3D, Scalars, SeriesLines, Transform3D, ViewCoordinates,
@@ -289,38 +289,9 @@ impl RerunRecorder {
             .opts
             .sand_half_extent_m
             .unwrap_or_else(|| (4.0 * radius).max(0.1));
-        let spacing = grid_spacing(half);
-        let cx = (centre[0] / spacing).round() * spacing;
-        let cy = (centre[1] / spacing).round() * spacing;
-        let z = self.surface_z_m;
-        let quad = Mesh3D::new([
-            f32x3([cx - half, cy - half, z]),
-            f32x3([cx + half, cy - half, z]),
-            f32x3([cx + half, cy + half, z]),
-            f32x3([cx - half, cy + half, z]),
-        ])
-        .with_triangle_indices([[0u32, 1, 2], [0, 2, 3]])
-        .with_vertex_normals([[0.0f32, 0.0, 1.0]; 4])
-        .with_albedo_factor(SAND);
+        let (quad, grid) = flat_sand(centre, self.surface_z_m, half);
         let surface = self.world_path(&["sand", "surface"]);
         self.log_static(&surface, &quad);
-
-        let n = (half / spacing).round() as i64;
-        let mut strips: Vec<Vec<[f32; 3]>> = Vec::new();
-        for i in -n..=n {
-            let o = i as f64 * spacing;
-            strips.push(vec![
-                f32x3([cx + o, cy - half, z]),
-                f32x3([cx + o, cy + half, z]),
-            ]);
-            strips.push(vec![
-                f32x3([cx - half, cy + o, z]),
-                f32x3([cx + half, cy + o, z]),
-            ]);
-        }
-        let grid = LineStrips3D::new(strips)
-            .with_colors([SAND_GRID])
-            .with_radii([rerun::Radius::new_ui_points(0.5)]);
         let grid_path = self.world_path(&["sand", "grid"]);
         self.log_static(&grid_path, &grid);
         self.sand_logged = true;

@@ -100,3 +100,44 @@ pub(crate) fn stress_arrows(
         .with_origins(origins)
         .with_colors(colours)
 }
+
+/// The flat sand as drawn: a square of half side `half_m` at height `z_m` around `centre`
+/// (snapped to the grid's spacing, so the lines stay put as the centre moves), and its grid
+/// lines.
+pub(crate) fn flat_sand(
+    centre: [f64; 3],
+    z_m: f64,
+    half_m: f64,
+) -> (rerun::Mesh3D, rerun::LineStrips3D) {
+    use crate::geometry::{f32x3, grid_spacing};
+    let (half, z) = (half_m, z_m);
+    let spacing = grid_spacing(half);
+    let cx = (centre[0] / spacing).round() * spacing;
+    let cy = (centre[1] / spacing).round() * spacing;
+    let quad = rerun::Mesh3D::new([
+        f32x3([cx - half, cy - half, z]),
+        f32x3([cx + half, cy - half, z]),
+        f32x3([cx + half, cy + half, z]),
+        f32x3([cx - half, cy + half, z]),
+    ])
+    .with_triangle_indices([[0u32, 1, 2], [0, 2, 3]])
+    .with_vertex_normals([[0.0f32, 0.0, 1.0]; 4])
+    .with_albedo_factor(SAND);
+    let n = (half / spacing).round() as i64;
+    let mut strips: Vec<Vec<[f32; 3]>> = Vec::new();
+    for i in -n..=n {
+        let o = i as f64 * spacing;
+        strips.push(vec![
+            f32x3([cx + o, cy - half, z]),
+            f32x3([cx + o, cy + half, z]),
+        ]);
+        strips.push(vec![
+            f32x3([cx - half, cy + o, z]),
+            f32x3([cx + half, cy + o, z]),
+        ]);
+    }
+    let grid = rerun::LineStrips3D::new(strips)
+        .with_colors([SAND_GRID])
+        .with_radii([rerun::Radius::new_ui_points(0.5)]);
+    (quad, grid)
+}

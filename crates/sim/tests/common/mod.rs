@@ -90,3 +90,25 @@ pub fn hop_pair(general: &str, slope_key: &str, angle_deg: f64, law: &str) -> Ho
         robot: lg.robot.is_some(),
     }
 }
+
+/// At every Table 2 angle and for each of `rft`, `rft3d` and `paper`, the hopper written as
+/// `general` rises as high as the built-in one, to `tol` relative; `check` asks more of each
+/// pair. Prints the worst difference per law.
+pub fn assert_rises_match(general: &str, slope_key: &str, tol: f64, check: impl Fn(&HopPair)) {
+    for law in ["rft", "rft3d", "paper"] {
+        let mut worst = 0.0f64;
+        for a in table2_angles() {
+            let p = hop_pair(general, slope_key, a, law);
+            check(&p);
+            let (want, got) = (p.built_in_rise_m, p.rise_m);
+            assert!(want > 0.01, "{law} {a}: rise {want}");
+            let rel = ((got - want) / want).abs();
+            worst = worst.max(rel);
+            assert!(
+                rel < tol,
+                "{law} at {a} deg: {general} {got} vs built-in {want} ({rel:e})"
+            );
+        }
+        eprintln!("{law}: worst relative difference of the rise {worst:e}");
+    }
+}
