@@ -17,9 +17,9 @@
 //! | `plots/height_m/<body>` | `Scalars` | every frame | each body's centre of mass height, m |
 //! | `plots/energy_j/{kinetic,potential,sand_work,drive_work,spring_work,residual}` | `Scalars` | every frame | the energy books (`GeneralBooks`), J |
 //!
-//! Every `plots/` entity has a static `SeriesLines` naming its series. The recording carries
-//! no layout of its own: the viewer's default shows the 3-D view beside one time-series view
-//! per `plots/` group.
+//! Every `plots/` entity has a static `SeriesLines` naming its series. The recording's layout
+//! (`crate::layout::show_general`) puts the 3-D view of `world` beside a column of one
+//! time-series view per `plots/` group.
 
 use crate::VizOptions;
 use crate::error::VizError;
@@ -42,7 +42,6 @@ pub(crate) const PLOT_SAND_FORCE: &str = "sand_force_n";
 pub(crate) const PLOT_HEIGHT: &str = "height_m";
 /// Group of the energy books.
 pub(crate) const PLOT_ENERGY: &str = "energy_j";
-
 /// The energy books plotted: leaf and series name.
 const ENERGY: [(&str, &str); 6] = [
     ("kinetic", "kinetic"),
@@ -200,6 +199,8 @@ impl GeneralRecorder {
             self.series_name(&path(&["plots", PLOT_ENERGY, leaf]), name);
         }
         self.log_sand(run, centre, radius);
+        let r = crate::layout::show_general(&self.out.rec);
+        self.out.keep(&EntityPath::from("blueprint"), r);
     }
 
     fn log_sand(&mut self, run: &GeneralRun, centre: [f64; 3], radius: f64) {
@@ -312,5 +313,24 @@ impl GeneralRecorder {
             &mut b.max_stress_pa,
         );
         self.log(&stress_path, &arrows);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The layout's panels show the groups this recorder logs, in its order.
+    #[test]
+    fn the_layout_panels_are_the_logged_groups() {
+        let groups: Vec<&str> = crate::layout::GENERAL_PANELS
+            .iter()
+            .map(|p| p.group)
+            .collect();
+        let logged: Vec<String> = [PLOT_HEIGHT, PLOT_JOINT, PLOT_SAND_FORCE, PLOT_ENERGY]
+            .iter()
+            .map(|g| format!("/plots/{g}"))
+            .collect();
+        assert_eq!(groups, logged);
     }
 }

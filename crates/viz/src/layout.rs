@@ -4,6 +4,7 @@
 //! | recording | layout |
 //! |---|---|
 //! | one run (no entity prefix) | the 3-D view of `world` beside the time series of `plots/` (body height, stepper, sand force, energy; the mount force and moment only once the run has logged them, `output.foot_loads`) |
+//! | a general scene's run ([`show_general`]) | the 3-D view of `world` beside the time series of `plots/` (each body's height, joint positions, the sand's force on each sand body, the energy books: [`GENERAL_PANELS`]) |
 //! | cases under prefixes (a sweep) | one tab per case, named by its prefix, in prefix order: that case's 3-D view (`world` and `world/<prefix>/**` only) beside its own time series; one case at a time, never 45 on top of each other |
 //!
 //! Legends: a panel of one series has none (its title names it); the others have theirs in the
@@ -97,8 +98,52 @@ pub(crate) const PANELS: [Panel; 6] = [
     },
 ];
 
-/// The panels always shown (the others need `output.foot_loads`).
-const ALWAYS: usize = 4;
+/// The time-series panels of a general scene's run (`crate::general`), top to bottom. Their
+/// series are many (one per body or joint), so each has its legend, in the top right.
+pub(crate) const GENERAL_PANELS: [Panel; 4] = [
+    Panel {
+        group: "/plots/height_m",
+        title: "centre of mass height (m)",
+        legend: Some(Corner2D::RightTop),
+        share: 1.0,
+    },
+    Panel {
+        group: "/plots/joint_position",
+        title: "joint position (m or rad)",
+        legend: Some(Corner2D::RightTop),
+        share: 1.0,
+    },
+    Panel {
+        group: "/plots/sand_force_n",
+        title: "sand force (N)",
+        legend: Some(Corner2D::RightTop),
+        share: 1.0,
+    },
+    Panel {
+        group: "/plots/energy_j",
+        title: "energy (J)",
+        legend: Some(Corner2D::RightBottom),
+        share: 1.5,
+    },
+];
+
+/// A recording's panels and how many of them are always shown (the rest need
+/// `output.foot_loads`).
+#[derive(Debug, Clone, Copy)]
+struct Panels {
+    all: &'static [Panel],
+    always: usize,
+}
+
+const HOPPER: Panels = Panels {
+    all: &PANELS,
+    always: 4,
+};
+
+const GENERAL: Panels = Panels {
+    all: &GENERAL_PANELS,
+    always: GENERAL_PANELS.len(),
+};
 
 /// One case of a recording: the ids of its containers and views.
 #[derive(Debug)]
@@ -106,7 +151,7 @@ struct Case {
     tab: Uuid,
     plots: Uuid,
     world: Uuid,
-    panels: [Uuid; PANELS.len()],
+    panels: Vec<Uuid>,
     /// Whether its views are in the store yet.
     logged: bool,
     /// Whether it shows its mount panels, and whether they are in the store.
@@ -115,12 +160,12 @@ struct Case {
 }
 
 impl Case {
-    fn new() -> Self {
+    fn new(set: Panels) -> Self {
         Case {
             tab: Uuid::new_v4(),
             plots: Uuid::new_v4(),
             world: Uuid::new_v4(),
-            panels: [(); PANELS.len()].map(|_| Uuid::new_v4()),
+            panels: set.all.iter().map(|_| Uuid::new_v4()).collect(),
             logged: false,
             foot_loads: false,
             foot_loads_logged: false,
@@ -134,6 +179,8 @@ struct Layout {
     /// The recording id of the blueprint store.
     blueprint: String,
     root: Uuid,
+    /// Its panels.
+    set: Panels,
     /// By entity prefix (`""`: none).
     cases: BTreeMap<String, Case>,
     /// Whether the store's `SetStoreInfo` was sent.
@@ -159,6 +206,21 @@ pub(crate) fn show(
     prefix: &str,
     foot_loads: bool,
 ) -> RecordingStreamResult<()> {
+    show_set(rec, prefix, HOPPER, foot_loads)
+}
+
+/// Show a general scene's run in the layout of the recording `rec`: its 3-D view beside the
+/// [`GENERAL_PANELS`]; sends it and activates it. A disabled stream has no layout.
+pub(crate) fn show_general(rec: &RecordingStream) -> RecordingStreamResult<()> {
+    show_set(rec, "", GENERAL, false)
+}
+
+fn show_set(
+    rec: &RecordingStream,
+    prefix: &str,
+    set: Panels,
+    foot_loads: bool,
+) -> RecordingStreamResult<()> {
     let Some(info) = rec.store_info() else {
         return Ok(());
     };
@@ -169,13 +231,15 @@ pub(crate) fn show(
         .or_insert_with(|| Layout {
             blueprint: Uuid::new_v4().to_string(),
             root: Uuid::new_v4(),
+            set,
             cases: BTreeMap::new(),
             started: false,
         });
     let case = layout
         .cases
         .entry(prefix.to_string())
-        .or_insert_with(Case::new);
+        .or_insert_with(|| Case::new(set));
+    let set = layout.set;
     if case.logged && (case.foot_loads || !foot_loads) {
         return Ok(());
     }
@@ -187,7 +251,7 @@ pub(crate) fn show(
         .memory()?;
     bp.set_time_sequence("blueprint", 0);
     for (prefix, case) in &mut layout.cases {
-        log_case(&bp, prefix, case)?;
+        log_case(&bp, prefix, case, set)?;
     }
     let single = layout.cases.len() == 1 && layout.cases.contains_key("");
     let root = match layout.cases.values().next() {
@@ -244,15 +308,20 @@ pub(crate) fn show(
 }
 
 /// Log what of `case` is not in the store yet: its tab (3-D view beside the plots) and views.
-fn log_case(bp: &RecordingStream, prefix: &str, case: &mut Case) -> RecordingStreamResult<()> {
+fn log_case(
+    bp: &RecordingStream,
+    prefix: &str,
+    case: &mut Case,
+    set: Panels,
+) -> RecordingStreamResult<()> {
     let shown = if case.foot_loads {
-        PANELS.len()
+        set.all.len()
     } else {
-        ALWAYS
+        set.always
     };
     let new_panels = match (case.logged, case.foot_loads && !case.foot_loads_logged) {
         (false, _) => 0..shown,
-        (true, true) => ALWAYS..shown,
+        (true, true) => set.always..shown,
         (true, false) => return Ok(()),
     };
     let scoped = |group: &str| {
@@ -263,7 +332,7 @@ fn log_case(bp: &RecordingStream, prefix: &str, case: &mut Case) -> RecordingStr
         }
     };
     for k in new_panels {
-        let p = PANELS[k];
+        let p = set.all[k];
         let id = case.panels[k];
         bp.log(
             format!("{}/ViewContents", view_path(id)),
@@ -291,7 +360,7 @@ fn log_case(bp: &RecordingStream, prefix: &str, case: &mut Case) -> RecordingStr
         container_path(case.plots),
         &ContainerBlueprint::new(ContainerKind::Vertical)
             .with_contents(plots)
-            .with_row_shares(PANELS[..shown].iter().map(|p| RowShare(p.share.into()))),
+            .with_row_shares(set.all[..shown].iter().map(|p| RowShare(p.share.into()))),
     )?;
     if !case.logged {
         let (origin, queries) = if prefix.is_empty() {

@@ -7,7 +7,9 @@
 //!   series);
 //! * cases under prefixes (a sweep): one tab per case, each showing that case only, so that
 //!   no panel draws two cases' curves or lists two cases' series;
-//! * one blueprint store in the file.
+//! * one blueprint store in the file;
+//! * a general scene's run: the 3-D view beside its four time series (heights, joint
+//!   positions, sand forces, energy), each with its legend.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -337,5 +339,50 @@ fn each_case_of_a_sweep_has_its_own_tab() {
         let origins: Vec<String> = RUN_PANELS.iter().map(|g| format!("{g}/{name}")).collect();
         let world = format!("+ /world/{name}/**");
         assert_run_views(views, &["+ /world", world.as_str()], &origins);
+    }
+}
+
+/// A general scene's run: the 3-D view of `world`, large, beside one time series per group,
+/// each with its legend (several bodies or joints each).
+#[test]
+fn a_general_run_shows_its_world_beside_its_series() {
+    use sandhopper_sim::assembly::{GeneralOptions, GeneralRun, run_general_watched};
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("general.rrd");
+    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/pendulum_plow.toml");
+    let lg = sandhopper_scene::scene::load_general(&scene, &["stop.t_max_s=0.02".to_string()])
+        .expect("the scene");
+    let mut rec =
+        sandhopper_viz::GeneralRecorder::new("general", Sink::File(path.clone()), None).unwrap();
+    run_general_watched(
+        &lg,
+        GeneralRun::new(&lg).unwrap(),
+        GeneralOptions::default(),
+        &mut |run| rec.frame(run),
+    )
+    .expect("the run");
+    rec.close().expect("close");
+    let l = read_layout(&path);
+    assert_eq!(l.root_kind, ContainerKind::Horizontal);
+    assert_eq!(l.groups.len(), 1);
+    let views = &l.groups[0];
+    let origins = [
+        "/plots/height_m",
+        "/plots/joint_position",
+        "/plots/sand_force_n",
+        "/plots/energy_j",
+    ];
+    assert_eq!(views.len(), 1 + origins.len(), "{views:#?}");
+    assert_eq!(
+        (views[0].class.as_str(), views[0].origin.as_str()),
+        ("3D", "/world")
+    );
+    assert_eq!(views[0].queries, ["$origin/**"]);
+    for (v, origin) in views[1..].iter().zip(origins) {
+        assert_eq!(
+            (v.class.as_str(), v.origin.as_str()),
+            ("TimeSeries", origin)
+        );
+        assert!(matches!(v.legend, Some((true, Some(_)))), "{v:?}");
     }
 }
