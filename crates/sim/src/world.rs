@@ -372,6 +372,8 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
     phys.integration_parameters.dt = inputs.steps.contact_s;
     phys.integration_parameters.num_solver_iterations = sc.solver.iterations;
     phys.integration_parameters.num_internal_pgs_iterations = sc.solver.joint_sweeps;
+    phys.integration_parameters
+        .num_internal_stabilization_iterations = sc.solver.stabilization_sweeps;
     let ground = phys.bodies.insert(RigidBodyBuilder::fixed().build());
 
     let guided = sc

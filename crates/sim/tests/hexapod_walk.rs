@@ -1,6 +1,6 @@
 //! The shipped hexapod (`scenes/hexapod_walk.toml`) walking its alternating-tripod gait on
-//! sand: it goes forward by a good part of its feet's sweep, its energy books close within 1 %
-//! of the energy put in, and its mean speed at the scene's step is within 5 % of the same gait
+//! sand: it goes forward by a good part of its feet's sweep, its energy books close within
+//! 0.5 % of the energy put in, and its mean speed at the scene's step is within 5 % of the same gait
 //! at a quarter of the step (run in CI).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -64,10 +64,10 @@ fn walks_forward_within_its_stride() {
 }
 
 #[test]
-fn books_close_within_one_percent() {
+fn books_close_within_half_a_percent() {
     let e = walk(&[]).summary.energy;
     assert!(
-        e.residual_j.abs() < 0.01 * e.energy_in_j,
+        e.residual_j.abs() < 0.005 * e.energy_in_j,
         "residual {} J of {} J put in",
         e.residual_j,
         e.energy_in_j

@@ -136,6 +136,24 @@ fn free_wheel_carries_its_load_at_the_set_slip() {
     }
 }
 
+/// The joint solve is converged at the scene's sweeps: doubling them moves the free wheel's
+/// sinkage, drawbar and load by under 0.5 % (with rapier's default 4 sweeps the sinkage is 44 %
+/// off at this condition: `scenes/wheel_testbed.toml`).
+#[test]
+fn free_wheel_converges_in_the_joint_sweeps() {
+    let lw = load_wheel_testbed(&scene(), &[]).unwrap();
+    let sweeps = lw.general.scene.solver.joint_sweeps;
+    let cond = ["wheel_testbed.slip=0.5", "wheel_testbed.slip_angle_deg=45"];
+    let a = run(&cond);
+    let doubled = format!("solver.joint_sweeps={}", 2 * sweeps);
+    let b = run(&[cond[0], cond[1], &doubled]);
+    let close = |x: f64, y: f64, scale: f64| (x - y).abs() <= 0.005 * scale;
+    assert!(close(a.sinkage_m, b.sinkage_m, b.sinkage_m), "{a:?}\n{b:?}");
+    assert!(close(a.load_n, b.load_n, b.load_n), "{a:?}\n{b:?}");
+    // The drawbar is a small difference of large tractions: against the load.
+    assert!(close(a.drawbar_n, b.drawbar_n, b.load_n), "{a:?}\n{b:?}");
+}
+
 #[test]
 fn held_wheel_force_converges_in_the_rims_facets() {
     let load = |n: usize| {

@@ -56,7 +56,7 @@ pub fn input_rows() -> Vec<Case> {
             Inline(BASE),
             &["--set", "solver.iterations=1.5"],
             2,
-            &["--set solver.iterations=1.5", "whole number", "[1, 64]"],
+            &["--set solver.iterations=1.5", "whole number", "[1, 1]"],
         ),
         case(
             "--set string for a bool",

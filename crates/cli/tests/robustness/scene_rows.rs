@@ -430,7 +430,15 @@ pub fn scene_rows() -> Vec<Case> {
             Edit("dt_contact_s = 1e-5", "dt_contact_s = 1e-5\niterations = 0"),
             &[],
             2,
-            &["@", "`solver.iterations` = 0", "[1, 64]"],
+            &["@", "`solver.iterations` = 0", "[1, 1]"],
+        )
+        .at("iterations"),
+        case(
+            "two substeps (the coupling and the books read one)",
+            Edit("dt_contact_s = 1e-5", "dt_contact_s = 1e-5\niterations = 2"),
+            &[],
+            2,
+            &["@", "`solver.iterations` = 2", "[1, 1]"],
         )
         .at("iterations"),
         case(

@@ -463,11 +463,12 @@ section! {
             allowed: Allowed::Bool,
             meaning: "`true`: each step the free spring's motor damping is `cs - ks dt` (at least 0), so rapier's implicit motor applies `-ks x0 - cs v1`, the spring at the start pose (symplectic Euler, `crates/sim/src/run/sand.rs`); the hop's rise is then within 0.5 % of its dt -> 0 limit at `dt_contact_s` 1.6e-4 for `rft3d` and `paper` (BENCHMARKS.md, the convergence table); `false`: the whole motor implicit (backward Euler: a first-order loss of about `ks dt / cs` of the damper's dissipation)",
         }
-        /// Rapier solver iterations per step (1: the sand force is recomputed every step).
+        /// Rapier solver substeps per step: 1 (see the meaning).
         pub iterations: usize = 1 {
             unit: "-",
-            allowed: Allowed::Whole { min: 1, max: 64 },
-            meaning: "rapier solver iterations per step",
+            allowed: Allowed::Whole { min: 1, max: 1 },
+            note: "the coupling and the books read one substep; for a finer step lower dt_contact_s",
+            meaning: "rapier's solver substeps per step; 1, the only value the sand coupling and the books hold for: they read the joints' and motors' impulses of one substep, so with 2 a hop's books missed 27 % of the energy put in and its lock was missed (measured on `paper_vertical.toml`); for a finer step lower `dt_contact_s`",
         }
         /// Gauss-Seidel sweeps over the joints in each solver iteration (rapier's internal PGS
         /// iterations).
@@ -475,6 +476,13 @@ section! {
             unit: "-",
             allowed: Allowed::Whole { min: 1, max: 64 },
             meaning: "Gauss-Seidel sweeps over the joints per solver iteration; the hopper's weight reaches the sand through two joints in series (the spring, the sand joint), which one sweep leaves unconverged: a free, tilted hopper resting in sand then creeps upwards and its books drift (3 sweeps and more hold it at rest; BENCHMARKS.md, Traverse)",
+        }
+        /// Rapier's relaxation sweeps per step: the joints solved again without their position
+        /// correction after the positions are integrated.
+        pub stabilization_sweeps: usize = 1 {
+            unit: "-",
+            allowed: Allowed::Whole { min: 0, max: 64 },
+            meaning: "sweeps of rapier's relaxation pass (its `num_internal_stabilization_iterations`): after the positions are integrated, the joints are solved again without the bias that corrects their position error, and that bias velocity is taken out of the bodies; the position it moved them by stays, so the correction does work the books do not see. 0: no relaxation, the correction stays in the velocities and the books see it (the hexapod's books close to 0.002 % with 0, to 0.66 % with 1: BENCHMARKS.md, the joint solve)",
         }
     }
 }

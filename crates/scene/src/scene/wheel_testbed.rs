@@ -10,9 +10,9 @@
 //!
 //! | entry | what |
 //! |---|---|
-//! | body `carriage` | a small box, no sand, on the prismatic joint `rail` along `x` to the world, its velocity drive at `carriage_speed_m_per_s` |
+//! | body `carriage` (free sinkage) | a small kinematic box, no sand, moving along `+x` at `carriage_speed_m_per_s` (its work on the hub through `sink` is in the books as the kinematic bodies') |
 //! | body `hub` (free sinkage) | a small box, no sand, on the prismatic joint `sink` along `z` to the carriage (damped); with the wheel it weighs `load_n` |
-//! | body `wheel` | the wheel ([`crate::shapes::wheel_mesh`]), its axle along its `y`, turned by `-slip_angle_deg` about `z` (its heading `(cos a, -sin a, 0)`, its axle `(sin a, cos a, 0)`), on the revolute joint `axle` to the hub (or to the carriage when `sinkage_m` is set), its velocity drive at `omega = rim speed / radius_m` |
+//! | body `wheel` | the wheel ([`crate::shapes::wheel_mesh`]), its axle along its `y`, turned by `-slip_angle_deg` about `z` (its heading `(cos a, -sin a, 0)`, its axle `(sin a, cos a, 0)`), on the revolute joint `axle` to the hub, its velocity drive at `omega = rim speed / radius_m`; with `sinkage_m` set, the wheel alone, kinematic, at that sinkage, moving at `carriage_speed_m_per_s` and turning at `omega` |
 //!
 //! The rim speed `u` for the slip `s = (u - v) / max(u, v)`: `u = v / (1 - s)` for `s >= 0`
 //! (at `s = 1` the carriage stands and the rim turns at `carriage_speed_m_per_s`), `u = v (1 + s)`

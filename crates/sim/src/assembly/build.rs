@@ -306,6 +306,8 @@ pub fn build_parts(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
     phys.integration_parameters.dt = inputs.steps.contact_s;
     phys.integration_parameters.num_solver_iterations = sc.solver.iterations;
     phys.integration_parameters.num_internal_pgs_iterations = sc.solver.joint_sweeps;
+    phys.integration_parameters
+        .num_internal_stabilization_iterations = sc.solver.stabilization_sweeps;
     let ground = phys.bodies.insert(RigidBodyBuilder::fixed().build());
     let mut parts = Vec::with_capacity(sc.body.len());
     let mut sand_bodies = Vec::new();

@@ -49,6 +49,8 @@ fn general_books(b: &EnergyBooks) -> GeneralBooks {
         sand_work_j: b.sand_work_j,
         drive_work_j: drive,
         drive_in_j: drive.max(0.0),
+        kinematic_work_j: 0.0,
+        kinematic_in_j: 0.0,
         spring_work_j: spring_work,
         spring_stored_j: b.spring_now_j - b.spring_j,
         damper_j: b.damper_j + b.lock_loss_j,

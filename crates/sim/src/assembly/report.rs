@@ -48,6 +48,10 @@ pub struct GeneralBooks {
     pub drive_work_j: f64,
     /// The drives' positive work (energy put in).
     pub drive_in_j: f64,
+    /// Net work of the kinematic bodies on the dynamic ones through their joints.
+    pub kinematic_work_j: f64,
+    /// The kinematic bodies' positive work (energy put in).
+    pub kinematic_in_j: f64,
     /// Net work of the joints' springs and dampers.
     pub spring_work_j: f64,
     /// Energy the springs hold now minus at t = 0.

@@ -13,9 +13,11 @@
 //! | track | each body's rise and sinkage, its sand force and torque summed over time, each joint's peak force |
 //! | sample | a history row every `output.history_dt_s` near the sand, `history_flight_dt_s` away |
 //!
-//! The books: `residual = (T - T0) + (V - V0) - W_sand - W_drives - W_springs`, zero for exact
-//! books (the work of the joints' constraints, which is zero for ideal joints, is what is left);
-//! the energy put in is `T0` plus the gravitational energy released at most, the drives'
+//! The books: `residual = (T - T0) + (V - V0) - W_sand - W_drives - W_springs - W_kinematic`,
+//! zero for exact books (the work of the joints' constraints, which is zero for ideal joints, is
+//! what is left); `W_kinematic` is the kinematic bodies' work on the dynamic ones through their
+//! joints ([`state::kinematic_work_j`]: a carriage pulling a wheel); the energy put in is `T0`
+//! plus the gravitational energy released at most, the drives' and the kinematic bodies'
 //! positive work and the springs' energy at t = 0.
 
 use super::build::GeneralWorld;
@@ -27,7 +29,7 @@ use crate::coupling::{Coupling, SandLoad, clearance_m};
 use crate::{SimError, run::coupling_of};
 use rapier3d_f64::glamx::DVec3;
 use rapier3d_f64::prelude::*;
-use sandhopper_scene::scene::assembly::{DriveMode, JointKind, LoadedGeneral};
+use sandhopper_scene::scene::assembly::{DriveMode, JointKind, LoadedGeneral, PartKind};
 use std::collections::BTreeMap;
 
 /// Largest rotation of a body in one step, rad: rapier clamps angular velocities to a quarter
@@ -256,7 +258,14 @@ impl GeneralRun {
         // Books and tracks.
         let b = &mut self.books;
         b.spring_work_j -= lock_loss_j;
-        b.sand_work_j += loads.iter().map(|l| l.work_j).sum::<f64>();
+        // The sand's work on the dynamic bodies (a kinematic body's motion is prescribed: what
+        // the sand does to it is not in the books).
+        b.sand_work_j += gw
+            .parts
+            .iter()
+            .filter(|p| p.kind == PartKind::Dynamic)
+            .filter_map(|p| p.sand.map(|s| loads[s].work_j))
+            .sum::<f64>();
         for (k, j) in gw.joints.iter().enumerate() {
             let tr = &mut self.joints[k];
             let (_, _, rate1) = state::joint_axis_and_rate(gw, j);
@@ -282,6 +291,9 @@ impl GeneralRun {
                     raw
                 };
             }
+            let kw = state::kinematic_work_j(gw, j, j.drive.as_ref().and_then(|d| d.handle));
+            b.kinematic_work_j += kw;
+            b.kinematic_in_j += kw.max(0.0);
             if let Some(joint) = gw.world.phys.impulse_joints.get(j.handle) {
                 let f = DVec3::new(joint.impulses[0], joint.impulses[1], joint.impulses[2])
                     .length()
@@ -331,11 +343,12 @@ impl GeneralRun {
         let released = (-b.potential_j).max(0.0);
         b.energy_in_j = b
             .energy_in_j
-            .max(b.kinetic0_j + self.spring0_j + b.drive_in_j + released);
+            .max(b.kinetic0_j + self.spring0_j + b.drive_in_j + b.kinematic_in_j + released);
         b.residual_j = b.kinetic_j - b.kinetic0_j + b.potential_j
             - b.sand_work_j
             - b.drive_work_j
-            - b.spring_work_j;
+            - b.spring_work_j
+            - b.kinematic_work_j;
     }
 
     /// The spring locks of the prismatic joints ([`super::lock`]), each with its record once

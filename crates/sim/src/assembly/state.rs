@@ -42,6 +42,51 @@ fn point_velocity(w: &GeneralWorld, body: Option<usize>, p: DVec3) -> (DVec3, DV
     }
 }
 
+/// The work over a step of a kinematic body on the dynamic body at the other side of joint
+/// `j`, through the joint, J (0 when neither or both sides are kinematic, or the other side is
+/// not dynamic).
+///
+/// Rapier's joint impulses (`impulses`: its constraint rows, along and about the parent's joint
+/// frame's axes; `motors`: the spring's or drive's motor, [`motor_impulse`]) are kept as
+/// impulses on the parent; their negatives act on the child. On an ideal joint the child's point at the anchor moves as the parent's along every
+/// row the joint holds, and the motors' work relative to the parent is booked as the spring's
+/// or the drive's; what is left of the joint's work on the dynamic side is its impulse times
+/// the kinematic side's velocity at the anchor: `(J + J_m a) . v_k + (L + L_m a) . omega_k`
+/// (`a` the joint's axis), with the sign of the side the dynamic body is on.
+pub fn kinematic_work_j(w: &GeneralWorld, j: &PartJoint, drive: Option<ImpulseJointHandle>) -> f64 {
+    let is = |i: Option<usize>, kind: PartKind| i.is_some_and(|i| w.parts[i].kind == kind);
+    let (kinematic, sign) =
+        if is(j.parent, PartKind::Kinematic) && is(Some(j.child), PartKind::Dynamic) {
+            (j.parent, 1.0)
+        } else if is(Some(j.child), PartKind::Kinematic) && is(j.parent, PartKind::Dynamic) {
+            (Some(j.child), -1.0)
+        } else {
+            return 0.0;
+        };
+    let Some(joint) = w.world.phys.impulse_joints.get(j.handle) else {
+        return 0.0;
+    };
+    let f1 = frame(w, j.parent, &j.frame1);
+    let basis = DMat3::from_quat(f1.rotation);
+    let i = &joint.impulses;
+    // Rapier keeps the rows' impulses as it keeps the motors': with the sign of the parent's.
+    let mut lin = basis * DVec3::new(-i[0], -i[1], -i[2]);
+    let mut ang = basis * DVec3::new(-i[3], -i[4], -i[5]);
+    let axis = f1.rotation * DVec3::X;
+    if let Some(ax) = axis_of(j.kind) {
+        let m: f64 = std::iter::once(j.handle)
+            .chain(drive)
+            .map(|h| motor_impulse(&w.world.phys, h, ax))
+            .sum();
+        match j.kind {
+            JointKind::Revolute => ang += axis * m,
+            _ => lin += axis * m,
+        }
+    }
+    let (v, omega) = point_velocity(w, kinematic, f1.translation);
+    sign * (lin.dot(v) + ang.dot(omega))
+}
+
 /// A joint's world axis (the parent's frame's `x`), its anchor on the child, and the child's
 /// velocity relative to the parent along or about the axis (m/s or rad/s).
 pub fn joint_axis_and_rate(w: &GeneralWorld, j: &PartJoint) -> (DVec3, DVec3, f64) {
