@@ -11,7 +11,10 @@
 #
 # Usage: tools/sweep_bench.sh [BIN]      (BIN: a built `sandhopper`, default the release build
 #                                        in CARGO_TARGET_DIR or target/)
-# Env:   JOBS (default 2), CASES (default "1000 10000")
+# Env:   JOBS (default 2), CASES (default "1000 10000"), SETS (more `--set key=value` for every
+#        case, space-separated; e.g. the coarse step of BENCHMARKS.md "Sweeps at the coarse step":
+#        SETS="medium.law=rft3d solver.spring_at_start_pose=true solver.dt_contact_s=1.6e-4
+#        solver.dt_flight_s=2e-3")
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BIN=${1:-${CARGO_TARGET_DIR:-$ROOT/target}/release/sandhopper}
@@ -34,7 +37,9 @@ run() { # label, then sweep arguments
     local out="$WORK/$label"
     local t0 t1
     t0=$(date +%s.%N)
-    /usr/bin/time -f "%M" -o "$WORK/$label.rss" "$BIN" sweep "$SCENE" --jobs "$JOBS" --out "$out" "$@" >/dev/null 2>"$WORK/$label.err" || {
+    local sets=()
+    for kv in ${SETS:-}; do sets+=(--set "$kv"); done
+    /usr/bin/time -f "%M" -o "$WORK/$label.rss" "$BIN" sweep "$SCENE" --jobs "$JOBS" --out "$out" "${sets[@]}" "$@" >/dev/null 2>"$WORK/$label.err" || {
         cat "$WORK/$label.err" >&2; exit 1; }
     t1=$(date +%s.%N)
     local n rss
