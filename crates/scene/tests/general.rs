@@ -172,3 +172,65 @@ fn other_bad_entries_name_their_key() {
     let e = refused(ARM, &["stop.at=\"apex\""]);
     assert!(e.contains("stop.at"), "{e}");
 }
+
+/// The library shape's keys are `[[body]]` keys written flat in the entry, reached by `--set
+/// body.NAME.key`, and a misspelt one is refused naming the entry, the key and what is allowed.
+#[test]
+fn shape_keys_are_body_keys_and_a_misspelt_one_names_the_entry() {
+    let shell = ARM.replace(
+        "shape = \"plate\"",
+        "shape = \"shell\"\nradius_m = 0.05\nopening = \"down\"",
+    );
+    let g = general(&shell, &["body.foot.arc_deg=170", "body.foot.segments=12"])
+        .unwrap()
+        .scene;
+    let foot = &g.body[1].geometry;
+    assert_eq!(
+        (foot.radius_m, foot.arc_deg, foot.segments),
+        (0.05, 170.0, 12)
+    );
+    assert_eq!(foot.opening, sandhopper_scene::scene::Opening::Down);
+    // The keys it does not set keep the declared defaults, the same as the stepper's.
+    let stepper = parse("[stepper]\nmass_kg = 1\n", Path::new("s.toml"), &[])
+        .unwrap()
+        .scene
+        .stepper;
+    assert_eq!(foot.width_m, stepper.geometry.width_m);
+    assert_eq!(foot.prong_count, stepper.geometry.prong_count);
+
+    // In the file: the line and column of the key, the entry by name, the allowed keys.
+    let e = refused(&shell.replace("radius_m = 0.05", "radius_mm = 0.05"), &[]);
+    assert!(e.contains("unknown key `body.foot.radius_mm`"), "{e}");
+    assert!(
+        e.contains("allowed in [[body]]:") && e.contains("radius_m"),
+        "{e}"
+    );
+    let line = shell.lines().position(|l| l == "radius_m = 0.05").unwrap() + 1;
+    assert!(e.starts_with(&format!("arm.toml:{line}:1: ")), "{e}");
+    // A value of the wrong type names the entry's key and what it allows.
+    let e = refused(&shell.replace("radius_m = 0.05", "radius_m = \"big\""), &[]);
+    assert!(
+        e.contains("`body.foot.radius_m`: invalid type")
+            && e.contains("allowed: a finite number > 0"),
+        "{e}"
+    );
+    // An entry without a name is named by its place.
+    let e = refused(
+        &ARM.replace("name = \"base\"\n", "")
+            .replace("kind = \"fixed\"", "kind = \"fixed\"\nprong_tip = 0"),
+        &[],
+    );
+    assert!(e.contains("unknown key `body.#1.prong_tip`"), "{e}");
+    // By --set: the key is checked against the same declaration.
+    let e = refused(&shell, &["body.foot.prong_tipm=0.1"]);
+    assert!(
+        e.contains("unknown key `prong_tipm`") && e.contains("prong_tip_m"),
+        "{e}"
+    );
+    // A value out of the shared declaration's range is named as the body's key.
+    let e = refused(&shell, &["body.foot.segments=2"]);
+    assert!(
+        e.contains("body.foot.segments") && e.contains("[3, 4096]"),
+        "{e}"
+    );
+}

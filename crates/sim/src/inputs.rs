@@ -235,7 +235,7 @@ impl PhysicsInputs {
         let c = sc.coefficients(&ls.path)?;
         let plate = (sc.stepper.shape == Shape::Plate).then_some(PlateInputs {
             slope_rad: slope.slope_rad,
-            area_m2: sc.stepper.height_m * sc.stepper.width_m,
+            area_m2: sc.stepper.geometry.height_m * sc.stepper.geometry.width_m,
         });
         let medium_g = MediumGravity::of(sc);
         let law_inputs = LawInputs {

@@ -196,7 +196,7 @@ pub fn stepper_own_mesh(
     let mut imported = mesh_io::load_mesh(
         &path,
         &MeshImportOptions {
-            scale: s.mesh_scale,
+            scale: s.geometry.mesh_scale,
             fix_winding: true,
             require_closed: false,
         },
@@ -254,7 +254,7 @@ fn plate_value(ls: &LoadedScene) -> String {
     }
     format!(
         "a plate {:?} x {:?} x {:?} m (width x height x thickness), stepper.mass_kg = {:?} kg",
-        s.width_m, s.height_m, s.thickness_m, s.mass_kg
+        s.geometry.width_m, s.geometry.height_m, s.geometry.thickness_m, s.mass_kg
     )
 }
 
@@ -311,7 +311,7 @@ pub fn build(ls: &LoadedScene) -> Result<(SimWorld, Vec<String>), SimError> {
             "stepper.mesh_scale",
             format!(
                 "{:?} (mesh {:?}, stepper.mass_kg = {:?} kg)",
-                sc.stepper.mesh_scale,
+                sc.stepper.geometry.mesh_scale,
                 sc.stepper.mesh_file.as_deref().unwrap_or_default(),
                 sc.stepper.mass_kg
             ),

@@ -214,7 +214,7 @@ fn exercise(path: &Path, text: &str, sets: &[String]) -> Result<(), TestCaseErro
         Ok(ls) => {
             // A plate of 2000 x 2000 cells is valid but takes long to build; the facet count
             // is not what this test is about.
-            let [nw, nh] = ls.scene.stepper.subdivisions;
+            let [nw, nh] = ls.scene.stepper.geometry.subdivisions;
             if nw * nh > 100_000 {
                 return Ok(());
             }

@@ -64,9 +64,9 @@ pub fn params_of_scene(ls: &LoadedScene) -> Result<HopperParams, SweepError> {
     p.damping_n_s_per_m = h.damping_n_s_per_m;
     p.precompression_m = h.precompression_m;
     p.initial_sinkage_m = sc.stepper.initial_sinkage_m;
-    p.stepper_width_m = sc.stepper.width_m;
-    p.stepper_height_m = sc.stepper.height_m;
-    p.stepper_thickness_m = sc.stepper.thickness_m;
+    p.stepper_width_m = sc.stepper.geometry.width_m;
+    p.stepper_height_m = sc.stepper.geometry.height_m;
+    p.stepper_thickness_m = sc.stepper.geometry.thickness_m;
     p.zeta = MediumGravity::zeta(sc);
     p.coefficients = sc.coefficients(&ls.path).map_err(|e| bad(e.to_string()))?;
     p.validate()

@@ -7,11 +7,12 @@
 //! `[terrain]`, `[solver]`, `[stop]` and `[output]` with the hopper scenes, checked by the
 //! same declarations; it has no `[stepper]`, `[hopper]`, `[motion]` or `[traverse]`.
 //!
-//! Every key of `[[body]]`, `[[joint]]` and `[[drive]]` is declared once below (unit,
-//! default, range, meaning), as the other sections' are; `scenes/README.md` has their tables
-//! and `tests/readme_general.rs` checks them. Messages name the entry: `body.foot.mass_kg`,
-//! `joint.hip.parent`, `drive.wheel.target` (a drive is named by its joint). `--set` reaches
-//! them by the same names (`assembly_load.rs`).
+//! Every key of `[[body]]`, `[[joint]]` and `[[drive]]` is declared once (unit, default,
+//! range, meaning), as the other sections' are: below, but for the shape's keys that
+//! `[[body]]` shares with `[stepper]` ([`super::ShapeGeometry`], in `stepper.rs`).
+//! `scenes/README.md` has their tables and `tests/readme_general.rs` checks them. Messages
+//! name the entry: `body.foot.mass_kg`, `joint.hip.parent`, `drive.wheel.target` (a drive is
+//! named by its joint). `--set` reaches them by the same names (`assembly_load.rs`).
 //!
 //! | file | what |
 //! |---|---|
@@ -183,93 +184,17 @@ section! {
             allowed: Allowed::Numbers { len: 3, each: Bounds::POSITIVE },
             meaning: "`box`: full side lengths along the body's `x`, `y`, `z`",
         }
-        pub radius_m: f64 = 0.03 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "`sphere`, `capsule`, and the library's round shapes (as `stepper.radius_m`)",
-        }
-        pub length_m: f64 = 0.03 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "`capsule`: its cylinder between the two hemispheres; `cone`, `wedge`, `prongs` as `stepper.length_m`",
-        }
-        pub width_m: f64 = 0.08 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "library shapes: as `stepper.width_m` (along `y`)",
-        }
-        pub height_m: f64 = 0.06 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "library shapes: as `stepper.height_m` (along `x`)",
-        }
-        pub thickness_m: f64 = 0.004 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "library shapes: as `stepper.thickness_m` (along `z` for a plate)",
-        }
-        pub subdivisions: [usize; 2] = [8, 6] {
-            unit: "-",
-            allowed: Allowed::Wholes { len: 2, min: 1, max: 2000 },
-            meaning: "`plate` and the library's prisms: as `stepper.subdivisions`",
-        }
-        pub segments: usize = 32 {
-            unit: "-",
-            allowed: Allowed::Whole { min: 3, max: 4096 },
-            meaning: "round shapes (`sphere`, `capsule` and the library's): sides of the polygon standing for a circle",
-        }
-        pub arc_deg: f64 = 120.0 {
-            unit: "deg",
-            allowed: Allowed::Number(Bounds::within(1.0, 350.0)),
-            meaning: "`shell`, `cup`: as `stepper.arc_deg`",
-        }
-        pub opening: super::Opening = (super::Opening::Up) {
-            unit: "-",
-            allowed: Allowed::Choice(&["up", "down"]),
-            meaning: "`shell`, `cup`: as `stepper.opening`",
-        }
-        pub rib_count: usize = 4 {
-            unit: "-",
-            allowed: Allowed::Whole { min: 1, max: 1000 },
-            meaning: "`ribbed-plate`: as `stepper.rib_count`",
-        }
-        pub rib_height_m: f64 = 0.005 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "`ribbed-plate`: as `stepper.rib_height_m`",
-        }
-        pub rib_thickness_m: f64 = 0.003 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "`ribbed-plate`: as `stepper.rib_thickness_m`",
-        }
-        pub prong_count: [usize; 2] = [2, 2] {
-            unit: "-",
-            allowed: Allowed::Wholes { len: 2, min: 1, max: 100 },
-            meaning: "`prongs`: as `stepper.prong_count`",
-        }
-        pub prong_width_m: f64 = 0.006 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "`prongs`: as `stepper.prong_width_m`",
-        }
-        pub prong_tip_m: f64 = 0.0 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::NON_NEGATIVE),
-            meaning: "`prongs`: as `stepper.prong_tip_m`",
-        }
         pub mesh_file: Option<String> = none {
             unit: "-",
             allowed: Allowed::MeshPath,
             note: "relative to the scene file",
             meaning: "with `shape = \"mesh\"`: a closed, oriented STL or OBJ mesh, relative to the scene file",
         }
-        pub mesh_scale: f64 = 1.0 {
-            unit: "-",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            note: "file units to metres: 0.001 for mm",
-            meaning: "with `shape = \"mesh\"`: file units to metres",
-        }
+        /// A mesh file's scale, and the library shape's dimensions and facets (also a
+        /// sphere's and a capsule's): the keys of [`ShapeGeometry`](super::ShapeGeometry),
+        /// declared once for `[stepper]` and `[[body]]`, flat in `[[body]]`.
+        #[serde(flatten)]
+        pub geometry: super::ShapeGeometry = flatten
         pub mass_kg: Option<f64> = none {
             unit: "kg",
             allowed: Allowed::Number(Bounds::POSITIVE),

@@ -54,42 +54,16 @@ impl Part {
     pub fn library_stepper(&self) -> Option<Result<Stepper, String>> {
         let shape = self.shape.library()?;
         let mut t = toml::Table::new();
-        let mut put = |k: &str, v: toml::Value| {
-            t.insert(k.into(), v);
-        };
-        let f = toml::Value::Float;
-        let whole = |n: usize| toml::Value::Integer(n as i64);
-        put("mass_kg", f(self.mass_kg.unwrap_or(1.0)));
-        put(
-            "shape",
-            toml::Value::try_from(shape).unwrap_or(toml::Value::String("plate".into())),
-        );
-        put("width_m", f(self.width_m));
-        put("height_m", f(self.height_m));
-        put("thickness_m", f(self.thickness_m));
-        put(
-            "subdivisions",
-            toml::Value::Array(self.subdivisions.iter().map(|n| whole(*n)).collect()),
-        );
-        put("radius_m", f(self.radius_m));
-        put("length_m", f(self.length_m));
-        put("segments", whole(self.segments));
-        put("arc_deg", f(self.arc_deg));
-        put(
-            "opening",
-            toml::Value::try_from(self.opening).unwrap_or(toml::Value::String("up".into())),
-        );
-        put("rib_count", whole(self.rib_count));
-        put("rib_height_m", f(self.rib_height_m));
-        put("rib_thickness_m", f(self.rib_thickness_m));
-        put(
-            "prong_count",
-            toml::Value::Array(self.prong_count.iter().map(|n| whole(*n)).collect()),
-        );
-        put("prong_width_m", f(self.prong_width_m));
-        put("prong_tip_m", f(self.prong_tip_m));
+        t.insert("mass_kg".into(), self.mass_kg.unwrap_or(1.0).into());
+        let shape_name = toml::Value::try_from(shape).unwrap_or_else(|_| "plate".into());
+        t.insert("shape".into(), shape_name);
         use serde::Deserialize;
-        Some(Stepper::deserialize(toml::Value::Table(t)).map_err(|e| e.message().to_string()))
+        let stepper =
+            Stepper::deserialize(toml::Value::Table(t)).map_err(|e| e.message().to_string());
+        Some(stepper.map(|s| Stepper {
+            geometry: self.geometry.clone(),
+            ..s
+        }))
     }
 
     /// `mesh_given`: its mesh is in memory (a `[robot]`'s link), not in `mesh_file`.

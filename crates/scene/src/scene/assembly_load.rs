@@ -49,11 +49,18 @@ pub fn parse_general(
 ) -> Result<LoadedGeneral, SceneError> {
     let syntax = |e: toml::de::Error| {
         let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((0, 0));
+        let reason = e
+            .span()
+            .and_then(|s| entry_key_at(text, s.start))
+            .map_or_else(
+                || super::message::plain(e.message()),
+                |at| entry_reason(&at, e.message()),
+            );
         SceneError::SceneSyntax {
             path: path.to_path_buf(),
             line,
             column,
-            reason: super::message::plain(e.message()),
+            reason,
         }
     };
     let mut table: toml::Table = toml::from_str(text).map_err(syntax)?;
@@ -159,6 +166,75 @@ pub fn parse_general(
         path: path.to_path_buf(),
         robot,
     })
+}
+
+/// An entry's key in the file: its section (`body`), the entry's name (`foot`, or `#2` for
+/// one without a name) and the key.
+struct EntryKey {
+    section: &'static str,
+    entry: String,
+    key: String,
+}
+
+/// The entry's key (of `[[body]]`, `[[joint]]` or `[[drive]]`) whose key or value holds byte
+/// `pos` of `text`.
+fn entry_key_at(text: &str, pos: usize) -> Option<EntryKey> {
+    let doc = toml::de::DeTable::parse(text).ok()?;
+    let inside = |s: std::ops::Range<usize>| s.start <= pos && pos < s.end;
+    for section in ["body", "joint", "drive"] {
+        let Some((_, entries)) = doc.get_ref().iter().find(|(k, _)| k.get_ref() == section) else {
+            continue;
+        };
+        let Some(entries) = entries.get_ref().as_array() else {
+            continue;
+        };
+        for (i, e) in entries.iter().enumerate() {
+            let Some(t) = e.get_ref().as_table() else {
+                continue;
+            };
+            let Some((k, _)) = t.iter().find(|(k, v)| inside(k.span()) || inside(v.span())) else {
+                continue;
+            };
+            let name_key = if section == "drive" { "joint" } else { "name" };
+            let entry = t
+                .iter()
+                .find(|(k, _)| k.get_ref() == name_key)
+                .and_then(|(_, v)| v.get_ref().as_str())
+                .map_or_else(|| format!("#{}", i + 1), str::to_string);
+            return Some(EntryKey {
+                section,
+                entry,
+                key: k.get_ref().to_string(),
+            });
+        }
+    }
+    None
+}
+
+/// serde's message about an entry's key, naming it `body.NAME.key`: an unknown key with the
+/// keys its section allows, a value of the wrong type with what the key allows.
+fn entry_reason(at: &EntryKey, message: &str) -> String {
+    let EntryKey {
+        section,
+        entry,
+        key,
+    } = at;
+    let spec = general_section(section);
+    if super::message::field_in(message, "unknown field ").is_some() {
+        let keys = spec.map_or(&[][..], |s| s.key_names);
+        return format!(
+            "unknown key `{section}.{entry}.{key}`; allowed in [[{section}]]: {}",
+            keys.join(", ")
+        );
+    }
+    let plain = super::message::plain(message);
+    match spec.and_then(|s| s.key(key)) {
+        Some(k) => format!(
+            "`{section}.{entry}.{key}`: {plain}; allowed: {}",
+            k.allowed_text()
+        ),
+        None => format!("`{section}.{entry}.{key}`: {plain}"),
+    }
 }
 
 /// The name an entry of `section` goes by: a body's and a joint's `name`, a drive's `joint`.

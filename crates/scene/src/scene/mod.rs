@@ -55,7 +55,7 @@ pub use load::{load, parse};
 pub use mass_keys::{inertia_tensor, stepper_mass_from_scene};
 pub use overrides::{SetValue, set_text};
 pub use schema::{SectionSpec, allowed_of, keys_of};
-pub use stepper::{OpenSurface, Opening, Shape, Stepper};
+pub use stepper::{OpenSurface, Opening, Shape, ShapeGeometry, Stepper};
 pub use terrain::Terrain;
 pub use wheel_testbed::{LoadedWheel, WheelTestbed, is_wheel_testbed, load_wheel_testbed};
 

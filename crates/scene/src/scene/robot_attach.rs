@@ -2,7 +2,8 @@
 //! to a robot's link or joint by its URDF name. A URDF joint has no spring, no rest position and
 //! no lock; a URDF link has no sand shape finer than its collision geometry, no placement by
 //! sinkage and no guide. These tables take the keys of `[[body]]` and `[[joint]]` (declared
-//! once, in `assembly.rs`), laid over what the URDF gives before the link or joint is built:
+//! once, in `assembly.rs` and, for the shape's, `stepper.rs`), laid over what the URDF gives
+//! before the link or joint is built:
 //!
 //! | table | keys | not allowed (the URDF's) |
 //! |---|---|---|

@@ -1,5 +1,6 @@
 //! The `[stepper]` section: the foot, a generated shape ([`crate::shapes`]) or a mesh file,
-//! with its mass and how it is mounted.
+//! with its mass and how it is mounted; and [`ShapeGeometry`], the shape's keys (dimensions,
+//! facets, a mesh file's scale) that `[stepper]` and `[[body]]` share, declared once.
 
 use super::declare::section;
 use super::limits::MAX_DEPTH_M;
@@ -82,30 +83,6 @@ section! {
             allowed: Allowed::Choice(&Shape::NAMES),
             meaning: "a generated shape (`plate`, `disk`: end-on, `cylinder`: sideways, `cone`, `wedge`, `shell`: C-leg arc, `cup`, `ribbed-plate`, `prongs`; each closed and outward, its centre of mass and inertia from its volume at uniform density, its origin (the mount) at the centre of its bounding box; README \"Stepper shapes\"), or a mesh file",
         }
-        /// Plate width `w` (along world y), m.
-        pub width_m: f64 = 0.08 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "plate width `w` (along `y`)",
-        }
-        /// Plate height `h0` (the side that tilts, along x when horizontal), m.
-        pub height_m: f64 = 0.06 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "plate height `h0` (the side that tilts)",
-        }
-        /// Plate thickness `b`, m.
-        pub thickness_m: f64 = 0.004 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "plate thickness `b`",
-        }
-        /// Facets of the plate: divisions along width and height (each face of the box).
-        pub subdivisions: [usize; 2] = [8, 6] {
-            unit: "-",
-            allowed: Allowed::Wholes { len: 2, min: 1, max: 2000 },
-            meaning: "cells along width and height of each large face (two triangles each)",
-        }
         /// Mesh file, relative to the scene file (shape = "mesh").
         pub mesh_file: Option<String> = none {
             unit: "-",
@@ -113,13 +90,10 @@ section! {
             note: "relative to the scene file",
             meaning: "with `shape = \"mesh\"`: an oriented mesh, relative to the scene file (checked on load; one that bounds no solid, e.g. an open one, needs `center_of_mass_m` and `inertia_kg_m2`)",
         }
-        /// Factor from file units to metres (0.001 for millimetres).
-        pub mesh_scale: f64 = 1.0 {
-            unit: "-",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            note: "file units to metres: 0.001 for mm",
-            meaning: "file units to metres (0.001 for millimetres)",
-        }
+        /// A mesh file's scale, and the generated shape's dimensions and facets: the keys of
+        /// [`ShapeGeometry`], flat in `[stepper]`.
+        #[serde(flatten)]
+        pub geometry: ShapeGeometry = flatten
         /// Centre of mass in the stepper's own frame, m (with `inertia_kg_m2`).
         pub center_of_mass_m: Option<[f64; 3]> = none {
             unit: "m",
@@ -160,23 +134,78 @@ section! {
             allowed: Allowed::Velocity,
             meaning: "initial velocity of the stepper and body",
         }
-        /// Radius of a disk, cylinder or cone; outer radius of a shell or cup, m.
+        pub open_surface: OpenSurface = (OpenSurface::AsIs) {
+            unit: "-",
+            allowed: Allowed::Choice(&["as-is", "thin-shell"]),
+            meaning: "a mesh file that bounds no solid (an open, single-sided CAD surface): `as-is` uses its facets one-sided and needs `center_of_mass_m` and `inertia_kg_m2`; `thin-shell` thickens it into a closed two-sided shell of `shell_thickness_m` (both sides feel the sand; mass properties from its volume)",
+        }
+        /// Thickness of the shell made of an open surface, m.
+        pub shell_thickness_m: f64 = 0.002 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "with `open_surface = \"thin-shell\"`: the shell's thickness, half on each side of the surface",
+        }
+    }
+}
+
+section! {
+    embedded:
+    /// The keys that set a shape's geometry: a mesh file's scale, and the library shape's
+    /// dimensions and facets ([`crate::shapes`]). Declared once here, they are keys of both
+    /// `[stepper]` ([`Stepper::geometry`]) and `[[body]]`
+    /// ([`Part::geometry`](super::assembly::Part::geometry)), written flat in each table and
+    /// named in messages as that section's (`stepper.radius_m`, `body.foot.radius_m`).
+    pub struct ShapeGeometry in "geometry" {
+        /// Factor from file units to metres (0.001 for millimetres).
+        pub mesh_scale: f64 = 1.0 {
+            unit: "-",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            note: "file units to metres: 0.001 for mm",
+            meaning: "with `shape = \"mesh\"`: file units to metres (0.001 for millimetres)",
+        }
+        /// Plate width `w` (along `y`); the length along `y` of an extruded shape, m.
+        pub width_m: f64 = 0.08 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`plate`, `ribbed-plate`, `prongs`: plate width `w` (along `y`); `cylinder`, `wedge`, `shell`: length along `y`",
+        }
+        /// Plate height `h0` (the side that tilts, along x when horizontal), m.
+        pub height_m: f64 = 0.06 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`plate`, `ribbed-plate`, `prongs`: plate height `h0` (along `x`: the side that tilts); `wedge`: its top face along `x`",
+        }
+        /// Plate thickness `b` (along z); a disk's length; a shell's or cup's wall, m.
+        pub thickness_m: f64 = 0.004 {
+            unit: "m",
+            allowed: Allowed::Number(Bounds::POSITIVE),
+            meaning: "`plate`, `ribbed-plate`, `prongs`: plate thickness `b` (along `z`); `disk`: its length along `z`; `shell`, `cup`: the wall, less than `radius_m`",
+        }
+        /// Facets of the plate: divisions along width and height (each face of the box); the
+        /// first is the layers along `y` of an extruded shape.
+        pub subdivisions: [usize; 2] = [8, 6] {
+            unit: "-",
+            allowed: Allowed::Wholes { len: 2, min: 1, max: 2000 },
+            meaning: "`plate`: cells along width and height of each large face (two triangles each); `cylinder`, `wedge`, `shell`, `ribbed-plate`: the first is the walls' layers along `y`",
+        }
+        /// Radius of a disk, cylinder, cone, sphere or capsule; outer radius of a shell or cup, m.
         pub radius_m: f64 = 0.03 {
             unit: "m",
             allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "`disk`, `cylinder`, `cone`: radius; `shell`, `cup`: outer radius (the wall is `thickness_m`, less than it)",
+            meaning: "`disk`, `cylinder`, `cone`: radius; `shell`, `cup`: outer radius (the wall is `thickness_m`, less than it); a body's `sphere`, `capsule`: radius",
         }
-        /// Height of a cone or wedge; length of a prong below the plate, m.
+        /// Height of a cone or wedge; length of a prong below the plate; a capsule's
+        /// cylinder, m.
         pub length_m: f64 = 0.03 {
             unit: "m",
             allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "`cone`: apex to base; `wedge`: edge to top face; `prongs`: a prong's square part below the plate",
+            meaning: "`cone`: apex to base; `wedge`: edge to top face; `prongs`: a prong's square part below the plate; a body's `capsule`: its cylinder between the two hemispheres (along `z`)",
         }
         /// Facets around a full circle (an arc gets its share).
         pub segments: usize = 32 {
             unit: "-",
             allowed: Allowed::Whole { min: 3, max: 4096 },
-            meaning: "`disk`, `cylinder`, `cone`, `cup`: sides of the polygon standing for a circle; `shell`, `cup`: an arc of `a` deg gets `ceil(segments a / 360)`",
+            meaning: "`disk`, `cylinder`, `cone`, `cup`, a body's `sphere` and `capsule`: sides of the polygon standing for a circle; `shell`, `cup`: an arc of `a` deg gets `ceil(segments a / 360)`",
         }
         /// Angle the arc of a shell (or the opening of a cup) subtends, deg.
         pub arc_deg: f64 = 120.0 {
@@ -224,17 +253,6 @@ section! {
             unit: "m",
             allowed: Allowed::Number(Bounds::NON_NEGATIVE),
             meaning: "`prongs`: height of the square pyramid that ends each prong (0: a flat end)",
-        }
-        pub open_surface: OpenSurface = (OpenSurface::AsIs) {
-            unit: "-",
-            allowed: Allowed::Choice(&["as-is", "thin-shell"]),
-            meaning: "a mesh file that bounds no solid (an open, single-sided CAD surface): `as-is` uses its facets one-sided and needs `center_of_mass_m` and `inertia_kg_m2`; `thin-shell` thickens it into a closed two-sided shell of `shell_thickness_m` (both sides feel the sand; mass properties from its volume)",
-        }
-        /// Thickness of the shell made of an open surface, m.
-        pub shell_thickness_m: f64 = 0.002 {
-            unit: "m",
-            allowed: Allowed::Number(Bounds::POSITIVE),
-            meaning: "with `open_surface = \"thin-shell\"`: the shell's thickness, half on each side of the surface",
         }
     }
 }

@@ -158,9 +158,16 @@ fn defaults_are_unchanged() {
     let s = sc.stepper;
     assert_eq!(s.mass_kg, 2.0);
     assert_eq!(s.shape, Shape::Plate);
-    assert_eq!((s.width_m, s.height_m, s.thickness_m), (0.08, 0.06, 0.004));
-    assert_eq!(s.subdivisions, [8, 6]);
-    assert_eq!((s.mesh_file, s.mesh_scale), (None, 1.0));
+    assert_eq!(
+        (
+            s.geometry.width_m,
+            s.geometry.height_m,
+            s.geometry.thickness_m
+        ),
+        (0.08, 0.06, 0.004)
+    );
+    assert_eq!(s.geometry.subdivisions, [8, 6]);
+    assert_eq!((s.mesh_file, s.geometry.mesh_scale), (None, 1.0));
     assert_eq!(
         (s.slope_deg, s.yaw_deg, s.initial_sinkage_m),
         (90.0, 0.0, 0.001)
@@ -427,4 +434,99 @@ fn readme_lists_every_registered_law() {
         assert!(text.contains(&entry), "{entry}");
         assert!(readme.contains(&entry), "scenes/README.md lacks {entry}");
     }
+}
+
+/// The shape's keys are declared once ([`ShapeGeometry`]) and are the same keys in `[stepper]`,
+/// `[[body]]` and `[robot_link.LINK]`: one run of the section's keys, each the declaration
+/// itself (name, unit, default, allowed values, note, meaning), found by every lookup.
+#[test]
+fn the_shape_keys_are_one_declaration_in_every_section() {
+    use assembly::{Part, spec_of_general};
+    let shared = ShapeGeometry::SPEC.keys;
+    assert!(shared.len() >= 16, "{:?}", ShapeGeometry::SPEC.key_names);
+    let same = |a: &schema::KeySpec, b: &schema::KeySpec| {
+        a.name == b.name
+            && a.unit == b.unit
+            && a.note == b.note
+            && a.meaning == b.meaning
+            && a.allowed == b.allowed
+            && a.default.markdown() == b.default.markdown()
+    };
+    for section in [&Stepper::SPEC, &Part::SPEC] {
+        let start = section
+            .keys
+            .iter()
+            .position(|k| k.name == shared[0].name)
+            .unwrap_or_else(|| panic!("{}: no {}", section.name, shared[0].name));
+        let run = &section.keys[start..start + shared.len()];
+        for (k, s) in run.iter().zip(shared) {
+            assert!(
+                same(k, s),
+                "{}.{} is not the shared key",
+                section.name,
+                k.name
+            );
+        }
+        // Each name once in the section, the key names in the same order as the keys.
+        let names: Vec<&str> = section.keys.iter().map(|k| k.name).collect();
+        assert_eq!(names, section.key_names, "{}", section.name);
+        for n in &names {
+            assert_eq!(
+                names.iter().filter(|m| *m == n).count(),
+                1,
+                "{}.{n}",
+                section.name
+            );
+        }
+    }
+    for s in shared {
+        let stepper = schema::spec_of("stepper", s.name).unwrap();
+        let body = spec_of_general("body", s.name).unwrap();
+        let link = robot_attach::key_spec("robot_link", s.name).unwrap();
+        assert!(
+            same(stepper, s) && same(body, s) && same(link, s),
+            "{}",
+            s.name
+        );
+        assert!(keys_of("stepper").contains(&s.name), "{}", s.name);
+        assert!(schema::spec_of_dotted(&format!("stepper.{}", s.name)).is_some());
+    }
+    // The defaults are one too: a stepper and a body that set none have the same geometry.
+    let stepper = parse(MINIMAL, Path::new("s.toml"), &[])
+        .unwrap()
+        .scene
+        .stepper;
+    assert_eq!(stepper.geometry, ShapeGeometry::default());
+}
+
+/// A shape key in `[stepper]` is read into [`Stepper::geometry`], by file and by `--set`, and a
+/// misspelt or out-of-range one is refused naming `stepper.key`.
+#[test]
+fn the_stepper_reads_its_shape_keys_flat() {
+    let text = "[stepper]\nmass_kg = 1\nshape = \"cup\"\nradius_m = 0.04\narc_deg = 150\n";
+    let s = parse(text, Path::new("s.toml"), &["stepper.segments=40".into()])
+        .unwrap()
+        .scene
+        .stepper;
+    assert_eq!(
+        (s.geometry.radius_m, s.geometry.arc_deg, s.geometry.segments),
+        (0.04, 150.0, 40)
+    );
+    let e = err(&text.replace("arc_deg", "arc_degs"), &[]);
+    assert!(
+        e.starts_with("s.toml:5:1: unknown key `stepper.arc_degs`; allowed in [stepper]:")
+            && e.contains("arc_deg, opening"),
+        "{e}"
+    );
+    let e = err(text, &["stepper.segments=2"]);
+    assert!(e.contains("`stepper.segments` = 2"), "{e}");
+    let e = err(&text.replace("150", "351"), &[]);
+    assert!(e.starts_with("s.toml:5:11: `stepper.arc_deg` = 351"), "{e}");
+    // Serialised back, the keys are flat in the table, as written.
+    let t = toml::Value::try_from(&s).unwrap();
+    assert_eq!(
+        t.get("radius_m").and_then(toml::Value::as_float),
+        Some(0.04)
+    );
+    assert!(t.get("geometry").is_none(), "{t}");
 }

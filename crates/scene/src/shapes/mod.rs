@@ -43,7 +43,7 @@ use std::f64::consts::PI;
 
 use sandhopper_rft::mesh::TriMesh;
 
-use crate::scene::{Opening, Shape, Stepper};
+use crate::scene::{Opening, Shape, ShapeGeometry, Stepper};
 use builder::Builder;
 use profile::{extrude, revolve, simplify};
 pub use round::{capsule_mesh, cylinder_mesh, sphere_mesh};
@@ -165,7 +165,8 @@ pub fn stepper_facet_count(s: &Stepper) -> Result<Option<u64>, ShapeError> {
 }
 
 /// The construction of a generated shape from its keys, checked against each other.
-fn form(s: &Stepper) -> Result<Option<Form>, ShapeError> {
+fn form(stepper: &Stepper) -> Result<Option<Form>, ShapeError> {
+    let (shape, s) = (stepper.shape, &stepper.geometry);
     let layers = s.subdivisions[0];
     let (h, w, t) = (s.height_m, s.width_m, s.thickness_m);
     let r = s.radius_m;
@@ -178,7 +179,7 @@ fn form(s: &Stepper) -> Result<Option<Form>, ShapeError> {
         profile,
         segments: s.segments,
     };
-    Ok(Some(match s.shape {
+    Ok(Some(match shape {
         Shape::Mesh => return Ok(None),
         Shape::Plate => {
             let [nw, nh] = s.subdivisions;
@@ -216,7 +217,7 @@ fn form(s: &Stepper) -> Result<Option<Form>, ShapeError> {
             ])
         }
         Shape::Shell => {
-            wall_fits(s)?;
+            wall_fits(s, shape)?;
             let half = 0.5 * s.arc_deg.to_radians();
             let n = arc_segments(s.segments, s.arc_deg);
             let ri = r - t;
@@ -234,7 +235,7 @@ fn form(s: &Stepper) -> Result<Option<Form>, ShapeError> {
             extruded(opened(p, s.opening))
         }
         Shape::Cup => {
-            wall_fits(s)?;
+            wall_fits(s, shape)?;
             let half = 0.5 * s.arc_deg.to_radians();
             let n = arc_segments(s.segments, 0.5 * s.arc_deg);
             let ri = r - t;
@@ -311,7 +312,7 @@ fn arc_segments(segments: usize, arc_deg: f64) -> usize {
 }
 
 /// The wall of a shell or cup must be thinner than its outer radius.
-fn wall_fits(s: &Stepper) -> Result<(), ShapeError> {
+fn wall_fits(s: &ShapeGeometry, shape: Shape) -> Result<(), ShapeError> {
     if s.thickness_m >= s.radius_m {
         return Err(bad(
             "thickness_m",
@@ -319,11 +320,7 @@ fn wall_fits(s: &Stepper) -> Result<(), ShapeError> {
             format!(
                 "less than stepper.radius_m = {:?} m (the wall of a {} inside its outer radius)",
                 s.radius_m,
-                if s.shape == Shape::Cup {
-                    "cup"
-                } else {
-                    "shell"
-                }
+                if shape == Shape::Cup { "cup" } else { "shell" }
             ),
         ));
     }

@@ -143,8 +143,8 @@ fn every_shape_is_closed_and_outward() {
         .stepper
         .shape;
         for opening in [Opening::Up, Opening::Down] {
-            s.opening = opening;
-            s.prong_tip_m = if opening == Opening::Up { 0.0 } else { 0.004 };
+            s.geometry.opening = opening;
+            s.geometry.prong_tip_m = if opening == Opening::Up { 0.0 } else { 0.004 };
             let m = mesh_of(&s);
             // The plate (`TriMesh::subdivided_box`) repeats the vertices of its face edges.
             assert_closed_outward(&m, name != "plate");
@@ -163,8 +163,8 @@ fn every_shape_is_closed_and_outward() {
 fn polyhedral_shapes_match_their_closed_forms() {
     // Disk: a regular 32-gon prism along z.
     let s = stepper(Shape::Disk);
-    let (a, j) = ngon(s.segments, s.radius_m);
-    let t = s.thickness_m;
+    let (a, j) = ngon(s.geometry.segments, s.geometry.radius_m);
+    let t = s.geometry.thickness_m;
     let v = a * t;
     let disk = part(
         v,
@@ -178,8 +178,8 @@ fn polyhedral_shapes_match_their_closed_forms() {
     let e_disk = mismatch(&mesh_of(&s), &disk);
     // Cylinder sideways: the same polygon in (x, z), length width_m along y.
     let s = stepper(Shape::Cylinder);
-    let (a, j) = ngon(s.segments, s.radius_m);
-    let w = s.width_m;
+    let (a, j) = ngon(s.geometry.segments, s.geometry.radius_m);
+    let w = s.geometry.width_m;
     let v = a * w;
     let cyl = part(
         v,
@@ -193,8 +193,8 @@ fn polyhedral_shapes_match_their_closed_forms() {
     let e_cyl = mismatch(&mesh_of(&s), &cyl);
     // Cone: a pyramid over the 32-gon, apex down, base at z = L/2; centroid L/4 below the base.
     let s = stepper(Shape::Cone);
-    let (a, j) = ngon(s.segments, s.radius_m);
-    let l = s.length_m;
+    let (a, j) = ngon(s.geometry.segments, s.geometry.radius_m);
+    let l = s.geometry.length_m;
     let cone = part(
         a * l / 3.0,
         [0.0, 0.0, l / 4.0],
@@ -207,7 +207,7 @@ fn polyhedral_shapes_match_their_closed_forms() {
     let e_cone = mismatch(&mesh_of(&s), &cone);
     // Wedge: triangle (0, -L/2), (+-H/2, L/2) in (x, z), centroid L/6 above the middle.
     let s = stepper(Shape::Wedge);
-    let (h, w, l) = (s.height_m, s.width_m, s.length_m);
+    let (h, w, l) = (s.geometry.height_m, s.geometry.width_m, s.geometry.length_m);
     let a = 0.5 * h * l;
     let (sxx, szz) = (a * h * h / 24.0, a * l * l / 18.0);
     let wedge = part(
@@ -222,8 +222,16 @@ fn polyhedral_shapes_match_their_closed_forms() {
     let e_wedge = mismatch(&mesh_of(&s), &wedge);
     // Ribbed plate: plate plus ribs (boxes), centred on the bounding box (z shifted by rh/2).
     let s = stepper(Shape::RibbedPlate);
-    let (h, w, t) = (s.height_m, s.width_m, s.thickness_m);
-    let (n, rt, rh) = (s.rib_count, s.rib_thickness_m, s.rib_height_m);
+    let (h, w, t) = (
+        s.geometry.height_m,
+        s.geometry.width_m,
+        s.geometry.thickness_m,
+    );
+    let (n, rt, rh) = (
+        s.geometry.rib_count,
+        s.geometry.rib_thickness_m,
+        s.geometry.rib_height_m,
+    );
     let mut parts = vec![cuboid([h, w, t], [0.0; 3])];
     for i in 0..n {
         let c = -0.5 * h + h * (i as f64 + 0.5) / n as f64;
@@ -233,9 +241,13 @@ fn polyhedral_shapes_match_their_closed_forms() {
     let e_ribbed = mismatch(&mesh_of(&s), &ribbed);
     // Prongs with pyramid tips: plate, square prisms, square pyramids.
     let mut s = stepper(Shape::Prongs);
-    s.prong_count = [3, 2];
-    s.prong_tip_m = 0.004;
-    let (pw, pl, tip) = (s.prong_width_m, s.length_m, s.prong_tip_m);
+    s.geometry.prong_count = [3, 2];
+    s.geometry.prong_tip_m = 0.004;
+    let (pw, pl, tip) = (
+        s.geometry.prong_width_m,
+        s.geometry.length_m,
+        s.geometry.prong_tip_m,
+    );
     let mut parts = vec![cuboid([h, w, t], [0.0; 3])];
     for i in 0..3 {
         for k in 0..2 {
@@ -268,8 +280,12 @@ fn orders(e: &[f64]) -> Vec<f64> {
 /// The round solids: an annular sector prism (shell) and a spherical cap shell (cup), exact
 /// integrals in polar and spherical coordinates; the lowest point sits at the outer radius.
 fn round_shell(s: &Stepper) -> Solid {
-    let (ro, ri, w) = (s.radius_m, s.radius_m - s.thickness_m, s.width_m);
-    let a = s.arc_deg.to_radians();
+    let (ro, ri, w) = (
+        s.geometry.radius_m,
+        s.geometry.radius_m - s.geometry.thickness_m,
+        s.geometry.width_m,
+    );
+    let a = s.geometry.arc_deg.to_radians();
     let area = 0.5 * a * (ro * ro - ri * ri);
     let zbar = -(ro.powi(3) - ri.powi(3)) / 3.0 * 2.0 * (0.5 * a).sin() / area;
     let q = (ro.powi(4) - ri.powi(4)) / 4.0;
@@ -288,8 +304,11 @@ fn round_shell(s: &Stepper) -> Solid {
 }
 
 fn round_cup(s: &Stepper) -> Solid {
-    let (ro, ri) = (s.radius_m, s.radius_m - s.thickness_m);
-    let al = 0.5 * s.arc_deg.to_radians();
+    let (ro, ri) = (
+        s.geometry.radius_m,
+        s.geometry.radius_m - s.geometry.thickness_m,
+    );
+    let al = 0.5 * s.geometry.arc_deg.to_radians();
     let (c, sn) = (al.cos(), al.sin());
     let v = 2.0 * PI / 3.0 * (ro.powi(3) - ri.powi(3)) * (1.0 - c);
     let zbar = -PI * (ro.powi(4) - ri.powi(4)) * sn * sn / 4.0 / v;
@@ -317,24 +336,24 @@ fn curved_shapes_converge_at_second_order() {
     let mut report = Vec::new();
     for shape in [Shape::Shell, Shape::Cup, Shape::Disk, Shape::Cone] {
         let mut s = stepper(shape);
-        s.thickness_m = 0.004;
-        s.arc_deg = if shape == Shape::Cup { 140.0 } else { 180.0 };
+        s.geometry.thickness_m = 0.004;
+        s.geometry.arc_deg = if shape == Shape::Cup { 140.0 } else { 180.0 };
         let errs: Vec<f64> = [32usize, 64, 128, 256]
             .iter()
             .map(|&n| {
-                s.segments = n;
+                s.geometry.segments = n;
                 let m = from_bottom(mesh_of(&s));
                 let want = match shape {
                     Shape::Shell => round_shell(&s),
                     Shape::Cup => round_cup(&s),
                     Shape::Disk => {
-                        let (r, t) = (s.radius_m, s.thickness_m);
+                        let (r, t) = (s.geometry.radius_m, s.geometry.thickness_m);
                         let v = PI * r * r * t;
                         let ix = v * (3.0 * r * r + t * t) / 12.0;
                         part(v, [0.0, 0.0, t / 2.0], [ix, ix, v * r * r / 2.0])
                     }
                     _ => {
-                        let (r, l) = (s.radius_m, s.length_m);
+                        let (r, l) = (s.geometry.radius_m, s.geometry.length_m);
                         let v = PI * r * r * l / 3.0;
                         let ix = 3.0 / 20.0 * v * r * r + 3.0 / 80.0 * v * l * l;
                         part(v, [0.0, 0.0, 0.75 * l], [ix, ix, 0.3 * v * r * r])
@@ -386,7 +405,7 @@ fn disk_pushed_down_is_the_plate_closed_form() {
     let s = stepper(Shape::Disk);
     let d = 0.02;
     let f = pushed_down(&mesh_of(&s), d);
-    let (a, _) = ngon(s.segments, s.radius_m);
+    let (a, _) = ngon(s.geometry.segments, s.geometry.radius_m);
     let want = ZETA * 1e6 * d * a;
     let e = (f[2] - want).abs() / want;
     eprintln!(
@@ -406,7 +425,7 @@ fn disk_pushed_down_is_the_plate_closed_form() {
 #[test]
 fn sideways_cylinder_converges_to_the_round_integral() {
     let mut s = stepper(Shape::Cylinder);
-    let (r, w) = (s.radius_m, s.width_m);
+    let (r, w) = (s.geometry.radius_m, s.geometry.width_m);
     let law = law();
     let n_q = 200_000;
     let mut want = 0.0;
@@ -422,7 +441,7 @@ fn sideways_cylinder_converges_to_the_round_integral() {
     let errs: Vec<f64> = [32usize, 64, 128, 256]
         .iter()
         .map(|&n| {
-            s.segments = n;
+            s.geometry.segments = n;
             let f = pushed_down(&mesh_of(&s), r);
             (f[2] - want).abs() / want
         })
@@ -440,19 +459,19 @@ fn sideways_cylinder_converges_to_the_round_integral() {
 #[test]
 fn keys_that_do_not_fit_are_refused_with_the_key() {
     let mut s = stepper(Shape::Shell);
-    s.thickness_m = s.radius_m;
+    s.geometry.thickness_m = s.geometry.radius_m;
     assert_eq!(
         stepper_shape_mesh(&s).unwrap_err().key,
         "stepper.thickness_m"
     );
     let mut s = stepper(Shape::RibbedPlate);
-    s.rib_thickness_m = s.height_m / s.rib_count as f64;
+    s.geometry.rib_thickness_m = s.geometry.height_m / s.geometry.rib_count as f64;
     assert_eq!(
         stepper_shape_mesh(&s).unwrap_err().key,
         "stepper.rib_thickness_m"
     );
     let mut s = stepper(Shape::Prongs);
-    s.prong_width_m = s.width_m / 2.0;
+    s.geometry.prong_width_m = s.geometry.width_m / 2.0;
     assert_eq!(
         stepper_shape_mesh(&s).unwrap_err().key,
         "stepper.prong_width_m"

@@ -139,15 +139,19 @@ fn part_mesh(lg: &LoadedGeneral, b: &Part) -> Result<TriMesh, SimError> {
     Ok(match b.shape {
         PartShape::Box => TriMesh::subdivided_box(b.size_m, [BOX_CELLS; 3])
             .map_err(|e| value_err(lg, key("size_m"), format!("{:?}", b.size_m), e.to_string()))?,
-        PartShape::Sphere => sphere_mesh(b.radius_m, b.segments),
-        PartShape::Capsule => capsule_mesh(b.radius_m, b.length_m, b.segments),
+        PartShape::Sphere => sphere_mesh(b.geometry.radius_m, b.geometry.segments),
+        PartShape::Capsule => capsule_mesh(
+            b.geometry.radius_m,
+            b.geometry.length_m,
+            b.geometry.segments,
+        ),
         PartShape::Mesh => {
             let rel = b.mesh_file.clone().unwrap_or_default();
             let path = lg.base_dir().join(&rel);
             mesh_io::load_mesh(
                 &path,
                 &MeshImportOptions {
-                    scale: b.mesh_scale,
+                    scale: b.geometry.mesh_scale,
                     fix_winding: true,
                     require_closed: b.center_of_mass_m.is_none(),
                 },
