@@ -16,7 +16,7 @@
 ///         }
 ///         /// keys declared once for several sections, flat in this one's table
 ///         #[serde(flatten)]
-///         pub dims: ShapeKeys = flatten
+///         pub geometry: ShapeGeometry = flatten
 ///     }
 /// }
 /// ```
