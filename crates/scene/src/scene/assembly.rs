@@ -5,7 +5,8 @@
 //! A general scene is a file with `[[body]]` (an array of tables; `[body]`, a single table,
 //! is the hopper's body). It shares the sections `[scene]`, `[world]`, `[medium]`,
 //! `[terrain]`, `[solver]`, `[stop]` and `[output]` with the hopper scenes, checked by the
-//! same declarations; it has no `[stepper]`, `[hopper]`, `[motion]` or `[traverse]`.
+//! same declarations; it has no `[stepper]`, `[hopper]` or `[motion]`, and a `[traverse]` only
+//! for a hopper mechanism it names (`traverse.joint`).
 //!
 //! Every key of `[[body]]`, `[[joint]]` and `[[drive]]` is declared once below (unit,
 //! default, range, meaning), as the other sections' are; `scenes/README.md` has their tables
@@ -453,6 +454,7 @@ pub const GENERAL_SECTIONS: &[SectionSpec] = &[
     Drive::SPEC,
     super::robot_model::Robot::SPEC,
     super::locomotion::Locomotion::SPEC,
+    super::rearm::Rearm::SPEC,
 ];
 
 /// The declaration of a general section (`body`, `joint`, `drive`).
@@ -488,6 +490,9 @@ pub struct GeneralScene {
     pub joint: Vec<Joint>,
     #[serde(default)]
     pub drive: Vec<Drive>,
+    /// Re-arm drives on joints with a spring lock.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rearm: Vec<super::rearm::Rearm>,
     /// A URDF robot: its links and joints follow the file's `[[body]]`s and `[[joint]]`s in
     /// [`LoadedGeneral::scene`] once loaded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -498,6 +503,9 @@ pub struct GeneralScene {
     pub robot_link: BTreeMap<String, toml::Table>,
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub robot_joint: BTreeMap<String, toml::Table>,
+    /// Hop after hop of the hopper mechanism named by `traverse.joint` (`assembly_hopper.rs`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub traverse: Option<super::Traverse>,
     /// A walker's base and feet, for the walking summary.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub locomotion: Option<super::locomotion::Locomotion>,

@@ -498,6 +498,71 @@ impl GeneralScene {
                 }
             }
         }
+        super::rearm::Rearm::check_all(&self.rearm, path, &self.joint)
+    }
+}
+
+impl super::rearm::Rearm {
+    /// The rearm's own keys, then its joint: a `prismatic` joint of the scene with a spring and
+    /// `lock_at_rest`, re-armed once.
+    pub(crate) fn check_all(
+        rearms: &[Self],
+        path: &Path,
+        joints: &[Joint],
+    ) -> Result<(), SceneError> {
+        let mut seen: HashMap<&str, ()> = HashMap::new();
+        for r in rearms {
+            let key = format!("rearm.{}.joint", r.joint);
+            r.check_keys(path).map_err(|e| match e {
+                SceneError::SceneValue {
+                    path,
+                    key,
+                    value,
+                    allowed,
+                } => SceneError::SceneValue {
+                    path,
+                    key: key.replacen("rearm.", &format!("rearm.{}.", r.joint), 1),
+                    value,
+                    allowed,
+                },
+                other => other,
+            })?;
+            let Some(j) = joints.iter().find(|j| j.name == r.joint) else {
+                let names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
+                return Err(value_error(
+                    path,
+                    &key,
+                    &format!("{:?}", r.joint),
+                    &format!("the name of a joint ({})", names.join(", ")),
+                ));
+            };
+            let why = if j.kind != JointKind::Prismatic {
+                Some(format!("a {} joint", JointKind::NAMES[j.kind as usize]))
+            } else if !j.lock_at_rest || j.stiffness <= 0.0 {
+                Some(format!(
+                    "a joint without a spring lock (lock_at_rest = {}, stiffness = {})",
+                    j.lock_at_rest, j.stiffness
+                ))
+            } else {
+                None
+            };
+            if let Some(why) = why {
+                return Err(value_error(
+                    path,
+                    &key,
+                    &format!("{:?} ({why})", r.joint),
+                    "a `prismatic` joint with a spring (`stiffness` > 0) and `lock_at_rest = true`: the rearm drives it back after its lock",
+                ));
+            }
+            if seen.insert(r.joint.as_str(), ()).is_some() {
+                return Err(value_error(
+                    path,
+                    &key,
+                    &format!("{:?} (re-armed twice)", r.joint),
+                    "one rearm per joint",
+                ));
+            }
+        }
         Ok(())
     }
 }

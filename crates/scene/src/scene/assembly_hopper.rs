@@ -12,7 +12,9 @@
 //! | `joint.stiffness`, `damping` | `hopper.spring_stiffness_n_per_m`, `damping_n_s_per_m` |
 //! | `joint.rest` (the spring's compression at the start) | `hopper.precompression_m` |
 //! | child's `position_m` above the parent's, plus `rest` | `hopper.natural_length_m` |
+//! | both bodies' `rotation_deg` `[0, t, 0]` (the joint's axis `[sin t, 0, cos t]`, the child on it) | `hopper.launch_tilt_deg` = t |
 //! | both bodies' `locked_axes`: `translation-xy-rotation` / `none` | `hopper.guide`: `vertical` / `free` |
+//! | `[traverse]` (its `joint` the lock's) | `[traverse]` |
 //! | both bodies' `velocity_m_per_s` | `stepper.initial_velocity_m_per_s` |
 //! | parent's `center_of_mass_m`, `inertia_kg_m2` (body frame) | the stepper's (its own frame, before `slope_deg`) |
 //! | child's `center_of_mass_m`, `inertia_kg_m2` | only the box's own (uniform density) |
@@ -21,7 +23,7 @@
 use serde::Deserialize;
 
 use super::assembly::{JointKind, LoadedGeneral, LockedAxes, PartKind, PartShape};
-use super::{Body, Hopper, LoadedScene, StopAt};
+use super::{Body, Hopper, LoadedScene, StopAt, Traverse};
 use crate::SceneError;
 
 fn refuse(lg: &LoadedGeneral, key: String, value: String, allowed: &str) -> SceneError {
@@ -30,7 +32,7 @@ fn refuse(lg: &LoadedGeneral, key: String, value: String, allowed: &str) -> Scen
         key,
         value,
         allowed: format!(
-            "{allowed} (a joint with `lock_at_rest` is the hopper mechanism: two dynamic sand bodies, the parent a library shape placed by `sinkage_m`, the child a box straight above it, one prismatic joint along +z, no drive; a lock on any other prismatic joint is the general world's, with `stop.at` = \"time\" or \"settle\")"
+            "{allowed} (a joint with `lock_at_rest` is the hopper mechanism: two dynamic sand bodies, the parent a library shape placed by `sinkage_m`, the child a box straight above it, one prismatic joint along the bodies' +z, no drive; a lock on any other prismatic joint is the general world's, with `stop.at` = \"time\" or \"settle\")"
         ),
     }
 }
@@ -103,7 +105,14 @@ impl LoadedGeneral {
     /// `"time"` or `"settle"`: the general world's lock, `sandhopper_sim::assembly::lock`).
     /// With `stop.at` = `"apex"` or `"landing"` (the hop tracker's), anything the hopper's
     /// sections cannot express is refused, naming the key.
+    ///
+    /// A `[traverse]` names the hopper mechanism's joint (`traverse.joint`): then the joint must
+    /// be one, and the hopper scene carries the traverse (its `hops`, re-arm and heading).
     pub fn hopper_scene(&self) -> Result<Option<LoadedScene>, SceneError> {
+        if let Some(tr) = &self.scene.traverse {
+            self.check_traverse_joint(tr)?;
+            return self.hopper_pattern().map(Some);
+        }
         if !self.scene.joint.iter().any(|j| j.lock_at_rest) {
             return Ok(None);
         }
@@ -111,6 +120,33 @@ impl LoadedGeneral {
             Ok(ls) => Ok(Some(ls)),
             Err(_) if matches!(self.scene.stop.at, StopAt::Time | StopAt::Settle) => Ok(None),
             Err(why) => Err(why),
+        }
+    }
+
+    /// `traverse.joint` names the scene's joint with `lock_at_rest`.
+    fn check_traverse_joint(&self, tr: &Traverse) -> Result<(), SceneError> {
+        let locks: Vec<&str> = self
+            .scene
+            .joint
+            .iter()
+            .filter(|j| j.lock_at_rest)
+            .map(|j| j.name.as_str())
+            .collect();
+        match &tr.joint {
+            Some(name) if locks.first() == Some(&name.as_str()) => Ok(()),
+            given => Err(refuse(
+                self,
+                "traverse.joint".into(),
+                format!("{given:?}"),
+                &format!(
+                    "the name of the scene's joint with `lock_at_rest` ({}), whose hop the traverse repeats",
+                    if locks.is_empty() {
+                        "none has it".to_string()
+                    } else {
+                        locks.join(", ")
+                    }
+                ),
+            )),
         }
     }
 
@@ -149,16 +185,30 @@ impl LoadedGeneral {
                 "a body's name (not the world)",
             ));
         };
-        if j.kind != JointKind::Prismatic
-            || j.axis[0] != 0.0
-            || j.axis[1] != 0.0
-            || j.axis[2] <= 0.0
-        {
+        // The launch tilt: both bodies turned alike about world `y` (`rotation_deg` =
+        // `[0, tilt, 0]`), the hopper's `Ry(tilt)` (`hopper.launch_azimuth_deg` 0).
+        let tilt_deg = p.rotation_deg[1];
+        let (st, ct) = tilt_deg.to_radians().sin_cos();
+        let up = [st, 0.0, ct];
+        let norm = j.axis.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let unit = j.axis.map(|a| a / norm);
+        let off_axis = (0..3).map(|k| (unit[k] - up[k]).abs()).fold(0.0, f64::max);
+        if j.kind != JointKind::Prismatic || off_axis > 1e-12 {
             return Err(refuse(
                 lg,
                 jkey("axis"),
                 fmt(&j.axis),
-                "a prismatic joint along +z ([0, 0, a], a > 0)",
+                &format!(
+                    "a prismatic joint along the bodies' +z ([sin t, 0, cos t] for the bodies' `rotation_deg` [0, t, 0], here t = {tilt_deg})"
+                ),
+            ));
+        }
+        if sc.rearm.iter().any(|r| r.joint == j.name) {
+            return Err(refuse(
+                lg,
+                format!("rearm.{}.joint", j.name),
+                fmt(&j.name),
+                "no `[[rearm]]` on it (the hopper mechanism hops again by `[traverse]`)",
             ));
         }
         // The spring drives the joint out from 0 and the lock holds it at `rest`: limits around
@@ -181,12 +231,13 @@ impl LoadedGeneral {
                     "a dynamic body in the sand",
                 ));
             }
-            if b.rotation_deg != [0.0; 3] || b.angular_velocity_rad_per_s != [0.0; 3] {
+            let tilted = b.rotation_deg != [0.0, tilt_deg, 0.0] || tilt_deg.abs() >= 90.0;
+            if tilted || b.angular_velocity_rad_per_s != [0.0; 3] {
                 return Err(refuse(
                     lg,
                     bkey("rotation_deg"),
                     fmt(&b.rotation_deg),
-                    "[0, 0, 0] and no angular velocity (the parent's `slope_deg` tilts its shape)",
+                    "[0, t, 0] on both bodies (the launch tilt about world y, |t| < 90; the parent's `slope_deg` tilts its shape) and no angular velocity",
                 ));
             }
             if b.mass_kg.is_none() {
@@ -207,14 +258,14 @@ impl LoadedGeneral {
             }
         }
         let guide = match p.locked_axes {
-            LockedAxes::TranslationXyRotation => "vertical",
+            LockedAxes::TranslationXyRotation if tilt_deg == 0.0 => "vertical",
             LockedAxes::None => "free",
             other => {
                 return Err(refuse(
                     lg,
                     format!("body.{}.locked_axes", p.name),
                     fmt(&other),
-                    "\"translation-xy-rotation\" (the vertical guide) or \"none\"",
+                    "\"translation-xy-rotation\" (the vertical guide, untilted) or \"none\"",
                 ));
             }
         };
@@ -226,17 +277,23 @@ impl LoadedGeneral {
                 "a sinkage on the parent (and none on the child): the hopper is placed by its stepper",
             ));
         };
+        // The child's centre along the axis from the parent's origin (untilted: exactly its
+        // height above it).
         let sep = [0, 1, 2].map(|k| c.position_m[k] - p.position_m[k]);
-        if p.position_m[0] != 0.0 || p.position_m[1] != 0.0 || sep[0] != 0.0 || sep[1] != 0.0 {
+        let along = sep[0] * up[0] + sep[1] * up[1] + sep[2] * up[2];
+        let across = (0..3)
+            .map(|k| (sep[k] - along * up[k]).abs())
+            .fold(0.0, f64::max);
+        if p.position_m[0] != 0.0 || p.position_m[1] != 0.0 || across > 1e-12 {
             return Err(refuse(
                 lg,
                 format!("body.{}.position_m", c.name),
                 fmt(&c.position_m),
-                "both bodies on the z axis (x = y = 0)",
+                "the parent on the z axis (x = y = 0), the child on the joint's axis through it (within 1e-12 m)",
             ));
         }
-        let natural = sep[2] + j.rest;
-        if c.shape != PartShape::Box || sep[2] <= 0.0 || j.rest < 0.0 {
+        let natural = along + j.rest;
+        if c.shape != PartShape::Box || along <= 0.0 || j.rest < 0.0 {
             return Err(refuse(
                 lg,
                 format!("body.{}.position_m", c.name),
@@ -294,6 +351,7 @@ impl LoadedGeneral {
             ("precompression_m", f(j.rest)),
             ("natural_length_m", f(natural)),
             ("lock_at_natural_length", toml::Value::Boolean(true)),
+            ("launch_tilt_deg", f(tilt_deg)),
             ("guide", toml::Value::String(guide.into())),
         ]))
         .map_err(de)?;
@@ -306,6 +364,7 @@ impl LoadedGeneral {
         scene.stepper = stepper;
         scene.body = Some(body);
         scene.hopper = Some(hopper);
+        scene.traverse = sc.traverse.clone().map(|t| Traverse { joint: None, ..t });
         Ok(LoadedScene {
             scene,
             path: lg.path.clone(),

@@ -9,6 +9,9 @@ use super::schema::SectionSpec;
 use crate::SceneError;
 use serde::Deserialize;
 
+/// The sections of entries, arrays of tables (`[[body]]`).
+const ENTRIES: [&str; 4] = ["body", "joint", "drive", "rearm"];
+
 /// Whether a scene text is a general scene: `body` is an array of tables (`[[body]]`), or it
 /// has `[[joint]]`, `[[drive]]` or `[robot]`. A text that is not TOML is not (its loader says why).
 pub fn is_general(text: &str) -> bool {
@@ -58,7 +61,7 @@ pub fn parse_general(
     };
     let mut table: toml::Table = toml::from_str(text).map_err(syntax)?;
     for (k, v) in &table {
-        let entries = ["body", "joint", "drive"].contains(&k.as_str());
+        let entries = ENTRIES.contains(&k.as_str());
         if entries && !matches!(v, toml::Value::Array(_)) {
             return Err(value_error(
                 path,
@@ -92,6 +95,14 @@ pub fn parse_general(
                 "one `[robot]` table (one robot per scene)",
             ));
         }
+        if k == "traverse" && !matches!(v, toml::Value::Table(_)) {
+            return Err(value_error(
+                path,
+                k,
+                "(not a single table)",
+                "one `[traverse]` table",
+            ));
+        }
         if k == "locomotion" && !matches!(v, toml::Value::Table(_)) {
             return Err(value_error(
                 path,
@@ -100,14 +111,14 @@ pub fn parse_general(
                 "one `[locomotion]` table",
             ));
         }
-        let single = k == "robot" || k == "locomotion";
+        let single = ["robot", "locomotion", "traverse"].contains(&k.as_str());
         if !entries && !attached && !single && !COMMON_SECTIONS.contains(&k.as_str()) {
             return Err(value_error(
                 path,
                 k,
                 "(present)",
                 &format!(
-                    "a general scene's sections: {}, [robot] (with [robot_link.LINK], [robot_joint.JOINT]), [locomotion], and [[body]], [[joint]], [[drive]] ([stepper], [hopper], [motion] and [traverse] are the hopper scenes')",
+                    "a general scene's sections: {}, [robot] (with [robot_link.LINK], [robot_joint.JOINT]), [locomotion], and [[body]], [[joint]], [[drive]], [[rearm]], [traverse] (naming its hopper mechanism's joint) ([stepper], [hopper] and [motion] are the hopper scenes')",
                     COMMON_SECTIONS.join(", ")
                 ),
             ));
@@ -161,9 +172,14 @@ pub fn parse_general(
     })
 }
 
-/// The name an entry of `section` goes by: a body's and a joint's `name`, a drive's `joint`.
+/// The name an entry of `section` goes by: a body's and a joint's `name`, a drive's and a
+/// rearm's `joint`.
 fn entry_name(section: &str, entry: &toml::Value) -> Option<String> {
-    let key = if section == "drive" { "joint" } else { "name" };
+    let key = if section == "drive" || section == "rearm" {
+        "joint"
+    } else {
+        "name"
+    };
     entry.get(key).and_then(|v| v.as_str()).map(str::to_string)
 }
 
@@ -289,10 +305,10 @@ fn general_override(table: &mut toml::Table, spec: &str) -> Result<(), SceneErro
         [section, name, field] if super::robot_attach::is_table(section) => {
             attached_override(table, spec, section, name, field, raw)
         }
-        [section, _] if COMMON_SECTIONS.contains(section) => {
+        [section, _] if COMMON_SECTIONS.contains(section) || *section == "traverse" => {
             super::overrides::apply_override(table, spec).map(|_| ())
         }
-        [section, name, field] if ["body", "joint", "drive"].contains(section) => {
+        [section, name, field] if ENTRIES.contains(section) => {
             let Some(kspec) = spec_of_general(section, field) else {
                 let keys = general_section(section).map_or(&[][..], |s| s.key_names);
                 return Err(bad(format!(
@@ -346,7 +362,7 @@ fn general_override(table: &mut toml::Table, spec: &str) -> Result<(), SceneErro
             }
         }
         _ => Err(bad(format!(
-            "the key must be section.key (sections: {}, robot) or body.NAME.key, joint.NAME.key, drive.JOINT.key, robot_link.LINK.key, robot_joint.JOINT.key; got `{}`",
+            "the key must be section.key (sections: {}, robot, locomotion, traverse) or body.NAME.key, joint.NAME.key, drive.JOINT.key, rearm.JOINT.key, robot_link.LINK.key, robot_joint.JOINT.key; got `{}`",
             COMMON_SECTIONS.join(", "),
             key.trim()
         ))),

@@ -23,6 +23,7 @@
 //! | [`limits`] | the run's limits (speed, depth, distance), which bound the keys that set a start |
 //! | `assembly.rs`, `assembly_check.rs` | the general world: `[[body]]`, `[[joint]]`, `[[drive]]` ([`GeneralScene`]) |
 //! | `locomotion.rs` | the general world's `[locomotion]` section (a walker's base and feet) |
+//! | `rearm.rs` | the general world's `[[rearm]]` (the re-arm drive of a spring lock) |
 
 pub mod assembly;
 mod assembly_check;
@@ -35,6 +36,7 @@ pub mod locomotion;
 mod mass_keys;
 mod message;
 mod overrides;
+pub mod rearm;
 pub mod robot;
 mod robot_attach;
 mod robot_mesh;
@@ -331,6 +333,12 @@ section! {
     /// drive lets go; in flight an attitude actuator leans the axis by `hopper.launch_tilt_deg`
     /// towards the azimuth the heading controller picked.
     pub struct Traverse in "traverse" {
+        /// The general world's spring lock the traverse re-arms.
+        pub joint: Option<String> = none {
+            unit: "-",
+            allowed: Allowed::Text,
+            meaning: "general scenes only (required there): the `prismatic` joint with `lock_at_rest` whose hop the traverse repeats, the hopper mechanism (README \"The hopper in the general syntax\"); a hopper scene's traverse re-arms its `[hopper]` spring and has none",
+        }
         /// Number of hops (the first is the scene's precompressed launch).
         pub hops: usize = 5 {
             unit: "-",

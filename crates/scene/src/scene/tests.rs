@@ -35,6 +35,7 @@ fn keys_of_match_the_structs_and_have_allowed_text() {
     });
     ls.scene.traverse = Some(Traverse {
         max_distance_m: Some(1.0),
+        joint: Some("spring".into()),
         ..Traverse::default()
     });
     let v = toml::Value::try_from(&ls.scene).unwrap();
@@ -220,6 +221,7 @@ fn declared_kinds_fit_the_fields_and_defaults_are_allowed() {
     });
     sc.traverse = Some(Traverse {
         max_distance_m: Some(1.0),
+        joint: Some("spring".into()),
         ..Traverse::default()
     });
     let t = toml::Value::try_from(&sc).unwrap();

@@ -126,6 +126,13 @@ impl Scene {
         }
         if let Some(tr) = &self.traverse {
             tr.check_keys(path)?;
+            if let Some(j) = &tr.joint {
+                return Err(err(
+                    "traverse.joint",
+                    format!("{j:?}"),
+                    "none in a hopper scene (its traverse re-arms the [hopper] spring; a general scene's names its joint with `lock_at_rest`)",
+                ));
+            }
             if self.hopper.is_none() {
                 return Err(err(
                     "traverse",

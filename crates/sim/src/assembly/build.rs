@@ -18,6 +18,7 @@ use sandhopper_scene::mesh_io::{self, MassProperties, MeshImportOptions};
 use sandhopper_scene::scene::assembly::{
     DriveMode, JointKind, LoadedGeneral, LockedAxes, Part, PartKind, PartShape,
 };
+use sandhopper_scene::scene::rearm::Rearm;
 use sandhopper_scene::scene::{LawName, WORLD, inertia_tensor};
 use sandhopper_scene::shapes::{capsule_mesh, sphere_mesh, stepper_shape_mesh};
 
@@ -103,6 +104,8 @@ pub struct PartJoint {
     pub drive: Option<PartDrive>,
     /// The spring lock at `rest` (`lock_at_rest`, [`super::lock`]).
     pub lock: bool,
+    /// Its re-arm drive (`[[rearm]]`, [`super::rearm`]).
+    pub rearm: Option<Rearm>,
 }
 
 /// The general world: the rapier world and the coupling's bodies ([`SimWorld`]), and the
@@ -504,6 +507,7 @@ pub fn build_parts(lg: &LoadedGeneral) -> Result<GeneralWorld, SimError> {
             spring,
             drive,
             lock: j.lock_at_rest,
+            rearm: sc.rearm.iter().find(|r| r.joint == j.name).cloned(),
         });
     }
     // A heightfield must hold every sand body at its start.

@@ -87,6 +87,7 @@ pub fn hopper_world(lg: &LoadedGeneral, ls: &LoadedScene) -> Result<GeneralWorld
         drive: None,
         // The hopper's own lock ([`crate::run::lock`]).
         lock: false,
+        rearm: None,
     }];
     Ok(GeneralWorld {
         world,

@@ -257,6 +257,13 @@ fn push(gw: &mut GeneralWorld, side: &Side, rigid: &Rigid, j: DVec3, p: DVec3) {
 }
 
 impl JointLock {
+    /// Arm the lock again (a re-arm let go, [`super::rearm`]): it locks when the joint next
+    /// reaches `rest` from where it is now.
+    pub fn arm(&mut self, gw: &GeneralWorld) {
+        self.locked = None;
+        self.prev_m = state::joint_position_raw(gw, &gw.joints[self.joint]);
+    }
+
     /// Lock the joint if it reached `rest` in the step of length `dt_s` that ended at `t_s`;
     /// the record of the lock, once.
     pub fn decide(&mut self, gw: &mut GeneralWorld, t_s: f64, dt_s: f64) -> Option<LockRecord> {

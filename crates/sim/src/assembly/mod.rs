@@ -9,6 +9,7 @@
 //! | `files.rs` | a drive's `target_file` and a kinematic body's `trajectory_file`: read, checked, interpolated |
 //! | `state.rs` | joint positions and velocities, kinetic and gravitational energy, angular momentum, depths |
 //! | `lock.rs` | the spring lock on any prismatic joint (`lock_at_rest`): the inelastic exchange between its two sides, each the bodies welded to the joint's body |
+//! | `rearm.rs` | the re-arm drive on any prismatic joint with a lock (`[[rearm]]`): after a lock, a servo drives the joint back to its start, lets go, and the spring fires again |
 //! | `place.rs` | placing a body (and the bodies jointed to it) by its `sinkage_m` |
 //! | `hopper.rs` | the hopper mechanism (a `prismatic` joint with `lock_at_rest`): the hopper's world, named by the general scene |
 //! | `hop_run.rs` | the hopper mechanism run through the hopper's stages ([`crate::run::Run`]), reported as a general run plus `hop` |
@@ -27,6 +28,7 @@ pub mod hopper;
 pub mod lock;
 pub mod locomotion;
 pub mod place;
+pub mod rearm;
 pub mod report;
 pub mod run;
 pub mod runs;

@@ -8,8 +8,9 @@
 //! | prescribe | kinematic trajectories' next pose; the drives' targets at the step's end |
 //! | forces | every user force reset; the sand coupling on the sand bodies ([`crate::coupling`], each with its own resistance joint); torque drives, equal and opposite on the joint's two bodies at the child's anchor |
 //! | rapier | one rapier step |
+//! | re-arm | before the forces: each re-arm drive in after its wait, its servo's target at the step's end, out when its time is over ([`super::rearm`]) |
 //! | lock | a hopper mechanism's spring lock ([`crate::run::lock`]; its exchange's loss booked as the spring's work); any other prismatic joint's ([`super::lock`], after the joints' books of the step). [`run_general_built`] runs a hopper mechanism through the hopper's own stages instead ([`super::hop_run`]); [`GeneralRun::step`] is for stepping from outside |
-//! | books | the sand's work, each motor's work `J (u_start + u_end) / 2` (drives, joint springs), torque drives' `tau dt (u_start + u_end) / 2`, kinetic and gravitational energy |
+//! | books | the sand's work, each motor's work `J (u_start + u_end) / 2` (drives, re-arm servos, joint springs), torque drives' `tau dt (u_start + u_end) / 2`, kinetic and gravitational energy |
 //! | track | each body's rise and sinkage, its sand force and torque summed over time, each joint's peak force |
 //! | sample | a history row every `output.history_dt_s` near the sand, `history_flight_dt_s` away |
 //!
@@ -72,6 +73,8 @@ pub struct GeneralRun {
     lock: Option<crate::run::lock::LockWatch>,
     /// The spring locks of any other prismatic joints ([`super::lock`]).
     locks: Vec<super::lock::JointLock>,
+    /// Their re-arm drives ([`super::rearm`]).
+    rearms: Vec<super::rearm::JointRearm>,
 }
 
 impl std::fmt::Debug for GeneralRun {
@@ -116,9 +119,11 @@ impl GeneralRun {
             .spring
             .as_ref()
             .map(|_| crate::run::lock::LockWatch::new(&world.world));
+        let locks = super::lock::locks_of(&world);
         GeneralRun {
             lock,
-            locks: super::lock::locks_of(&world),
+            rearms: super::rearm::rearms_of(&world, &locks),
+            locks,
             coupling,
             t_s: 0.0,
             steps: 0,
@@ -208,6 +213,10 @@ impl GeneralRun {
                 }
             }
         }
+        // The re-arm drives: in, their targets, out.
+        for r in &mut self.rearms {
+            r.prescribe(gw, &mut self.locks, self.t_s, t1);
+        }
         // Forces: reset, sand, torque drives.
         for p in &gw.parts {
             if let Some(rb) = gw.world.phys.bodies.get_mut(p.handle) {
@@ -265,6 +274,11 @@ impl GeneralRun {
                 if j.spring.is_some() {
                     b.spring_work_j += motor_impulse(&gw.world.phys, j.handle, ax) * mean;
                 }
+                for r in self.rearms.iter_mut().filter(|r| r.joint == k) {
+                    let w = r.work_j(&gw.world.phys, tr.rate0, rate1);
+                    b.drive_work_j += w;
+                    b.drive_in_j += w.max(0.0);
+                }
                 if let Some(d) = &j.drive {
                     let w = match d.handle {
                         Some(h) => motor_impulse(&gw.world.phys, h, ax) * mean,
@@ -291,9 +305,12 @@ impl GeneralRun {
         }
         // The locks of prismatic joints, after the springs' work of the step is booked on the
         // rates rapier left: the exchange's loss is the spring's (negative) work.
-        for l in &mut self.locks {
+        for (i, l) in self.locks.iter_mut().enumerate() {
             if let Some(ev) = l.decide(gw, t1, dt_s) {
                 b.spring_work_j -= ev.loss_j;
+                for r in &mut self.rearms {
+                    r.locked(i, ev);
+                }
             }
         }
         for (k, p) in gw.parts.iter().enumerate() {
@@ -342,6 +359,11 @@ impl GeneralRun {
     /// locked.
     pub fn locks(&self) -> &[super::lock::JointLock] {
         &self.locks
+    }
+
+    /// The re-arm drives ([`super::rearm`]), each with its locks and re-arms so far.
+    pub fn rearms(&self) -> &[super::rearm::JointRearm] {
+        &self.rearms
     }
 
     /// The books so far.

@@ -1,0 +1,228 @@
+//! The re-arm drive as a component of any prismatic joint with a spring lock (`[[rearm]]`,
+//! `sandhopper_sim::assembly::rearm`): the three-body rig of `joint_lock.rs` (the lock between
+//! the first body and the second along a tilted axis, the third welded to the second, no
+//! gravity, no sand) locks, is driven back to its start, fires and locks again, twice, against
+//! the closed forms of the spring between two masses and of the servo.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use sandhopper_scene::scene::load_general;
+use sandhopper_sim::assembly::GeneralRun;
+
+const K_N_PER_M: f64 = 200.0;
+const REST_M: f64 = 0.02;
+const MASS_A_KG: f64 = 1.0;
+const MASS_B_KG: f64 = 0.5;
+const MASS_C_KG: f64 = 0.25;
+const DT_S: f64 = 1e-4;
+const SERVO_N_PER_M: f64 = 1e6;
+const CYCLES: usize = 2;
+const AFTER_S: f64 = 0.05;
+const TIME_S: f64 = 0.5;
+
+fn scene() -> String {
+    format!(
+        r#"
+[world]
+gravity_m_per_s2 = 0.0
+[medium]
+law = "rft"
+[[body]]
+name = "a"
+shape = "box"
+size_m = [0.1, 0.1, 0.1]
+mass_kg = {MASS_A_KG}
+position_m = [0.0, 0.0, 1.0]
+sand = false
+[[body]]
+name = "b"
+shape = "box"
+size_m = [0.05, 0.05, 0.05]
+mass_kg = {MASS_B_KG}
+position_m = [0.1, 0.0, 1.1]
+sand = false
+[[body]]
+name = "c"
+shape = "box"
+size_m = [0.02, 0.02, 0.02]
+mass_kg = {MASS_C_KG}
+position_m = [0.15, 0.0, 1.15]
+sand = false
+[[joint]]
+name = "spring"
+kind = "prismatic"
+parent = "a"
+child = "b"
+anchor_m = [0.05, 0.0, 1.05]
+axis = [1.0, 0.0, 1.0]
+stiffness = {K_N_PER_M}
+rest = {REST_M}
+lock_at_rest = true
+[[joint]]
+name = "weld"
+kind = "fixed"
+parent = "b"
+child = "c"
+anchor_m = [0.12, 0.0, 1.12]
+[[joint]]
+name = "hinge"
+kind = "revolute"
+parent = "world"
+child = "a"
+anchor_m = [0.0, 0.0, 1.0]
+axis = [0.0, 1.0, 0.0]
+[[rearm]]
+joint = "spring"
+cycles = {CYCLES}
+after_s = {AFTER_S}
+time_s = {TIME_S}
+stiffness_n_per_m = {SERVO_N_PER_M}
+[solver]
+dt_contact_s = {DT_S}
+dt_flight_s = {DT_S}
+[stop]
+at = "time"
+t_max_s = 3.0
+"#
+    )
+}
+
+fn load(text: &str, sets: &[&str]) -> Result<sandhopper_scene::scene::LoadedGeneral, String> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, text).unwrap();
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    load_general(&path, &sets).map_err(|e| e.to_string())
+}
+
+/// The rig without its hinge (which the rig's first test leaves out: a free pair).
+fn free_rig() -> String {
+    let s = scene();
+    let start = s.find("[[joint]]\nname = \"hinge\"").unwrap();
+    let end = s.find("[[rearm]]").unwrap();
+    format!("{}{}", &s[..start], &s[end..])
+}
+
+/// Each cycle: the lock at `rest` takes `mu v_rel^2 / 2` (`1/mu = 1/m_a + 1/(m_b + m_c)`, no
+/// arm), `v_rel` the released oscillator's `(rest - x_s) w` at `rest` (`w = sqrt(k / mu)`,
+/// `x_s` where it was let go) less rapier's implicit spring's factor
+/// `(1 + (w dt)^2)^(-1/2)` a step; the drive then puts back the spring's energy
+/// `k (rest - x_end)^2 / 2 - k (rest - x_lock)^2 / 2`, about `k rest^2 / 2`, and lets go at
+/// `x_end`, within the servo's give against the spring, `k rest / (K + k)`; the books close to 1e-9
+/// of the energy put in (the spring's at t = 0 and the drive's).
+#[test]
+fn the_rearm_drives_the_joint_back_and_the_spring_fires_again() {
+    let lg = load(&free_rig(), &[]).unwrap();
+    let mut r = GeneralRun::new(&lg).unwrap();
+    assert_eq!(r.rearms().len(), 1);
+    let mu = MASS_A_KG * (MASS_B_KG + MASS_C_KG) / (MASS_A_KG + MASS_B_KG + MASS_C_KG);
+    let w = (K_N_PER_M / mu).sqrt();
+    let t_fire = std::f64::consts::FRAC_PI_2 / w;
+    let decay = |t: f64| (1.0 + (w * DT_S).powi(2)).powf(-0.5 * t / DT_S);
+    let t_end = (CYCLES as f64 + 1.0) * t_fire + CYCLES as f64 * (AFTER_S + TIME_S) + 0.05;
+    while r.t_s < t_end {
+        r.step(DT_S);
+    }
+    let re = &r.rearms()[0];
+    assert_eq!(re.locks.len(), CYCLES + 1, "{:?}", re.locks);
+    assert_eq!(re.records.len(), CYCLES, "{:?}", re.records);
+    let spring_full = 0.5 * K_N_PER_M * REST_M * REST_M;
+    let give = K_N_PER_M * REST_M / (SERVO_N_PER_M + K_N_PER_M);
+    let mut released_at = 0.0;
+    for (n, lock) in re.locks.iter().enumerate() {
+        let v = (REST_M - released_at) * w * decay(t_fire);
+        eprintln!("lock {n}: {lock:?}; closed form v_rel {v}");
+        assert!((lock.inv_mass_per_kg * mu - 1.0).abs() < 1e-9, "{lock:?}");
+        assert!(
+            (lock.rel_velocity_m_per_s - v).abs() < 1e-3 * v,
+            "{} vs {v}",
+            lock.rel_velocity_m_per_s
+        );
+        let loss = 0.5 * mu * lock.rel_velocity_m_per_s.powi(2);
+        assert!((lock.loss_j - loss).abs() < 1e-12, "{lock:?}");
+        assert!(lock.position_m >= REST_M && lock.position_m - REST_M < v * DT_S);
+        let Some(rec) = re.records.get(n) else {
+            continue;
+        };
+        eprintln!("re-arm {n}: {rec:?}; the servo's give {give}");
+        assert!((rec.start_s - lock.t_s - AFTER_S).abs() <= DT_S, "{rec:?}");
+        assert!(
+            (rec.release_s - rec.start_s - TIME_S).abs() <= DT_S,
+            "{rec:?}"
+        );
+        // Held by its limits at the lock (to the solver's round-off).
+        assert!((rec.from_m - lock.position_m).abs() < 1e-12, "{rec:?}");
+        assert!((rec.mass_kg * lock.inv_mass_per_kg - 1.0).abs() < 1e-12);
+        // Short of 0 by the servo's give, less the part the target's deceleration takes
+        // (`mu a* / K`, 2 % of it here) and the implicit motor's own (a few %).
+        assert!(
+            rec.released_at_m > 0.5 * give && rec.released_at_m <= give,
+            "let go at {} vs {give}",
+            rec.released_at_m
+        );
+        let put_back = 0.5
+            * K_N_PER_M
+            * ((REST_M - rec.released_at_m).powi(2) - (REST_M - rec.from_m).powi(2));
+        assert!(
+            (rec.work_j - put_back).abs() < 1e-3 * spring_full,
+            "{} vs {put_back}",
+            rec.work_j
+        );
+        assert!((rec.work_j - spring_full).abs() < 2e-3 * spring_full);
+        released_at = rec.released_at_m;
+    }
+    // The books: the spring's energy at t = 0 and the drive's work went into the locks.
+    let e = r.books();
+    let drive: f64 = re.records.iter().map(|x| x.work_j).sum();
+    let losses: f64 = re.locks.iter().map(|x| x.loss_j).sum();
+    eprintln!("books {e:?}; drive {drive}, locks {losses}");
+    assert!((e.drive_work_j - drive).abs() < 1e-12, "{e:?}");
+    assert!(
+        (e.energy_in_j - (spring_full + e.drive_in_j)).abs() < 1e-12,
+        "{e:?}"
+    );
+    assert!(e.residual_j.abs() < 1e-9 * e.energy_in_j, "{e:?}");
+    // Every body at rest after the last lock, the joint held there.
+    let (x, v) = r.joint_state(0);
+    assert!((x - re.locks[CYCLES].position_m).abs() < 1e-12, "{x}");
+    assert!(v.abs() < 1e-9, "{v}");
+}
+
+/// A rearm on a joint that is not a prismatic one with a spring lock, on a joint the scene
+/// lacks, or twice on one, is refused naming `rearm.JOINT.joint`; a rearm's own key out of
+/// range names itself.
+#[test]
+fn a_rearm_on_a_joint_without_a_lock_is_refused_naming_it() {
+    let s = scene();
+    let on = |joint: &str| {
+        s.replace(
+            "[[rearm]]\njoint = \"spring\"",
+            &format!("[[rearm]]\njoint = \"{joint}\""),
+        )
+    };
+    let e = load(&on("hinge"), &[]).unwrap_err();
+    assert!(
+        e.contains("rearm.hinge.joint") && e.contains("revolute"),
+        "{e}"
+    );
+    let e = load(&on("weld"), &[]).unwrap_err();
+    assert!(e.contains("rearm.weld.joint") && e.contains("fixed"), "{e}");
+    let e = load(&on("nope"), &[]).unwrap_err();
+    assert!(e.contains("rearm.nope.joint"), "{e}");
+    let e = load(&s, &["joint.spring.lock_at_rest=false"]).unwrap_err();
+    assert!(
+        e.contains("rearm.spring.joint") && e.contains("lock"),
+        "{e}"
+    );
+    let twice = s.replace("[solver]", "[[rearm]]\njoint = \"spring\"\n[solver]");
+    let e = load(&twice, &[]).unwrap_err();
+    assert!(
+        e.contains("rearm.spring.joint") && e.contains("twice"),
+        "{e}"
+    );
+    let e = load(&s, &["rearm.spring.time_s=0"]).unwrap_err();
+    assert!(e.contains("rearm.spring.time_s"), "{e}");
+    // `--set` reaches a rearm by its joint.
+    let lg = load(&s, &["rearm.spring.cycles=3"]).unwrap();
+    assert_eq!(lg.scene.rearm[0].cycles, 3);
+}
