@@ -226,3 +226,90 @@ fn a_rearm_on_a_joint_without_a_lock_is_refused_naming_it() {
     let lg = load(&s, &["rearm.spring.cycles=3"]).unwrap();
     assert_eq!(lg.scene.rearm[0].cycles, 3);
 }
+
+/// Gravity's share: the first body fixed (the world's side, immovable: `mu` is the welded
+/// pair's mass `M`), gravity on, the axis 45 deg from the vertical, so gravity pulls the pair
+/// back along it with `M g_a`, `g_a = g / sqrt 2`. Each fire from `x_s` reaches `rest` at
+/// `v^2 = w^2 ((A d)^2 - (x_eq - rest)^2)` (the oscillator about `x_eq = rest - M g_a / k`,
+/// amplitude `A = x_eq - x_s`, `d` rapier's implicit spring's factor over the time it takes;
+/// to 2e-3);
+/// each re-arm puts back the spring's energy less what gravity gives as the pair is lowered,
+/// `k ((rest - x_end)^2 - (rest - x0)^2) / 2 - M g_a (x0 - x_end)` (to 2e-3), and lets go within the give
+/// `(k rest - M g_a) / (K + k)`; the books, gravity's energy in them, close within 0.5 %.
+#[test]
+fn under_gravity_the_rearm_puts_back_the_spring_less_the_fall() {
+    let k = 1000.0;
+    let lg = load(
+        &free_rig(),
+        &[
+            "body.a.kind=\"fixed\"",
+            "world.gravity_m_per_s2=9.81",
+            "joint.spring.stiffness=1000",
+        ],
+    )
+    .unwrap();
+    let mut r = GeneralRun::new(&lg).unwrap();
+    let m = MASS_B_KG + MASS_C_KG;
+    let g_a = 9.81 / 2f64.sqrt();
+    let w = (k / m).sqrt();
+    let x_eq = REST_M - m * g_a / k;
+    let decay = |t: f64| (1.0 + (w * DT_S).powi(2)).powf(-0.5 * t / DT_S);
+    let fire = |x_s: f64| -> (f64, f64) {
+        let a = x_eq - x_s;
+        let t = ((x_eq - REST_M) / a).acos() / w;
+        let ad = a * decay(t);
+        (t, w * (ad * ad - (x_eq - REST_M).powi(2)).sqrt())
+    };
+    let t_end = (CYCLES as f64 + 1.0) * fire(0.0).0 + CYCLES as f64 * (AFTER_S + TIME_S) + 0.05;
+    while r.t_s < t_end {
+        r.step(DT_S);
+    }
+    let re = &r.rearms()[0];
+    assert_eq!((re.locks.len(), re.records.len()), (CYCLES + 1, CYCLES));
+    let give = (k * REST_M - m * g_a) / (SERVO_N_PER_M + k);
+    let mut released_at = 0.0;
+    for (n, lock) in re.locks.iter().enumerate() {
+        let v = fire(released_at).1;
+        eprintln!("lock {n}: {lock:?}; closed form v_rel {v}");
+        assert!((lock.inv_mass_per_kg * m - 1.0).abs() < 1e-9, "{lock:?}");
+        // To 2e-3 (the first fire 1e-4, the later ones 1.4e-3): under the pair's weight the
+        // joints' soft constraints and the servo's hand-over take a part the closed form
+        // leaves out (the books count it; without gravity every fire is within 1e-5).
+        assert!(
+            (lock.rel_velocity_m_per_s - v).abs() < 2e-3 * v,
+            "{} vs {v}",
+            lock.rel_velocity_m_per_s
+        );
+        let Some(rec) = re.records.get(n) else {
+            continue;
+        };
+        let put_back =
+            0.5 * k * ((REST_M - rec.released_at_m).powi(2) - (REST_M - rec.from_m).powi(2))
+                - m * g_a * (rec.from_m - rec.released_at_m);
+        let nominal = 0.5 * k * REST_M * REST_M - m * g_a * REST_M;
+        eprintln!("re-arm {n}: {rec:?}; put back {put_back}, nominal {nominal}, give {give}");
+        assert!(
+            rec.released_at_m > 0.5 * give && rec.released_at_m <= give,
+            "let go at {} vs {give}",
+            rec.released_at_m
+        );
+        // To 2e-3 of it: the rest (1e-3 here, 1e-4 without gravity) is what the implicit
+        // motors (the spring's backward Euler, the servo's step against the net load when it
+        // takes over from the lock) and the joints' soft constraints under the pair's weight
+        // take, which the books count but this closed form leaves out.
+        assert!(
+            (rec.work_j - put_back).abs() < 2e-3 * nominal,
+            "{} vs {put_back}",
+            rec.work_j
+        );
+        released_at = rec.released_at_m;
+    }
+    // The books close within the world's bound, 0.5 % of the energy put in: here each lock
+    // against the immovable side under gravity leaves 1.3e-4 J in the residual (the lock's,
+    // without any re-arm: the same rig with `rearm.spring.after_s` beyond the run shows it
+    // after its one lock; measured 2026-12-22), the re-arms none (without gravity the same
+    // rig's books close to 1e-11).
+    let e = r.books();
+    eprintln!("books {e:?}");
+    assert!(e.residual_j.abs() < 5e-3 * e.energy_in_j, "{e:?}");
+}
