@@ -73,8 +73,17 @@ fn the_general_syntax_traverse_hops_as_the_hopper_scene() {
     assert!(d <= 1e-9 * a.total_distance_m, "{d}");
     assert_eq!(built_in.steps, hop.steps, "the same steps");
     eprintln!("hop records bit for bit: {identical}");
-    // The general books of the run are the hopper's, and close.
+    // The general books of the run are the hopper's, and close; the traverse's actuators (the
+    // re-arm drive, the attitude actuator) are its drives: each of the 4 re-arms puts back at
+    // least the spring's `ks d^2 / 2` less the body's descent `mb g d` (the most its weight
+    // gives along the axis).
     let e = &general.energy;
+    let h = &hop.energy;
+    assert_eq!(e.drive_in_j, h.actuator_in_j.unwrap());
+    assert_eq!(e.energy_in_j, h.energy_in_j());
+    let (ks, d, mb) = (1025.0, 0.037, 0.074);
+    let per_rearm = 0.5 * ks * d * d - mb * 9.81 * d;
+    assert!(e.drive_in_j > 4.0 * per_rearm, "{e:?}");
     assert!(e.residual_j.abs() < 5e-3 * e.energy_in_j, "{e:?}");
 }
 

@@ -137,7 +137,7 @@ impl LoadedGeneral {
             given => Err(refuse(
                 self,
                 "traverse.joint".into(),
-                format!("{given:?}"),
+                given.clone().unwrap_or_else(|| "(none)".into()),
                 &format!(
                     "the name of the scene's joint with `lock_at_rest` ({}), whose hop the traverse repeats",
                     if locks.is_empty() {

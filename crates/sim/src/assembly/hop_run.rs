@@ -38,9 +38,15 @@ struct View {
     peak_force_n: f64,
 }
 
-/// The general books of the hopper's energy books.
+/// The general books of the hopper's energy books (a traverse's actuators, the re-arm drive
+/// and the attitude actuator, count as drives: their work `A - B`, their positive part `A`).
 fn general_books(b: &EnergyBooks) -> GeneralBooks {
-    let drive = b.drive_work_j.unwrap_or(0.0);
+    let mut drive = b.drive_work_j.unwrap_or(0.0);
+    let mut drive_in = drive.max(0.0);
+    if let (Some(a), Some(absorbed)) = (b.actuator_in_j, b.actuator_absorbed_j) {
+        drive += a - absorbed;
+        drive_in += a;
+    }
     let spring_work = -(b.spring_now_j - b.spring_j) - b.damper_j;
     GeneralBooks {
         kinetic0_j: 0.0,
@@ -48,7 +54,7 @@ fn general_books(b: &EnergyBooks) -> GeneralBooks {
         potential_j: b.potential_j,
         sand_work_j: b.sand_work_j,
         drive_work_j: drive,
-        drive_in_j: drive.max(0.0),
+        drive_in_j: drive_in,
         spring_work_j: spring_work,
         spring_stored_j: b.spring_now_j - b.spring_j,
         damper_j: b.damper_j + b.lock_loss_j,
