@@ -17,6 +17,7 @@
 //! | the free surface (flat, hillside, heightfield) | `s(x, y)` | m | `[terrain]`, `medium.surface_z_m` (`sandhopper_scene::heightfield_io::load_terrain`) |
 //! | the stress law (one object per run) | | | `medium.*`, built by the law registry (`sandhopper_rft::law::LawKind::build`) |
 //! | elasto-plastic recoverable fraction | `r` | - | `medium.recoverable_fraction` |
+//! | which axes of a body in resistive sand are held | | | `solver.sand_hold` |
 //! | hop after hop: hops, re-arm, heading, attitude actuator | | SI, rad | `[traverse]`, `hopper.launch_tilt_deg` |
 
 use crate::SimError;
@@ -24,7 +25,7 @@ use rapier3d_f64::glamx::DQuat;
 use sandhopper_rft::law::{LawInputs, PlateInputs, StressLaw};
 use sandhopper_rft::terrain::{Heightfield, Terrain};
 use sandhopper_scene::SceneError;
-use sandhopper_scene::scene::{LoadedScene, Motion, Scene, Shape, StopAt, Traverse};
+use sandhopper_scene::scene::{LoadedScene, Motion, SandHold, Scene, Shape, StopAt, Traverse};
 use std::sync::Arc;
 
 /// The stepper's tilt, in the seed paper's measure and as an attack angle.
@@ -161,6 +162,9 @@ pub struct PhysicsInputs {
     /// Elasto-plastic RFT's recoverable fraction `r` (0: quasi-static RFT exactly; see
     /// [`crate::elastoplastic`]).
     pub recoverable_fraction: f64,
+    /// Which axes of a body in resistive sand are held at their probe resistance
+    /// (`solver.sand_hold`, [`crate::coupling`]).
+    pub sand_hold: SandHold,
     /// `hopper.settle_before_fire`: the longest hold before firing, s (`None`: fire at t = 0).
     pub settle_before_fire_max_s: Option<f64>,
     /// Hop after hop (`[traverse]`), see [`crate::run::traverse`].
@@ -291,6 +295,7 @@ impl PhysicsInputs {
             },
             motion: sc.motion.clone(),
             recoverable_fraction: sc.medium.recoverable_fraction,
+            sand_hold: sc.solver.sand_hold,
             settle_before_fire_max_s: sc
                 .hopper
                 .as_ref()

@@ -430,6 +430,20 @@ section! {
     }
 }
 
+/// Which axes of a body in resistive sand the sand joint holds at their probe resistance
+/// (`crates/sim/src/coupling/mod.rs`, its module doc's table).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SandHold {
+    /// Every axis at rest is held at the resistance to a unit motion along it alone, also
+    /// while the body moves on other axes.
+    #[default]
+    PerAxis,
+    /// Only a body at rest on all six axes is held; a moving body gets on every axis the
+    /// law's wrench for its actual motion.
+    AtRest,
+}
+
 section! {
     default:
     pub struct Solver in "solver" {
@@ -468,6 +482,12 @@ section! {
             unit: "-",
             allowed: Allowed::Whole { min: 1, max: 64 },
             meaning: "rapier solver iterations per step",
+        }
+        /// Which axes of a body in resistive sand are held at their probe resistance.
+        pub sand_hold: SandHold = (SandHold::PerAxis) {
+            unit: "-",
+            allowed: Allowed::Choice(&["per-axis", "at-rest"]),
+            meaning: "resistive laws: `at-rest` holds (each axis capped at the sand's resistance to a unit motion along it) only a body at rest on all six axes, and a body moving on any axis gets on every axis the law's wrench for its actual motion; `per-axis` also holds each axis at rest while the body moves on others, a stiction quasi-static RFT does not have (docs/physics/terrain.md, section 6)",
         }
         /// Gauss-Seidel sweeps over the joints in each solver iteration (rapier's internal PGS
         /// iterations).
@@ -540,7 +560,15 @@ section! {
     }
 }
 
-schema::view_other!(LawName, Shape, Opening, OpenSurface, Guide, StopAt);
+schema::view_other!(
+    LawName,
+    Shape,
+    Opening,
+    OpenSurface,
+    Guide,
+    StopAt,
+    SandHold
+);
 
 /// A scene with the file it came from (for messages and relative mesh paths).
 #[derive(Debug, Clone)]

@@ -16,14 +16,32 @@
 //!   put, with no chatter and no drift.
 //!
 //! Per axis `i` (linear x, y, z at the centre of mass, then angular x, y, z), with `u_i` the
-//! body's velocity component and `W` the RFT wrench for the body's current motion:
+//! body's velocity component and `W` the RFT wrench for the body's current motion. The
+//! holding rule (`solver.sand_hold`) decides which axes are held at their probe resistance:
 //!
-//! | state | cap of motor `i` | explicit part |
+//! | state, `per-axis` (default) | cap of motor `i` | explicit part |
 //! |---|---|---|
 //! | moving along `i` (`|u_i| > eps`), `W_i` opposes `u_i` | `|W_i|` | 0 |
 //! | moving along `i`, `W_i` does not oppose `u_i` (lift, thrust from motion on other axes) | 0 | `W_i` |
-//! | at rest along `i`, the motor held it last step | resistance to motion along `-sign(P_i)` (a probe of RFT for a unit motion along that axis; for `dynamic-rft` of its quasi-static part, the limit at rest) | 0 |
-//! | at rest along `i`, nothing held | 0 | `W_i` |
+//! | at rest along `i` (whether or not the body moves on other axes) | resistance to motion along `-sign(P_i)` (a probe of RFT for a unit motion along that axis; for `dynamic-rft` of its quasi-static part, the limit at rest; both ways, the larger, when `P_i = 0`) | `W_i` (induced by the other axes' motion) |
+//!
+//! | state, `at-rest` | motor `i` | explicit part |
+//! |---|---|---|
+//! | the body at rest on all six axes | held: cap the probe resistance, as `per-axis` at rest | 0 |
+//! | the body moving, `u_i != 0` and `W_i` opposes `u_i` | cap `|W_i|`, target 0 | 0 |
+//! | the body moving, otherwise, `c = -dW_i/du_i > 0` | a damper: target `u_i + W_i / c`, damping `c`, cap `|W_i| + c h` (`Sense::damper`) | 0 |
+//! | the body moving, otherwise, `c <= 0` | 0 | `W_i` |
+//!
+//! Quasi-static RFT is rate-independent (`W(lambda u) = W(u)`), so once the body moves the
+//! resistance to adding a small motion along an axis is the change of the wrench with the
+//! direction of motion, `dW_i/du_i`, of order `|W| / |u|`, not the resistance to a unit motion
+//! along that axis alone: `per-axis` holds such an axis with a stiction the law does not have
+//! (docs/physics/terrain.md, section 6). `at-rest` applies the law's wrench of the actual
+//! motion on every axis; the force an axis with no motion of its own feels is the law
+//! linearised about the current motion, `W_i(u) - c (v_i - u_i)`, made implicit as a motor
+//! (an explicit `W_i` that the axis's own motion then changes overshoots the balance and
+//! chatters, rapier-notes). A guided body with one free axis, or a body at rest, is the same
+//! under both rules.
 //!
 //! Depth, `in sand` and the probes are measured against the scene's free surface
 //! ([`Terrain`]: flat, a hillside or a heightfield), vertically.
@@ -46,7 +64,7 @@
 use crate::elastoplastic::Elastoplastic;
 
 mod geometry;
-use crate::world::{SAND_AXES, SimBody, SimWorld, a3, v3};
+use crate::world::{SAND_AXES, SAND_MOTOR_DAMPING, SimBody, SimWorld, a3, v3};
 pub use crate::world::{box_corners, inside_extent};
 pub use geometry::{
     body_motion, clearance_m, deepest_vertex_depth_m, lowest_z, lowest_z_bound, within_of_surface,
@@ -56,15 +74,23 @@ use rapier3d_f64::prelude::*;
 use sandhopper_rft::kernel::{BodyMotion, FacetLoad, KernelScratch, Wrench};
 use sandhopper_rft::law::StressLaw;
 use sandhopper_rft::terrain::Terrain;
+pub use sandhopper_scene::scene::SandHold;
 use std::sync::Arc;
 
 /// Below this speed (m/s) a linear axis counts as at rest; angular axes use it over the body's
 /// radius.
 pub const REST_SPEED_M_PER_S: f64 = 1e-5;
 
+/// The difference step of `Sense::damper` as a fraction of the body's speed.
+pub const DAMPER_STEP: f64 = 0.05;
+
 /// Sign of rapier's motor impulse as an impulse on body 2 along the joint axis (checked by the
 /// `resting_stepper` tests).
 const MOTOR_IMPULSE_SIGN: f64 = -1.0;
+
+/// Sign of a motor's target velocity against the body's velocity along the axis (rapier's
+/// joint velocity is frame 1's relative to frame 2, the opposite of the body's, as the impulse).
+const MOTOR_VELOCITY_SIGN: f64 = MOTOR_IMPULSE_SIGN;
 
 /// A motor holds with room to spare while its impulse is below this fraction of its cap times
 /// the step ([`Coupling::held`]).
@@ -119,6 +145,8 @@ struct BodyState {
     start_twist: [f64; 6],
     explicit: [f64; 6],
     caps: [f64; 6],
+    /// Target velocity and damping of each motor (`(0, SAND_MOTOR_DAMPING)`: a hold).
+    target: [(f64, f64); 6],
     in_sand: bool,
     depth_m: f64,
     /// The sand joint was last set with zero caps out of the sand.
@@ -129,6 +157,36 @@ struct BodyState {
     last_pose: Option<([f64; 3], [f64; 4])>,
     probe_pose: Option<([f64; 3], [f64; 4])>,
     probe: [[Option<f64>; 2]; 6],
+    /// How each axis was treated in the last step in the sand ([`AxisMode`]).
+    mode: [AxisMode; 6],
+}
+
+/// How the coupling treated one axis of a body over a step.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+enum AxisMode {
+    /// Out of the sand, locked, or not yet planned.
+    #[default]
+    Off,
+    /// Held at its probe resistance.
+    Held,
+    /// A motor capped at the law's resistance of the current motion.
+    Capped,
+    /// The law's force of the current motion, explicit.
+    Explicit,
+    /// The law's force linearised about the current motion, implicit (a damper).
+    Damped,
+}
+
+/// How often the coupling changed the treatment of an axis between two consecutive steps in
+/// the sand ([`Coupling::switches`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Switches {
+    /// Body-steps in the sand.
+    pub sand_steps: u64,
+    /// Axis changes among held, capped and explicit between consecutive steps in the sand.
+    pub changes: u64,
+    /// The same per axis (linear x, y, z, then angular x, y, z).
+    pub by_axis: [u64; 6],
 }
 
 /// The hook. One per run.
@@ -143,6 +201,8 @@ pub struct Coupling {
     state: Vec<BodyState>,
     /// Elasto-plastic RFT (resistive laws with `r > 0` only).
     ep: Option<Elastoplastic>,
+    hold: SandHold,
+    switches: Switches,
 }
 
 fn component(w: &Wrench, i: usize) -> f64 {
@@ -163,7 +223,28 @@ impl Coupling {
             scratch: KernelScratch::default(),
             state: vec![BodyState::default(); n_bodies],
             ep: None,
+            hold: SandHold::default(),
+            switches: Switches::default(),
         }
+    }
+
+    /// Which axes the sand joint holds at their probe resistance (`solver.sand_hold`; the
+    /// module docs' table).
+    pub fn with_hold(mut self, hold: SandHold) -> Self {
+        self.hold = hold;
+        self
+    }
+
+    /// The holding rule.
+    pub fn hold(&self) -> SandHold {
+        self.hold
+    }
+
+    /// How often the treatment of an axis changed between consecutive steps in the sand, over
+    /// the run so far (a measure of chatter: an implicit resistance that settles changes
+    /// rarely).
+    pub fn switches(&self) -> Switches {
+        self.switches
     }
 
     /// The law that holds an axis at rest (its probes), when it is not the law itself: the
@@ -212,6 +293,8 @@ impl Coupling {
             scratch,
             state,
             ep,
+            hold,
+            switches,
         } = self;
         for (k, b) in w.bodies.iter().enumerate() {
             let st = &mut state[k];
@@ -225,7 +308,9 @@ impl Coupling {
                 scratch,
                 terrain,
                 dt_s,
+                hold: *hold,
             };
+            let before = st.mode;
             sense.plan(st, rb, b, *resistive, loads);
             if let Some(ep) = ep.as_mut()
                 && !b.kinematic
@@ -237,6 +322,16 @@ impl Coupling {
                 if let Some(f) = ep.plan(k, x, a3(rb.linvel()), st.in_sand, y, m, dt) {
                     st.caps[..3].fill(0.0);
                     st.explicit[..3].copy_from_slice(&f);
+                    st.mode[..3].fill(AxisMode::Explicit);
+                }
+            }
+            if st.in_sand && *resistive && !b.kinematic {
+                switches.sand_steps += 1;
+                for i in 0..6 {
+                    if before[i] != AxisMode::Off && before[i] != st.mode[i] {
+                        switches.changes += 1;
+                        switches.by_axis[i] += 1;
+                    }
                 }
             }
             apply(&mut w.phys, b, st);
@@ -356,6 +451,7 @@ struct Sense<'a> {
     terrain: &'a Terrain,
     /// The coming step, s.
     dt_s: f64,
+    hold: SandHold,
 }
 
 type PoseKey = ([f64; 3], [f64; 4]);
@@ -380,6 +476,8 @@ impl Sense<'_> {
         st.explicit = [0.0; 6];
         st.rft_force_n = [0.0; 3];
         st.caps = [0.0; 6];
+        st.target = [(0.0, SAND_MOTOR_DAMPING); 6];
+        st.mode = [AxisMode::Off; 6];
         if let Some(l) = loads.as_deref_mut() {
             l.clear();
         }
@@ -464,11 +562,32 @@ impl Sense<'_> {
                 REST_SPEED_M_PER_S / radius
             };
             let wi = if moving { component(wr, i) } else { 0.0 };
-            if moving && u[i].abs() > eps {
-                if wi * u[i] < 0.0 {
+            // Per-axis: the law's wrench only on axes that move themselves. At-rest: on every
+            // axis of a moving body, and a force that opposes even a slow motion along the
+            // axis is a cap (applied explicitly it would overshoot the rest it resists).
+            let (law_axis, along) = match self.hold {
+                SandHold::PerAxis => {
+                    let a = moving && u[i].abs() > eps;
+                    (a, a)
+                }
+                SandHold::AtRest => (moving, u[i] != 0.0),
+            };
+            if law_axis {
+                // The law's wrench of the actual motion: a motor capped at it where it
+                // opposes the motion along i, explicit where it does not (lift, thrust) or
+                // where there is no motion along i.
+                if along && wi * u[i] < 0.0 {
                     st.caps[i] = wi.abs();
+                    st.mode[i] = AxisMode::Capped;
+                } else if self.hold == SandHold::AtRest
+                    && let Some((target, c, cap)) = self.damper(b, motion, wr, i, speed, radius)
+                {
+                    st.target[i] = (target, c);
+                    st.caps[i] = cap;
+                    st.mode[i] = AxisMode::Damped;
                 } else {
                     st.explicit[i] = wi;
+                    st.mode[i] = AxisMode::Explicit;
                 }
                 continue;
             }
@@ -476,8 +595,50 @@ impl Sense<'_> {
             // and the motor holds up to the resistance against the way the load pushes.
             st.explicit[i] = wi;
             st.caps[i] = self.holding_cap(st, b, motion, i, radius);
+            st.mode[i] = AxisMode::Held;
         }
         limit_induced(st, rb, b, speed, radius, self.dt_s);
+    }
+
+    /// The law's force along axis `i` linearised about the current motion `u`:
+    /// `W_i(u) - c (v_i - u_i)`, with `c = -dW_i/du_i` from a one-sided difference over
+    /// `h = DAMPER_STEP s` (`s` the body's speed; over the radius for a rotation) towards the
+    /// way the axis moves (or `W_i` pushes). As a motor: target `u_i + W_i / c`, damping `c`,
+    /// capped at `|W_i| + c h` (the range of the linearisation). `None` when `c <= 0` (no
+    /// implicit part: explicit).
+    fn damper(
+        &mut self,
+        b: &SimBody,
+        motion: &BodyMotion,
+        wr: &Wrench,
+        i: usize,
+        speed: f64,
+        radius: f64,
+    ) -> Option<(f64, f64, f64)> {
+        let v = motion.linear_velocity_m_per_s;
+        let om = motion.angular_velocity_rad_per_s;
+        let mut u = [v[0], v[1], v[2], om[0], om[1], om[2]];
+        let wi = component(wr, i);
+        let d = if u[i] != 0.0 {
+            u[i].signum()
+        } else {
+            wi.signum()
+        };
+        if d == 0.0 {
+            return None;
+        }
+        let h = DAMPER_STEP * speed / if i < 3 { 1.0 } else { radius };
+        let ui = u[i];
+        u[i] += d * h;
+        let pw = self.law.wrench(
+            &b.facets,
+            &motion.with_twist([u[0], u[1], u[2]], [u[3], u[4], u[5]]),
+            self.terrain,
+            self.scratch,
+            None,
+        );
+        let c = -(component(&pw, i) - wi) / (d * h);
+        (c > 0.0 && c.is_finite()).then(|| (ui + wi / c, c, wi.abs() + c * h))
     }
 
     /// Cap of an axis at rest: the resistance to motion along `-sign(P_i)` (the way last step's
@@ -608,7 +769,10 @@ fn apply(phys: &mut PhysicsWorld, b: &SimBody, st: &mut BodyState) {
             .set_local_frame1(Pose::from_translation(com.0))
             .set_local_frame2(Pose::from_parts(v3(b.local_com_m), com.1));
         for (i, axis) in SAND_AXES.iter().enumerate() {
-            j.data.set_motor_max_force(*axis, st.caps[i]);
+            let (target, damping) = st.target[i];
+            j.data
+                .set_motor_velocity(*axis, MOTOR_VELOCITY_SIGN * target, damping)
+                .set_motor_max_force(*axis, st.caps[i]);
         }
     }
 }
@@ -626,7 +790,8 @@ mod tests {
     /// the plate's radius.
     fn rock_once(omega: f64, p_z: f64) -> (f64, f64, f64, f64) {
         let mut w = world_of_text(RESTING_PLATE, &["stepper.initial_sinkage_m=0.016"]);
-        let mut c = Coupling::new(w.inputs.law.clone(), w.bodies.len());
+        let mut c =
+            Coupling::new(w.inputs.law.clone(), w.bodies.len()).with_hold(SandHold::PerAxis);
         let dt = w.inputs.steps.contact_s;
         let h = w.bodies[0].handle;
         if let Some(rb) = w.phys.bodies.get_mut(h) {

@@ -191,6 +191,7 @@ pub fn coupling_of(w: &SimWorld) -> Coupling {
     Coupling::new(w.inputs.law.clone(), w.bodies.len())
         .with_holding_law(w.inputs.holding_law.clone())
         .with_recoverable_fraction(w.inputs.recoverable_fraction)
+        .with_hold(w.inputs.sand_hold)
 }
 
 /// A run in progress: the world, the hook and each stage's state.
