@@ -1,13 +1,12 @@
-//! Reading a general scene ([`super::assembly`]): the file, its TOML, `--set` by entry name
-//! (`body.NAME.key`, `joint.NAME.key`, `drive.JOINT.key`), then the checks.
+//! Reading a general scene ([`super::assembly`]): the file, its TOML and its sections, then
+//! [`GeneralBuilder`] applies `--set` by entry name (`body.NAME.key`, `joint.NAME.key`,
+//! `drive.JOINT.key`) and runs the checks.
 
 use std::path::Path;
 
-use super::StopAt;
+use super::GeneralBuilder;
 use super::assembly::*;
-use super::schema::SectionSpec;
 use crate::SceneError;
-use serde::Deserialize;
 
 /// Whether a scene text is a general scene: `body` is an array of tables (`[[body]]`), or it
 /// has `[[joint]]`, `[[drive]]` or `[robot]`. A text that is not TOML is not (its loader says why).
@@ -56,7 +55,7 @@ pub fn parse_general(
             reason: super::message::plain(e.message()),
         }
     };
-    let mut table: toml::Table = toml::from_str(text).map_err(syntax)?;
+    let table: toml::Table = toml::from_str(text).map_err(syntax)?;
     for (k, v) in &table {
         let entries = ["body", "joint", "drive"].contains(&k.as_str());
         if entries && !matches!(v, toml::Value::Array(_)) {
@@ -114,241 +113,13 @@ pub fn parse_general(
         }
     }
     // Errors of the file as written carry its line and column.
-    let mut scene: GeneralScene = toml::from_str(text).map_err(syntax)?;
-    if !overrides.is_empty() {
-        for o in overrides {
-            general_override(&mut table, o)?;
-            scene = GeneralScene::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
-                SceneError::Override {
-                    spec: o.clone(),
-                    reason: super::message::plain(e.message()),
-                }
-            })?;
-        }
-    }
+    let scene: GeneralScene = toml::from_str(text).map_err(syntax)?;
     // A general scene runs to `stop.t_max_s` unless it says otherwise.
     let stop_at_given = table.get("stop").and_then(|s| s.get("at")).is_some();
-    if !stop_at_given {
-        scene.stop.at = StopAt::Time;
+    // Then each `--set` through the builder, one at a time.
+    let mut builder = GeneralBuilder::from_file(scene, stop_at_given);
+    for o in overrides {
+        builder = builder.set_override(o)?;
     }
-    // The robot's links and joints join the scene's bodies and joints.
-    let mut robot = None;
-    if let Some(r) = &scene.robot {
-        r.check_keys(path)?;
-        let attached = super::robot::Attached {
-            links: &scene.robot_link,
-            joints: &scene.robot_joint,
-        };
-        let lowered = super::robot::lower(r, path, attached)?;
-        scene.body.extend(lowered.parts);
-        scene.joint.extend(lowered.joints);
-        let mut model = lowered.model;
-        let capped = super::robot::cap_drives(&model, &mut scene.drive);
-        model.notes.extend(capped);
-        robot = Some(model);
-    }
-    let given = |name: &str| robot.as_ref().is_some_and(|m| m.meshes.contains_key(name));
-    scene.check_with(path, &given)?;
-    if let Some(l) = &scene.locomotion {
-        l.check_keys(path)?;
-        let names: Vec<String> = scene.body.iter().map(|b| b.name.clone()).collect();
-        l.check_names(path, &names)?;
-    }
-    Ok(LoadedGeneral {
-        scene,
-        path: path.to_path_buf(),
-        robot,
-    })
-}
-
-/// The name an entry of `section` goes by: a body's and a joint's `name`, a drive's `joint`.
-fn entry_name(section: &str, entry: &toml::Value) -> Option<String> {
-    let key = if section == "drive" { "joint" } else { "name" };
-    entry.get(key).and_then(|v| v.as_str()).map(str::to_string)
-}
-
-/// `--set robot.key=value`, `--set locomotion.key=value`: a key of a single-table section.
-fn single_override(
-    table: &mut toml::Table,
-    spec: &str,
-    sec: &SectionSpec,
-    field: &str,
-    raw: &str,
-) -> Result<(), SceneError> {
-    let name = sec.name;
-    let bad = |reason: String| SceneError::Override {
-        spec: spec.to_string(),
-        reason,
-    };
-    let Some(kspec) = sec.key(field) else {
-        return Err(bad(format!(
-            "unknown key `{field}`; allowed in [{name}]: {}",
-            sec.key_names.join(", ")
-        )));
-    };
-    let raw = raw.trim();
-    let parsed =
-        match toml::from_str::<toml::Table>(&format!("v = {raw}")).map(|mut t| t.remove("v")) {
-            Ok(Some(v @ (toml::Value::String(_) | toml::Value::Array(_)))) => v,
-            Ok(Some(_)) | Err(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
-            Ok(Some(v)) => v,
-            Ok(None) => toml::Value::String(raw.to_string()),
-            Err(e) => {
-                return Err(bad(format!(
-                    "`{raw}` is not a TOML value ({}); `{name}.{field}` allows {}",
-                    e.message().trim(),
-                    kspec.allowed_text()
-                )));
-            }
-        };
-    match table.get_mut(name) {
-        Some(toml::Value::Table(t)) => {
-            t.insert(field.to_string(), parsed);
-            Ok(())
-        }
-        _ => Err(bad(format!("the scene has no [{name}]"))),
-    }
-}
-
-/// `--set robot_link.LINK.key=value`, `--set robot_joint.JOINT.key=value` (the name is checked
-/// against the URDF when the robot is lowered).
-fn attached_override(
-    table: &mut toml::Table,
-    spec: &str,
-    section: &str,
-    name: &str,
-    field: &str,
-    raw: &str,
-) -> Result<(), SceneError> {
-    let bad = |reason: String| SceneError::Override {
-        spec: spec.to_string(),
-        reason,
-    };
-    let kspec = super::robot_attach::key_spec(section, field).map_err(|why| {
-        bad(format!(
-            "unknown key `{field}`; allowed in [{section}.NAME]: {why}"
-        ))
-    })?;
-    if !table.contains_key("robot") {
-        return Err(bad("the scene has no [robot]".into()));
-    }
-    let raw = raw.trim();
-    let parsed =
-        match toml::from_str::<toml::Table>(&format!("v = {raw}")).map(|mut t| t.remove("v")) {
-            Ok(Some(toml::Value::String(s))) => toml::Value::String(s),
-            Ok(Some(_)) | Err(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
-            Ok(Some(v)) => v,
-            Ok(None) => toml::Value::String(raw.to_string()),
-            Err(e) => {
-                return Err(bad(format!(
-                    "`{raw}` is not a TOML value ({}); `{section}.{name}.{field}` allows {}",
-                    e.message().trim(),
-                    kspec.allowed_text()
-                )));
-            }
-        };
-    let entries = table
-        .entry(section.to_string())
-        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-    let toml::Value::Table(entries) = entries else {
-        return Err(bad(format!("[{section}] is not a table of tables")));
-    };
-    match entries
-        .entry(name.to_string())
-        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-    {
-        toml::Value::Table(t) => {
-            t.insert(field.to_string(), parsed);
-            Ok(())
-        }
-        _ => Err(bad(format!("[{section}.{name}] is not a table"))),
-    }
-}
-
-/// Apply one `--set` to a general scene's table.
-fn general_override(table: &mut toml::Table, spec: &str) -> Result<(), SceneError> {
-    let bad = |reason: String| SceneError::Override {
-        spec: spec.to_string(),
-        reason,
-    };
-    let Some((key, raw)) = spec.split_once('=') else {
-        return Err(bad(
-            "expected key=value, e.g. body.foot.mass_kg=0.02 or solver.dt_contact_s=1e-5".into(),
-        ));
-    };
-    let parts: Vec<&str> = key.trim().split('.').collect();
-    match parts.as_slice() {
-        ["robot", field] => single_override(table, spec, &super::robot::Robot::SPEC, field, raw),
-        ["locomotion", field] => single_override(
-            table,
-            spec,
-            &super::locomotion::Locomotion::SPEC,
-            field,
-            raw,
-        ),
-        [section, name, field] if super::robot_attach::is_table(section) => {
-            attached_override(table, spec, section, name, field, raw)
-        }
-        [section, _] if COMMON_SECTIONS.contains(section) => {
-            super::overrides::apply_override(table, spec).map(|_| ())
-        }
-        [section, name, field] if ["body", "joint", "drive"].contains(section) => {
-            let Some(kspec) = spec_of_general(section, field) else {
-                let keys = general_section(section).map_or(&[][..], |s| s.key_names);
-                return Err(bad(format!(
-                    "unknown key `{field}`; allowed in [[{section}]]: {}",
-                    keys.join(", ")
-                )));
-            };
-            let raw = raw.trim();
-            let parsed = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
-                Ok(mut t) => match t.remove("v") {
-                    Some(toml::Value::String(s)) => toml::Value::String(s),
-                    Some(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
-                    Some(v) => v,
-                    None => toml::Value::String(raw.to_string()),
-                },
-                Err(_) if kspec.allowed.is_text() => toml::Value::String(raw.to_string()),
-                Err(e) => {
-                    return Err(bad(format!(
-                        "`{raw}` is not a TOML value ({}); `{section}.{name}.{field}` allows {}",
-                        e.message().trim(),
-                        kspec.allowed_text()
-                    )));
-                }
-            };
-            let Some(toml::Value::Array(entries)) = table.get_mut(*section) else {
-                return Err(bad(format!("the scene has no [[{section}]] entries")));
-            };
-            let names: Vec<String> = entries
-                .iter()
-                .filter_map(|e| entry_name(section, e))
-                .collect();
-            let Some(entry) = entries
-                .iter_mut()
-                .find(|e| entry_name(section, e).as_deref() == Some(*name))
-            else {
-                return Err(bad(format!(
-                    "no [[{section}]] named `{name}`; the scene has: {}",
-                    if names.is_empty() {
-                        "none".to_string()
-                    } else {
-                        names.join(", ")
-                    }
-                )));
-            };
-            match entry {
-                toml::Value::Table(t) => {
-                    t.insert((*field).to_string(), parsed);
-                    Ok(())
-                }
-                _ => Err(bad(format!("[[{section}]] `{name}` is not a table"))),
-            }
-        }
-        _ => Err(bad(format!(
-            "the key must be section.key (sections: {}, robot) or body.NAME.key, joint.NAME.key, drive.JOINT.key, robot_link.LINK.key, robot_joint.JOINT.key; got `{}`",
-            COMMON_SECTIONS.join(", "),
-            key.trim()
-        ))),
-    }
+    builder.build(path)
 }

@@ -2,15 +2,13 @@
 //! [`Scene::validate`]; every error names the file with line and column (or the `--set`
 //! that caused it), the key, and what the key allows (from the [`schema`](super::schema)).
 
-use serde::Deserialize;
 use std::path::Path;
 
 use super::message::{field_in, plain};
-use super::overrides::{apply_override, override_de_error};
 use super::schema::{
     allowed_or_readme, keys_of, section_spec, spec_of, spec_of_dotted, split_index,
 };
-use super::{LoadedScene, SETTABLE_SECTIONS, Scene};
+use super::{LoadedScene, SETTABLE_SECTIONS, Scene, SceneBuilder};
 use crate::SceneError;
 
 /// Read a scene file, apply `--set key=value` overrides, validate.
@@ -40,24 +38,16 @@ pub fn parse(text: &str, path: &Path, overrides: &[String]) -> Result<LoadedScen
     let doc = doc.get_ref();
     check_structure(path, text, doc)?;
     // First the file as written, so that errors carry its line and column.
-    let mut scene: Scene = toml::from_str(text).map_err(|e| de_error(path, text, doc, &e))?;
-    if !overrides.is_empty() {
-        let mut table: toml::Table =
-            toml::from_str(text).map_err(|e| de_error(path, text, doc, &e))?;
-        // One at a time, so that a value of the wrong type is blamed on its own `--set`.
-        for o in overrides {
-            let (section, key) = apply_override(&mut table, o)?;
-            scene = Scene::deserialize(toml::Value::Table(table.clone()))
-                .map_err(|e| override_de_error(o, &section, &key, &e))?;
-        }
+    let scene: Scene = toml::from_str(text).map_err(|e| de_error(path, text, doc, &e))?;
+    // Then each `--set` through the builder, one at a time, so that a value of the wrong type
+    // is blamed on its own `--set`.
+    let mut builder = SceneBuilder::from(scene);
+    for o in overrides {
+        builder = builder.set_override(o)?;
     }
-    scene
-        .validate(path)
-        .map_err(|e| locate_value_error(e, path, text, doc, overrides))?;
-    Ok(LoadedScene {
-        scene,
-        path: path.to_path_buf(),
-    })
+    builder
+        .build(path)
+        .map_err(|e| locate_value_error(e, path, text, doc, overrides))
 }
 
 /// A TOML syntax error (the document does not parse).
@@ -259,8 +249,8 @@ fn de_error(
     }
 }
 
-/// A value refused by [`Scene::validate`]: with the file's line and column when the key is in
-/// the file, or naming the `--set` that put it there.
+/// A value refused by [`Scene::validate`] that no `--set` gave (the builder blames those):
+/// with the file's line and column when the key is in the file.
 fn locate_value_error(
     e: SceneError,
     path: &Path,
@@ -277,18 +267,7 @@ fn locate_value_error(
     else {
         return e;
     };
-    let (base, _) = split_index(key);
-    let culprit = overrides.iter().rev().find(|o| {
-        let k = o.split_once('=').map_or(o.as_str(), |(k, _)| k).trim();
-        k == base || (!base.contains('.') && k.split('.').next() == Some(base))
-    });
     let what = format!("`{key}` = {value} is not allowed; expected {allowed}");
-    if let Some(o) = culprit {
-        return SceneError::Override {
-            spec: o.clone(),
-            reason: format!("{what} (scene `{}`)", path.display()),
-        };
-    }
     let Some(span) = span_of(doc, key) else {
         return e;
     };

@@ -16,7 +16,9 @@
 //! | [`schema`] | what a key's declaration says, and what follows from it (checks, messages) |
 //! | `table.rs` | the README's key tables and `check`'s values with units |
 //! | `load.rs` | [`load`], [`parse`]: TOML with line and column in every message |
-//! | `overrides.rs` | `--set section.key=value` |
+//! | `overrides.rs` | `--set section.key=value`: the key, the value read from its text |
+//! | `builder.rs` | [`SceneBuilder`]: a hopper scene in code, section by section or key by key (`--set` fills it), checked as a file is |
+//! | `builder_general.rs` | [`GeneralBuilder`]: the same for a general scene (`[[body]]`, `[[joint]]`, `[[drive]]`) |
 //! | `validate.rs` | [`Scene::validate`]: each key's range, then the checks across keys |
 //! | `mass_keys.rs` | the stepper's given centre of mass and inertia, and when they are used |
 //! | `terrain.rs` | the `[terrain]` section (the free surface: hillside, heightfield) |
@@ -28,6 +30,8 @@ pub mod assembly;
 mod assembly_check;
 mod assembly_hopper;
 mod assembly_load;
+mod builder;
+mod builder_general;
 mod declare;
 pub mod limits;
 mod load;
@@ -50,6 +54,8 @@ pub mod wheel_testbed;
 pub use assembly::{GeneralScene, LoadedGeneral};
 pub use assembly_check::WORLD;
 pub use assembly_load::{is_general, load_general, parse_general};
+pub use builder::SceneBuilder;
+pub use builder_general::GeneralBuilder;
 pub use limits::MAX_SPEED_M_PER_S;
 pub use load::{load, parse};
 pub use mass_keys::{inertia_tensor, stepper_mass_from_scene};

@@ -43,7 +43,7 @@ pub(super) fn override_de_error(
 }
 
 /// The section, name and spec of an override's `section.name`, or why it is not one.
-fn checked_key(
+pub(super) fn checked_key(
     key: &str,
     bad: impl Fn(String) -> SceneError,
 ) -> Result<(&str, &str, &'static KeySpec), SceneError> {
@@ -81,7 +81,8 @@ pub enum SetValue {
 }
 
 impl SetValue {
-    fn to_toml(&self) -> toml::Value {
+    /// The value as TOML (every bit of a float kept).
+    pub(super) fn to_toml(&self) -> toml::Value {
         match self {
             SetValue::Bool(b) => toml::Value::Boolean(*b),
             SetValue::Int(i) => toml::Value::Integer(*i),
@@ -91,7 +92,7 @@ impl SetValue {
         }
     }
 
-    fn has_nan(&self) -> bool {
+    pub(super) fn has_nan(&self) -> bool {
         match self {
             SetValue::Float(x) => x.is_nan(),
             SetValue::List(l) => l.iter().any(SetValue::has_nan),
@@ -130,11 +131,36 @@ pub fn set_text(key: &str, value: &SetValue) -> Result<String, SceneError> {
     Ok(text)
 }
 
-/// Apply one `--set section.key=value`; returns the section and key it set.
-pub(super) fn apply_override(
-    table: &mut toml::Table,
-    spec: &str,
-) -> Result<(String, String), SceneError> {
+/// A value given as `--set` text read as the key `key` (its full dotted name, for messages)
+/// takes it: a TOML value if it parses as one (numbers, booleans, arrays), else a bare word.
+/// A text key takes the text as written unless it is a TOML string (or, with
+/// `keep_text_arrays`, an array: a list of names); the other keys refuse a bare word, saying
+/// why it is not TOML.
+pub(super) fn value_of_text(
+    raw: &str,
+    key: &str,
+    key_spec: &KeySpec,
+    keep_text_arrays: bool,
+) -> Result<toml::Value, String> {
+    let raw = raw.trim();
+    let is_text = key_spec.allowed.is_text();
+    match toml::from_str::<toml::Table>(&format!("v = {raw}")).map(|mut t| t.remove("v")) {
+        Ok(Some(v @ toml::Value::String(_))) => Ok(v),
+        Ok(Some(v @ toml::Value::Array(_))) if keep_text_arrays => Ok(v),
+        Ok(Some(_)) | Err(_) if is_text => Ok(toml::Value::String(raw.to_string())),
+        Ok(Some(v)) => Ok(v),
+        Ok(None) => Ok(toml::Value::String(raw.to_string())),
+        Err(e) => Err(format!(
+            "`{raw}` is not a TOML value ({}); `{key}` allows {}",
+            e.message().trim(),
+            key_spec.allowed_text()
+        )),
+    }
+}
+
+/// Read one `--set section.key=value` of a hopper scene: the section, the key and the value
+/// (typed into the scene by [`SceneBuilder`](super::SceneBuilder)).
+pub(super) fn read_override(spec: &str) -> Result<(&str, &str, toml::Value), SceneError> {
     let bad = |reason: String| SceneError::Override {
         spec: spec.to_string(),
         reason,
@@ -144,45 +170,8 @@ pub(super) fn apply_override(
         .ok_or_else(|| bad("expected key=value, e.g. stepper.slope_deg=45".into()))?;
     let key = key.trim();
     let (section, name, key_spec) = checked_key(key, bad)?;
-    let is_text = key_spec.allowed.is_text();
-    let raw = value.trim();
-    // A TOML value if it parses as one (numbers, booleans, arrays), else a bare string.
-    let parsed: toml::Value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
-        Ok(mut t) => match t.remove("v") {
-            Some(toml::Value::String(s)) => toml::Value::String(s),
-            Some(_) if is_text => toml::Value::String(raw.to_string()),
-            Some(v) => v,
-            None => toml::Value::String(raw.to_string()),
-        },
-        // Only text keys take a bare word; for the others say why the value is not TOML.
-        Err(e) if !is_text => {
-            return Err(bad(format!(
-                "`{raw}` is not a TOML value ({}); `{key}` allows {}",
-                e.message().trim(),
-                key_spec.allowed_text()
-            )));
-        }
-        Err(_) => toml::Value::String(raw.to_string()),
-    };
-    if let (Some(n), toml::Value::Array(a)) = (key_spec.allowed.fixed_len(), &parsed)
-        && a.len() != n
-    {
-        return Err(bad(format!(
-            "`{key}` got {} element(s); allowed: {}",
-            a.len(),
-            key_spec.allowed_text()
-        )));
-    }
-    let entry = table
-        .entry(section.to_string())
-        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-    match entry {
-        toml::Value::Table(t) => {
-            t.insert(name.to_string(), parsed);
-            Ok((section.to_string(), name.to_string()))
-        }
-        _ => Err(bad(format!("`{section}` is not a table in the scene"))),
-    }
+    let parsed = value_of_text(value, key, key_spec, false).map_err(bad)?;
+    Ok((section, name, parsed))
 }
 
 #[cfg(test)]
