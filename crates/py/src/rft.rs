@@ -14,7 +14,7 @@ use sandhopper_rft::law::{LawKind, StressLaw};
 use sandhopper_rft::mesh::TriMesh;
 use sandhopper_rft::{CoefficientSet, Coefficients};
 use sandhopper_scene::SceneError;
-use sandhopper_scene::scene::{self, SetValue, set_text};
+use sandhopper_scene::scene::{SceneBuilder, SetValue, Stepper, set_text};
 use sandhopper_sim::inputs::PhysicsInputs;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
@@ -268,8 +268,9 @@ impl Mesh {
     }
 }
 
-/// The law of `rft_wrench` from the scene keys of `[medium]` (checked as a scene checks them;
-/// the Python values become the keys' values as they are, `crate::values`).
+/// The law of `rft_wrench` from the scene keys of `[medium]`: a typed [`Medium`] filled by
+/// [`SceneBuilder::set`], checked as a scene checks it (the Python values become the keys'
+/// values as they are, `crate::values`), resolved once per medium.
 fn law_of(
     law: &str,
     coefficients: Option<&Bound<'_, PyAny>>,
@@ -285,40 +286,44 @@ fn law_of(
             LawKind::per_facet_names_text()
         )));
     }
-    // Each keyword's value as its scene key's, an error in the keyword's name.
-    let typed = |keyword: &str, key: &str, v: SetValue| -> PyResult<String> {
+    // Each keyword's value as its scene key's: what the key refuses is named by the keyword,
+    // what the scene refuses (a value out of range) by the key.
+    let keyword = |b: SceneBuilder, keyword: &str, key: &str, v: SetValue| {
         set_text(key, &v).map_err(|e| match e {
             SceneError::Override { reason, .. } => errors::input(format!("{keyword}: {reason}")),
             other => errors::scene(&other),
-        })
+        })?;
+        b.set(key, v).map_err(|e| errors::scene(&e))
     };
-    let mut sets = vec![
-        typed("law", "medium.law", SetValue::Text(law.to_string()))?,
-        typed("zeta", "medium.zeta", SetValue::Float(zeta))?,
-    ];
+    let mut b = SceneBuilder::new().name("rft_wrench");
+    b = keyword(b, "law", "medium.law", SetValue::Text(law.to_string()))?;
+    b = keyword(b, "zeta", "medium.zeta", SetValue::Float(zeta))?;
     if let Some(c) = coefficients {
         if let Ok(name) = c.extract::<String>() {
-            sets.push(typed(
+            b = keyword(
+                b,
                 "coefficients",
                 "medium.coefficients",
                 SetValue::Text(name),
-            )?);
+            )?;
         } else {
             let v: Vec<f64> = c.extract().map_err(|_| {
                 errors::input(
                     "coefficients: allowed: generic, lp-poppy, cp-poppy, or the nine numbers A00, A10, B11, B01, B-11, C11, C01, C-11, D10 (N/cm^3)",
                 )
             })?;
-            sets.push(typed(
+            b = keyword(
+                b,
                 "coefficients",
                 "medium.coefficients",
                 SetValue::Text("custom".into()),
-            )?);
-            sets.push(typed(
+            )?;
+            b = keyword(
+                b,
                 "coefficients",
                 "medium.custom_coefficients",
-                SetValue::List(v.into_iter().map(SetValue::Float).collect()),
-            )?);
+                SetValue::from(v),
+            )?;
         }
     }
     if let Some(m) = medium {
@@ -327,38 +332,41 @@ fn law_of(
                 .extract()
                 .map_err(|_| errors::input("medium: the keys are [medium] key names (strings)"))?;
             let key = format!("medium.{name}");
-            sets.push(values::set_text_of(&key, &v)?);
+            let value = values::set_value(&key, &v)?;
+            b = b.set(&key, value).map_err(|e| errors::scene(&e))?;
         }
     }
-    // A loop calling `rft_wrench` with the same law pays the scene parse once (measured on a
-    // one-facet mesh: 40 us a call with the parse, 6.5 us without; BENCHMARKS.md "Peer
-    // comparison").
+    // A loop calling `rft_wrench` with the same law resolves it once (measured on a one-facet
+    // mesh: 40 us a call resolving it, 6.5 us without; BENCHMARKS.md "Peer comparison"). The
+    // medium's Debug text holds every field, each float with every bit.
+    let key = format!("{:?}", b.get_medium());
     let mut cache = LAWS.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, law)) = cache.iter().find(|(k, _)| *k == sets) {
+    if let Some((_, law)) = cache.iter().find(|(k, _)| *k == key) {
         return Ok(Arc::clone(law));
     }
-    let law = resolve_law(&sets)?;
+    let law = resolve_law(b)?;
     if cache.len() >= LAW_CACHE_LEN {
         cache.remove(0);
     }
-    cache.push((sets, Arc::clone(&law)));
+    cache.push((key, Arc::clone(&law)));
     Ok(law)
 }
 
-/// The laws last resolved, by the scene keys that defined them (the oldest dropped first).
-/// Only laws that resolved are kept, so a bad key is reported on every call.
+/// The laws last resolved, by the medium that defined them (the oldest dropped first). Only
+/// laws that resolved are kept, so a bad value is reported on every call.
 static LAWS: Mutex<Vec<KeptLaw>> = Mutex::new(Vec::new());
-/// A resolved law and the scene keys that defined it.
-type KeptLaw = (Vec<String>, Arc<dyn StressLaw>);
+/// A resolved law and the medium (its Debug text) that defined it.
+type KeptLaw = (String, Arc<dyn StressLaw>);
 const LAW_CACHE_LEN: usize = 16;
 
-fn resolve_law(sets: &[String]) -> PyResult<Arc<dyn StressLaw>> {
-    let ls = scene::parse(
-        "[scene]\nname = \"rft_wrench\"\n[stepper]\nmass_kg = 1.0\n",
-        Path::new("rft_wrench"),
-        sets,
-    )
-    .map_err(|e| errors::scene(&e))?;
+/// The law of a scene of the builder's medium (the rest at its defaults, the stepper a
+/// 1 kg plate that no law reads), checked as a scene file is.
+fn resolve_law(b: SceneBuilder) -> PyResult<Arc<dyn StressLaw>> {
+    let stepper = Stepper::with_mass(1.0).map_err(|e| errors::scene(&e))?;
+    let ls = b
+        .stepper(stepper)
+        .build(Path::new("rft_wrench"))
+        .map_err(|e| errors::scene(&e))?;
     let inputs = PhysicsInputs::resolve(&ls).map_err(|e| errors::sim(&e))?;
     Ok(inputs.law)
 }
