@@ -14,7 +14,7 @@ use sandhopper_rft::law::{LawKind, StressLaw};
 use sandhopper_rft::mesh::TriMesh;
 use sandhopper_rft::{CoefficientSet, Coefficients};
 use sandhopper_scene::SceneError;
-use sandhopper_scene::scene::{SceneBuilder, SetValue, Stepper, set_text};
+use sandhopper_scene::scene::{Medium, SceneBuilder, SetValue, Stepper, set_text};
 use sandhopper_sim::inputs::PhysicsInputs;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
@@ -268,14 +268,15 @@ impl Mesh {
     }
 }
 
-/// The law of `rft_wrench` from the scene keys of `[medium]`: a typed [`Medium`] filled by
-/// [`SceneBuilder::set`], checked as a scene checks it (the Python values become the keys'
-/// values as they are, `crate::values`), resolved once per medium.
+/// The law of `rft_wrench` from the scene keys of `[medium]`: a typed [`Medium`] (`law`,
+/// `zeta`, `coefficients` put in as they are, the `medium` dict's keys by name through
+/// [`SceneBuilder::set`], `crate::values`), checked as a scene checks it, resolved once per
+/// medium.
 fn law_of(
     law: &str,
     coefficients: Option<&Bound<'_, PyAny>>,
     zeta: f64,
-    medium: Option<&Bound<'_, PyDict>>,
+    medium_keys: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Arc<dyn StressLaw>> {
     if let Some(k) = LawKind::parse(law)
         && k.needs_plate()
@@ -286,47 +287,52 @@ fn law_of(
             LawKind::per_facet_names_text()
         )));
     }
-    // Each keyword's value as its scene key's: what the key refuses is named by the keyword,
-    // what the scene refuses (a value out of range) by the key.
-    let keyword = |b: SceneBuilder, keyword: &str, key: &str, v: SetValue| {
-        set_text(key, &v).map_err(|e| match e {
+    // Each keyword's value as its scene key's, typed into the medium; what the key refuses
+    // is named by the keyword.
+    let keyword = |keyword: &str, key: &str, v: &SetValue| {
+        set_text(key, v).map_err(|e| match e {
             SceneError::Override { reason, .. } => errors::input(format!("{keyword}: {reason}")),
             other => errors::scene(&other),
-        })?;
-        b.set(key, v).map_err(|e| errors::scene(&e))
+        })
     };
-    let mut b = SceneBuilder::new().name("rft_wrench");
-    b = keyword(b, "law", "medium.law", SetValue::Text(law.to_string()))?;
-    b = keyword(b, "zeta", "medium.zeta", SetValue::Float(zeta))?;
+    let law = match LawKind::parse(law) {
+        Some(k) => k,
+        // The key's own refusal (`medium.law` allows ...).
+        None => {
+            SceneBuilder::new()
+                .set("medium.law", law)
+                .map_err(|e| errors::scene(&e))?
+                .get_medium()
+                .law
+        }
+    };
+    keyword("zeta", "medium.zeta", &SetValue::Float(zeta))?;
+    let mut medium = Medium {
+        law,
+        zeta,
+        ..Medium::default()
+    };
     if let Some(c) = coefficients {
         if let Ok(name) = c.extract::<String>() {
-            b = keyword(
-                b,
-                "coefficients",
-                "medium.coefficients",
-                SetValue::Text(name),
-            )?;
+            medium.coefficients = name;
         } else {
             let v: Vec<f64> = c.extract().map_err(|_| {
                 errors::input(
                     "coefficients: allowed: generic, lp-poppy, cp-poppy, or the nine numbers A00, A10, B11, B01, B-11, C11, C01, C-11, D10 (N/cm^3)",
                 )
             })?;
-            b = keyword(
-                b,
-                "coefficients",
-                "medium.coefficients",
-                SetValue::Text("custom".into()),
-            )?;
-            b = keyword(
-                b,
+            keyword(
                 "coefficients",
                 "medium.custom_coefficients",
-                SetValue::from(v),
+                &SetValue::from(v.clone()),
             )?;
+            medium.coefficients = "custom".into();
+            medium.custom_coefficients = Some(v);
         }
     }
-    if let Some(m) = medium {
+    // The other keys by name, through the builder (their declarations type them).
+    let mut b = SceneBuilder::new().name("rft_wrench").medium(medium);
+    if let Some(m) = medium_keys {
         for (k, v) in m.iter() {
             let name: String = k
                 .extract()
@@ -366,7 +372,26 @@ fn resolve_law(b: SceneBuilder) -> PyResult<Arc<dyn StressLaw>> {
     let ls = b
         .stepper(stepper)
         .build(Path::new("rft_wrench"))
-        .map_err(|e| errors::scene(&e))?;
+        .map_err(|e| match &e {
+            // A keyword's value out of range, in the keyword's name.
+            SceneError::SceneValue {
+                key,
+                value,
+                allowed,
+                ..
+            } => {
+                let word = match key.as_str() {
+                    "medium.law" => "law",
+                    "medium.zeta" => "zeta",
+                    "medium.coefficients" | "medium.custom_coefficients" => "coefficients",
+                    _ => return errors::scene(&e),
+                };
+                errors::input(format!(
+                    "{word}: `{key}` = {value} is not allowed; expected {allowed}"
+                ))
+            }
+            _ => errors::scene(&e),
+        })?;
     let inputs = PhysicsInputs::resolve(&ls).map_err(|e| errors::sim(&e))?;
     Ok(inputs.law)
 }

@@ -5,7 +5,7 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`scene`] | TOML scenes: every key declared once ([`scene::schema`]), `--set` overrides, validation with file, key and allowed range |
+//! | [`scene`] | TOML scenes: every key declared once ([`scene::schema`]), `--set` overrides, validation with file, key and allowed range; the same scenes in code ([`scene::SceneBuilder`], [`scene::GeneralBuilder`]) |
 //! | [`mesh_io`] | STL/OBJ import with topology checks, mass properties, thin shells of open surfaces, writers |
 //! | [`shapes`] | the stepper's shape library: closed meshes from the scene's keys |
 //! | [`heightfield_io`] | `[terrain]` resolved into the free surface: hillside, heightfield from CSV or 16-bit PNG |

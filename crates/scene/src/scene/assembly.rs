@@ -16,7 +16,8 @@
 //! | file | what |
 //! |---|---|
 //! | `assembly.rs` | the three sections, [`GeneralScene`] |
-//! | `assembly_load.rs` | reading a general scene, `--set` by entry name |
+//! | `assembly_load.rs` | reading a general scene |
+//! | `builder_general.rs` | [`GeneralBuilder`](super::GeneralBuilder): a general scene in code; `--set` by entry name |
 //! | `assembly_check.rs` | the checks across entries: names, joints' bodies, cycles, axes, drives |
 //! | `assembly_hopper.rs` | the hopper mechanism (a `prismatic` joint with `lock_at_rest`) as the hopper's sections |
 //! | `robot.rs` | `[robot]`: a URDF lowered into bodies and joints (`robot_model.rs`: its keys and what it keeps; `robot_mesh.rs`: its frames and meshes; `urdf_text.rs`: its elements and lines; `robot_attach.rs`: `[robot_link.LINK]` and `[robot_joint.JOINT]`, the scene's keys for them) |
