@@ -64,7 +64,16 @@ fn fast_subset_is_the_same_on_one_and_two_threads_and_side_forces_agree_in_sign(
                 );
             }
             if mode == Mode::Free {
-                assert!((s.load_n - t.load_n).abs() < 0.01 * t.load_n, "{t:?} {s:?}");
+                // The sand carries the weight less the sink joint's damper: at small slip the
+                // wheel has reached its rolling sinkage by the window; at slip 0.9 it is still
+                // digging in, at 2.3 mm/s at 2.5 s (measured, falling to 0.7 mm/s at 5 s), so
+                // the damper (100 N s/m per kg, 265 N s/m here) holds 0.6 N, 2.4 % of 26 N.
+                let share = if t.slip < 0.5 { 0.01 } else { 0.03 };
+                assert!(s.load_n <= t.load_n * 1.001, "{t:?} {s:?}");
+                assert!(
+                    (s.load_n - t.load_n).abs() < share * t.load_n,
+                    "{t:?} {s:?}"
+                );
             }
         }
     }

@@ -66,7 +66,8 @@ pub fn overrides(t: &Trial, mode: Mode) -> Vec<String> {
             "stop.t_max_s=1.2".into(),
         ]),
         // The free wheel reaches its rolling sinkage within a few tenths of a second at small
-        // slip, within about 2 s at slip 0.9 (its load within 0.1 % of the set one by then).
+        // slip; at slip 0.9 it is still digging in over the window (2.3 mm/s at 2.5 s, through
+        // the sink joint's damper: the sand's load about 2 % below the set one).
         Mode::Free => o.extend([
             format!("wheel_testbed.load_n={:?}", t.load_n),
             "wheel_testbed.settle_s=0.3".into(),
