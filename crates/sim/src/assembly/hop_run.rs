@@ -47,7 +47,9 @@ fn general_books(b: &EnergyBooks) -> GeneralBooks {
         drive += a - absorbed;
         drive_in += a;
     }
-    let spring_work = -(b.spring_now_j - b.spring_j) - b.damper_j;
+    // As the general world books it: the lock's loss is the mechanism's (negative) work, and
+    // `damper_j = -spring_work_j - spring_stored_j` (with the loss in it).
+    let spring_work = -(b.spring_now_j - b.spring_j) - b.damper_j - b.lock_loss_j;
     GeneralBooks {
         kinetic0_j: 0.0,
         kinetic_j: b.kinetic_j,
