@@ -63,26 +63,25 @@
 
 use crate::elastoplastic::Elastoplastic;
 
+mod body_state;
 mod geometry;
-use crate::world::{SAND_AXES, SAND_MOTOR_DAMPING, SimBody, SimWorld, a3, v3};
+mod sense;
+use crate::world::{SAND_AXES, SimBody, SimWorld, a3, v3};
 pub use crate::world::{box_corners, inside_extent};
+use body_state::{AxisMode, BodyState, LOCK_BITS};
+pub use body_state::{
+    DAMPER_STEP, PROBE_TOLERANCE_M, PROBE_TOLERANCE_OF_DEPTH, REST_SPEED_M_PER_S,
+};
 pub use geometry::{
     body_motion, clearance_m, deepest_vertex_depth_m, lowest_z, lowest_z_bound, within_of_surface,
 };
 use rapier3d_f64::glamx::DVec3;
 use rapier3d_f64::prelude::*;
-use sandhopper_rft::kernel::{BodyMotion, FacetLoad, KernelScratch, Wrench};
+use sandhopper_rft::kernel::{FacetLoad, KernelScratch};
 use sandhopper_rft::law::StressLaw;
-use sandhopper_rft::terrain::Terrain;
 pub use sandhopper_scene::scene::SandHold;
+use sense::Sense;
 use std::sync::Arc;
-
-/// Below this speed (m/s) a linear axis counts as at rest; angular axes use it over the body's
-/// radius.
-pub const REST_SPEED_M_PER_S: f64 = 1e-5;
-
-/// The difference step of `Sense::damper` as a fraction of the body's speed.
-pub const DAMPER_STEP: f64 = 0.05;
 
 /// Sign of rapier's motor impulse as an impulse on body 2 along the joint axis (checked by the
 /// `resting_stepper` tests).
@@ -95,29 +94,6 @@ const MOTOR_VELOCITY_SIGN: f64 = MOTOR_IMPULSE_SIGN;
 /// A motor holds with room to spare while its impulse is below this fraction of its cap times
 /// the step ([`Coupling::held`]).
 pub const HELD_FRACTION: f64 = 0.9;
-
-/// Probe resistances are recomputed when the body has moved more than this since, m, or more
-/// than [`PROBE_TOLERANCE_OF_DEPTH`] of its depth, whichever is larger.
-pub const PROBE_TOLERANCE_M: f64 = 1e-6;
-
-/// The probes' tolerance as a fraction of the body's depth (its lowest vertex below the
-/// surface). A probe is a holding cap: the motor applies what holds the axis, up to the cap, so
-/// the cap's value matters only where the load reaches it (the axis starts to slip). RFT's
-/// stress is proportional to depth, so a cap from a pose `dz` away is off by about `dz / D`
-/// of the resistance (2-3 `dz / D` for a wedge-shaped submerged part, whose area grows with
-/// depth too): 0.1 % of the depth keeps it within 0.3 %, far below the coefficients' own
-/// uncertainty. With the absolute 1e-6 m alone, a landed hopper rocking in the sand
-/// (0.1-0.5 m/s) re-probed every axis at rest almost every step, 47 % of a traverse's time.
-pub const PROBE_TOLERANCE_OF_DEPTH: f64 = 1e-3;
-
-const LOCK_BITS: [LockedAxes; 6] = [
-    LockedAxes::TRANSLATION_LOCKED_X,
-    LockedAxes::TRANSLATION_LOCKED_Y,
-    LockedAxes::TRANSLATION_LOCKED_Z,
-    LockedAxes::ROTATION_LOCKED_X,
-    LockedAxes::ROTATION_LOCKED_Y,
-    LockedAxes::ROTATION_LOCKED_Z,
-];
 
 /// What the sand did to one body over the last step.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -136,45 +112,6 @@ pub struct SandLoad {
     pub recoverable_j: f64,
     /// Elasto-plastic only: the work of the elastic force over the step, J (part of `work_j`).
     pub elastic_work_j: f64,
-}
-
-#[derive(Debug, Clone, Default)]
-struct BodyState {
-    prev_impulse: [f64; 6],
-    /// Twist `(v, omega)` at the start of the step, m/s and rad/s (world).
-    start_twist: [f64; 6],
-    explicit: [f64; 6],
-    caps: [f64; 6],
-    /// Target velocity and damping of each motor (`(0, SAND_MOTOR_DAMPING)`: a hold).
-    target: [(f64, f64); 6],
-    in_sand: bool,
-    depth_m: f64,
-    /// The sand joint was last set with zero caps out of the sand.
-    joint_idle: bool,
-    /// The RFT force of the current motion, N (world; zero at rest).
-    rft_force_n: [f64; 3],
-    /// Pose of the last kernel evaluation (its depth is `depth_m`).
-    last_pose: Option<([f64; 3], [f64; 4])>,
-    probe_pose: Option<([f64; 3], [f64; 4])>,
-    probe: [[Option<f64>; 2]; 6],
-    /// How each axis was treated in the last step in the sand ([`AxisMode`]).
-    mode: [AxisMode; 6],
-}
-
-/// How the coupling treated one axis of a body over a step.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-enum AxisMode {
-    /// Out of the sand, locked, or not yet planned.
-    #[default]
-    Off,
-    /// Held at its probe resistance.
-    Held,
-    /// A motor capped at the law's resistance of the current motion.
-    Capped,
-    /// The law's force of the current motion, explicit.
-    Explicit,
-    /// The law's force linearised about the current motion, implicit (a damper).
-    Damped,
 }
 
 /// How often the coupling changed the treatment of an axis between two consecutive steps in
@@ -203,14 +140,6 @@ pub struct Coupling {
     ep: Option<Elastoplastic>,
     hold: SandHold,
     switches: Switches,
-}
-
-fn component(w: &Wrench, i: usize) -> f64 {
-    if i < 3 {
-        w.force_n[i]
-    } else {
-        w.torque_n_m[i - 3]
-    }
 }
 
 impl Coupling {
@@ -441,305 +370,6 @@ impl Coupling {
     }
 }
 
-/// What the planning of one body needs besides its own state.
-struct Sense<'a> {
-    law: &'a dyn StressLaw,
-    /// The law of the holding probes (the law's limit at rest).
-    holding: &'a dyn StressLaw,
-    scratch: &'a mut KernelScratch,
-    /// The free surface (depth vertical below it).
-    terrain: &'a Terrain,
-    /// The coming step, s.
-    dt_s: f64,
-    hold: SandHold,
-}
-
-type PoseKey = ([f64; 3], [f64; 4]);
-
-impl Sense<'_> {
-    /// Decide the explicit wrench and the motor caps of one body for the coming step.
-    fn plan(
-        mut self,
-        st: &mut BodyState,
-        rb: &RigidBody,
-        b: &SimBody,
-        resistive: bool,
-        mut loads: Option<&mut Vec<FacetLoad>>,
-    ) {
-        let terrain = self.terrain;
-        let (v0, w0) = (rb.linvel(), rb.angvel());
-        st.start_twist = [v0.x, v0.y, v0.z, w0.x, w0.y, w0.z];
-        // Height above the local surface (on the flat bed `lowest - surface`: negative when
-        // the lowest point is below the surface).
-        let clearance = clearance_m(rb, b, terrain, 0.0);
-        st.in_sand = clearance < 0.0;
-        st.explicit = [0.0; 6];
-        st.rft_force_n = [0.0; 3];
-        st.caps = [0.0; 6];
-        st.target = [(0.0, SAND_MOTOR_DAMPING); 6];
-        st.mode = [AxisMode::Off; 6];
-        if let Some(l) = loads.as_deref_mut() {
-            l.clear();
-        }
-        if !st.in_sand {
-            st.depth_m = -clearance;
-            st.last_pose = None;
-            st.prev_impulse = [0.0; 6];
-            st.probe_pose = None;
-            return;
-        }
-        let motion = body_motion(rb, b.local_com_m);
-        let pose = (a3(rb.translation()), rb.rotation().to_array());
-        let at_rest = resistive
-            && !b.kinematic
-            && v3(motion.linear_velocity_m_per_s).length()
-                + v3(motion.angular_velocity_rad_per_s).length() * b.facets.radius_m()
-                <= REST_SPEED_M_PER_S;
-        // A resistive law's wrench of the current motion is only needed while moving (or
-        // drawn); at rest only the probes matter, and the depth of an unchanged pose (already in
-        // `st.depth_m`).
-        let wr = if at_rest && loads.is_none() && st.last_pose == Some(pose) {
-            Wrench::default()
-        } else {
-            let wr = self
-                .law
-                .wrench(&b.facets, &motion, terrain, self.scratch, loads);
-            st.depth_m = if wr.max_depth_m.is_finite() {
-                wr.max_depth_m
-            } else {
-                deepest_vertex_depth_m(rb, b, terrain)
-            };
-            st.last_pose = Some(pose);
-            wr
-        };
-        st.rft_force_n = wr.force_n;
-        if !resistive || b.kinematic {
-            for i in 0..6 {
-                st.explicit[i] = component(&wr, i);
-            }
-        } else {
-            self.resistive_caps(st, rb, b, &motion, &wr, pose);
-        }
-    }
-
-    /// The per-axis table of the module docs.
-    fn resistive_caps(
-        &mut self,
-        st: &mut BodyState,
-        rb: &RigidBody,
-        b: &SimBody,
-        motion: &BodyMotion,
-        wr: &Wrench,
-        pose: PoseKey,
-    ) {
-        let radius = b.facets.radius_m().max(1e-6);
-        let v = motion.linear_velocity_m_per_s;
-        let om = motion.angular_velocity_rad_per_s;
-        let u: [f64; 6] = [v[0], v[1], v[2], om[0], om[1], om[2]];
-        let speed = v3(v).length() + v3(om).length() * radius;
-        let moving = speed > REST_SPEED_M_PER_S;
-        // Probe caps are reused while the pose stays within the tolerance.
-        let tol = PROBE_TOLERANCE_M.max(PROBE_TOLERANCE_OF_DEPTH * st.depth_m);
-        let stale = st.probe_pose.is_none_or(|(t0, q0)| {
-            let dt = (v3(t0) - v3(pose.0)).length();
-            let dq = (0..4)
-                .map(|i| (q0[i] - pose.1[i]).abs())
-                .fold(0.0, f64::max);
-            dt > tol || dq * radius > tol
-        });
-        if stale {
-            st.probe_pose = Some(pose);
-            st.probe = [[None; 2]; 6];
-        }
-        let locked = rb.locked_axes();
-        for i in 0..6 {
-            if locked.contains(LOCK_BITS[i]) {
-                continue;
-            }
-            let eps = if i < 3 {
-                REST_SPEED_M_PER_S
-            } else {
-                REST_SPEED_M_PER_S / radius
-            };
-            let wi = if moving { component(wr, i) } else { 0.0 };
-            // Per-axis: the law's wrench only on axes that move themselves. At-rest: on every
-            // axis of a moving body, and a force that opposes even a slow motion along the
-            // axis is a cap (applied explicitly it would overshoot the rest it resists).
-            let (law_axis, along) = match self.hold {
-                SandHold::PerAxis => {
-                    let a = moving && u[i].abs() > eps;
-                    (a, a)
-                }
-                SandHold::AtRest => (moving, u[i] != 0.0),
-            };
-            if law_axis {
-                // The law's wrench of the actual motion: a motor capped at it where it
-                // opposes the motion along i, explicit where it does not (lift, thrust) or
-                // where there is no motion along i.
-                if along && wi * u[i] < 0.0 {
-                    st.caps[i] = wi.abs();
-                    st.mode[i] = AxisMode::Capped;
-                } else if self.hold == SandHold::AtRest
-                    && let Some((target, c, cap)) = self.damper(b, motion, wr, i, speed, radius)
-                {
-                    st.target[i] = (target, c);
-                    st.caps[i] = cap;
-                    st.mode[i] = AxisMode::Damped;
-                } else {
-                    st.explicit[i] = wi;
-                    st.mode[i] = AxisMode::Explicit;
-                }
-                continue;
-            }
-            // At rest along i: forces that motion on other axes induces along i stay explicit,
-            // and the motor holds up to the resistance against the way the load pushes.
-            st.explicit[i] = wi;
-            st.caps[i] = self.holding_cap(st, b, motion, i, radius);
-            st.mode[i] = AxisMode::Held;
-        }
-        limit_induced(st, rb, b, speed, radius, self.dt_s);
-    }
-
-    /// The law's force along axis `i` linearised about the current motion `u`:
-    /// `W_i(u) - c (v_i - u_i)`, with `c = -dW_i/du_i` from a one-sided difference over
-    /// `h = DAMPER_STEP s` (`s` the body's speed; over the radius for a rotation) towards the
-    /// way the axis moves (or `W_i` pushes). As a motor: target `u_i + W_i / c`, damping `c`,
-    /// capped at `|W_i| + c h` (the range of the linearisation). `None` when `c <= 0` (no
-    /// implicit part: explicit).
-    fn damper(
-        &mut self,
-        b: &SimBody,
-        motion: &BodyMotion,
-        wr: &Wrench,
-        i: usize,
-        speed: f64,
-        radius: f64,
-    ) -> Option<(f64, f64, f64)> {
-        let v = motion.linear_velocity_m_per_s;
-        let om = motion.angular_velocity_rad_per_s;
-        let mut u = [v[0], v[1], v[2], om[0], om[1], om[2]];
-        let wi = component(wr, i);
-        let d = if u[i] != 0.0 {
-            u[i].signum()
-        } else {
-            wi.signum()
-        };
-        if d == 0.0 {
-            return None;
-        }
-        let h = DAMPER_STEP * speed / if i < 3 { 1.0 } else { radius };
-        let ui = u[i];
-        u[i] += d * h;
-        let pw = self.law.wrench(
-            &b.facets,
-            &motion.with_twist([u[0], u[1], u[2]], [u[3], u[4], u[5]]),
-            self.terrain,
-            self.scratch,
-            None,
-        );
-        let c = -(component(&pw, i) - wi) / (d * h);
-        (c > 0.0 && c.is_finite()).then(|| (ui + wi / c, c, wi.abs() + c * h))
-    }
-
-    /// Cap of an axis at rest: the resistance to motion along `-sign(P_i)` (the way last step's
-    /// motor impulse says the load pushes), or the larger of both ways when unknown.
-    fn holding_cap(
-        &mut self,
-        st: &mut BodyState,
-        b: &SimBody,
-        motion: &BodyMotion,
-        i: usize,
-        radius: f64,
-    ) -> f64 {
-        let dirs: &[f64] = if st.prev_impulse[i] > 0.0 {
-            &[-1.0]
-        } else if st.prev_impulse[i] < 0.0 {
-            &[1.0]
-        } else {
-            &[-1.0, 1.0]
-        };
-        let mut cap = 0.0f64;
-        for &dir in dirs {
-            let slot = usize::from(dir > 0.0);
-            let r = match st.probe[i][slot] {
-                Some(r) => r,
-                None => {
-                    let r = self.probe(b, motion, i, dir, radius);
-                    st.probe[i][slot] = Some(r);
-                    r
-                }
-            };
-            cap = cap.max(r);
-        }
-        cap
-    }
-
-    /// RFT's resistance along axis `i` to a unit motion along `dir` (1 m/s, or 1 m/s at the
-    /// body's radius for a rotation), >= 0.
-    fn probe(&mut self, b: &SimBody, motion: &BodyMotion, i: usize, dir: f64, radius: f64) -> f64 {
-        let mut lin = [0.0; 3];
-        let mut ang = [0.0; 3];
-        if i < 3 {
-            lin[i] = dir;
-        } else {
-            ang[i - 3] = dir / radius;
-        }
-        let pw = self.holding.wrench(
-            &b.facets,
-            &motion.with_twist(lin, ang),
-            self.terrain,
-            self.scratch,
-            None,
-        );
-        (-component(&pw, i) * dir).max(0.0)
-    }
-}
-
-/// Bound the explicit part of a resistive law (the forces that motion on other axes induces
-/// along an axis, [`Coupling`]'s table) so that over the coming step of length `dt_s` it cannot
-/// change the body's velocity along its axis by more than the speed of the motion that induces
-/// it: `|E_i| <= m s / dt` on a linear axis, `|E_i| <= I_i (s / r) / dt` on an angular one, with
-/// `s = |v| + |omega| r` the body's speed, `r` its radius and `I_i` its moment of inertia about
-/// the world axis `i` through its centre of mass.
-///
-/// Quasi-static RFT is rate-independent: a plate that rocks at 4e-4 rad/s in the sand (its
-/// edges at 2e-5 m/s) feels the full stress of the rocking, whose vertical parts do not cancel
-/// (penetration resists more than extraction). The split applies that force, 34 N on the
-/// paper's 16 g stepper, for a whole step along an axis at rest, and kicks it to 1.3 cm/s,
-/// a thousand times the motion that caused it, against the motor that held it; a landed
-/// traverse hopper was pumped out of the sand at 6 mm/s in a three-step cycle that never
-/// settled (measured, hop 2 of `traverse_flat`), the sand doing positive work. The split's
-/// premise, that the inducing motion persists over the step, holds only while the induced
-/// velocity change stays below that motion's own speed; the bound is that condition. It grows
-/// as `1 / dt`, so it is consistent (no effect as `dt -> 0`), and it leaves real motion alone:
-/// the 16 g stepper sliding at 0.1 m/s may take 160 N of lift at the contact step.
-fn limit_induced(st: &mut BodyState, rb: &RigidBody, b: &SimBody, speed: f64, r: f64, dt_s: f64) {
-    if dt_s <= 0.0 || st.explicit.iter().all(|e| *e == 0.0) {
-        return;
-    }
-    // The body's own inertia (body axes, about its centre of mass), turned to the world.
-    let rot = rb.rotation();
-    let inertia = &b.inertia_kg_m2;
-    for i in 0..6 {
-        if st.explicit[i] == 0.0 {
-            continue;
-        }
-        let scale = if i < 3 {
-            b.mass_kg * speed
-        } else {
-            let mut e = DVec3::ZERO;
-            e[i - 3] = 1.0;
-            let l = a3(rot.inverse() * e);
-            let i_axis: f64 = (0..3)
-                .map(|j| l[j] * (0..3).map(|k| inertia[j][k] * l[k]).sum::<f64>())
-                .sum();
-            i_axis * speed / r
-        };
-        let bound = scale / dt_s;
-        st.explicit[i] = st.explicit[i].clamp(-bound, bound);
-    }
-}
-
 /// Hand the plan of one body to rapier: the explicit part as user force and torque, the caps on
 /// its sand joint (re-anchored at the centre of mass, world-aligned).
 fn apply(phys: &mut PhysicsWorld, b: &SimBody, st: &mut BodyState) {
@@ -779,6 +409,7 @@ fn apply(phys: &mut PhysicsWorld, b: &SimBody, st: &mut BodyState) {
 
 #[cfg(test)]
 mod tests {
+    use super::body_state::limit_induced;
     use super::*;
     use crate::run::sand::step_rapier;
     use crate::run::test_support::{RESTING_PLATE, world_of_text};
